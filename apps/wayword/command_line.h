@@ -1,0 +1,43 @@
+#pragma once
+
+// A small argument parser for the subcommands: "--flag", "--key value",
+// "--key=value" and positional arguments, with errors that name the argument.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wayword/core/status.h"
+
+namespace wayword::app {
+
+/* A subcommand's option table entry, also the source of its --help text. */
+struct OptionSpec {
+	const char *name;      /* without the leading "--" */
+	const char *valueName; /* nullptr for a flag */
+	const char *help;
+};
+
+class CommandLine
+{
+public:
+	/* Parses args (without the program and subcommand names) against `options`. */
+	static Expected<CommandLine> parse(const std::vector<std::string> &args,
+					   const std::vector<OptionSpec> &options);
+
+	bool has(const std::string &name) const;
+	std::optional<std::string> value(const std::string &name) const;
+	Expected<double> number(const std::string &name, double fallback) const;
+	const std::vector<std::string> &positional() const { return positional_; }
+
+private:
+	std::vector<std::pair<std::string, std::string>> values_;
+	std::vector<std::string> flags_;
+	std::vector<std::string> positional_;
+};
+
+/* Prints "usage: wayword NAME USAGE", the description and the options table. */
+void printHelp(const char *name, const char *usage, const char *description,
+	       const std::vector<OptionSpec> &options);
+
+} /* namespace wayword::app */

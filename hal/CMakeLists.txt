@@ -1,0 +1,21 @@
+# wayword::hal: sample types, frame pools, the Source interface and its backends.
+# Depends on wayword::core and OpenCV (image codecs, FileStorage) only; it knows
+# nothing of the SDK components above it.
+add_library(wayword_hal
+  src/calibration.cpp
+  src/frame_pool.cpp
+  src/image_file.cpp
+  src/recorder.cpp
+  src/replay_dataset.cpp
+  src/replay_source.cpp
+  src/replay_text.cpp
+  src/samples.cpp
+)
+add_library(wayword::hal ALIAS wayword_hal)
+target_include_directories(wayword_hal
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(wayword_hal
+  PUBLIC wayword::core
+  PRIVATE opencv_core opencv_imgcodecs)
+wayword_set_warnings(wayword_hal)

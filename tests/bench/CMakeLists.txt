@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+
+# Benchmarks are programs, not tests: run them by hand (docs/BENCHMARKS.md).
+add_executable(bench_core bench_core.cpp)
+target_link_libraries(bench_core PRIVATE wayword::core benchmark::benchmark)
+wayword_set_warnings(bench_core)
+
+add_executable(bench_replay bench_replay.cpp)
+target_link_libraries(bench_replay PRIVATE wayword::hal opencv_core opencv_imgcodecs benchmark::benchmark)
+wayword_set_warnings(bench_replay)
