@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "temp_dir.h"
 #include "wayword/hal/replay_source.h"
 
@@ -7,8 +10,10 @@ namespace wayword::hal {
 namespace {
 
 /*
- * Pacing: no sample may come before its due time (recording offset / speed); how
- * late it comes depends on the machine, so only a loose bound is asserted there.
+ * Pacing: no sample may come before its due time (recording offset / speed). How
+ * late one comes depends on the machine (a first decode under a sanitizer can take
+ * a quarter second), so lateness is bounded loosely per sample and tightly for the
+ * median, which catches drift and missing sleeps.
  */
 void checkPacing(double speed)
 {
@@ -20,6 +25,7 @@ void checkPacing(double speed)
 	Sample sample;
 	Timestamp wallStart = 0, streamStart = 0;
 	Duration worstLate = 0;
+	std::vector<Duration> lateness;
 	int count = 0;
 	for (;;) {
 		Status status = (*source)->next(sample);
@@ -37,9 +43,12 @@ void checkPacing(double speed)
 		const Duration actual = now - wallStart;
 		EXPECT_GE(actual + 200'000, due) << "sample delivered early"; /* 0.2 ms slack for clock reads */
 		worstLate = std::max(worstLate, actual - due);
+		lateness.push_back(actual - due);
 	}
 	EXPECT_EQ(count, 80);
-	EXPECT_LT(worstLate, 250'000'000) << "a sample came over 250 ms late";
+	std::nth_element(lateness.begin(), lateness.begin() + static_cast<long>(lateness.size() / 2), lateness.end());
+	EXPECT_LT(lateness[lateness.size() / 2], 100'000'000) << "median lateness over 100 ms";
+	EXPECT_LT(worstLate, 1'000'000'000) << "a sample came over 1 s late";
 }
 
 TEST(ReplayPacing, RealTime) { checkPacing(1.0); }
