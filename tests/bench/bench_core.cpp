@@ -5,10 +5,13 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <deque>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "wayword/core/spsc_queue.h"
 
@@ -98,31 +101,56 @@ void BM_SpscPushDropOldest(benchmark::State &state)
 }
 BENCHMARK(BM_SpscPushDropOldest);
 
-/* Producer and consumer on two threads: items per second through the queue. */
+/*
+ * Producer and consumer on two threads, the consumer polling as a pipeline stage
+ * does. Reported: items handed over per second, the fraction delivered (the rest
+ * were dropped, oldest first, while the consumer lagged), and the producer's push
+ * latency at p99.9 and max: a camera thread must never wait for its consumer.
+ */
 template<typename Queue>
 void transferAcrossThreads(benchmark::State &state, Queue &queue)
 {
-	constexpr std::int64_t kBatch = 100000;
+	constexpr std::size_t kBatch = 100000;
+	std::vector<std::int64_t> pushTimes(kBatch);
+	std::vector<std::int64_t> worst;
+	std::int64_t delivered = 0;
 	for (auto _ : state) {
 		std::atomic<bool> done{false};
 		std::int64_t received = 0;
 		std::thread consumer([&] {
 			Element out;
-			while (!done.load(std::memory_order_acquire) || queue.tryPop(out)) {
+			for (;;) {
 				if (queue.tryPop(out))
 					++received;
+				else if (done.load(std::memory_order_acquire) && !queue.tryPop(out))
+					break;
 			}
 		});
 		Element in;
-		for (std::int64_t i = 0; i < kBatch; ++i) {
-			in.t = i;
+		for (std::size_t i = 0; i < kBatch; ++i) {
+			in.t = static_cast<std::int64_t>(i);
+			const auto start = std::chrono::steady_clock::now();
 			queue.push(in);
+			pushTimes[i] = std::chrono::duration_cast<std::chrono::nanoseconds>(
+					       std::chrono::steady_clock::now() - start).count();
 		}
 		done.store(true, std::memory_order_release);
 		consumer.join();
-		benchmark::DoNotOptimize(received);
+		delivered += received;
+		std::sort(pushTimes.begin(), pushTimes.end());
+		worst.push_back(pushTimes[kBatch * 999 / 1000]);
+		worst.push_back(pushTimes.back());
 	}
-	state.SetItemsProcessed(state.iterations() * kBatch);
+	const auto items = static_cast<double>(state.iterations()) * static_cast<double>(kBatch);
+	state.SetItemsProcessed(static_cast<std::int64_t>(items));
+	state.counters["delivered_fraction"] = static_cast<double>(delivered) / items;
+	std::int64_t p999 = 0, max = 0;
+	for (std::size_t i = 0; i < worst.size(); i += 2) {
+		p999 = std::max(p999, worst[i]);
+		max = std::max(max, worst[i + 1]);
+	}
+	state.counters["push_p999_ns"] = static_cast<double>(p999);
+	state.counters["push_max_ns"] = static_cast<double>(max);
 }
 
 void BM_SpscTwoThreads(benchmark::State &state)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <thread>
+#include <type_traits>
 
 #include "wayword/core/clock.h"
 #include "wayword/core/status.h"
@@ -74,32 +75,37 @@ public:
 
 		const std::uint64_t tail = tail_.load(std::memory_order_relaxed);
 		PushResult result = PushResult::kPushed;
-		for (;;) {
-			std::uint64_t head = head_.load(std::memory_order_acquire);
-			if (tail - head < capacity_)
-				break;
-			if (policy_ == OverflowPolicy::kRejectNewest) {
-				storage_[slot] = T{};
-				producerFree_[producerFreeCount_++] = slot;
-				rejected_.fetch_add(1, std::memory_order_relaxed);
-				return PushResult::kRejected;
+		/* The cached head is never ahead of the real one, so "not full" is safe. */
+		if (tail - producerHeadCache_ >= capacity_) {
+			for (;;) {
+				std::uint64_t head = head_.load(std::memory_order_acquire);
+				producerHeadCache_ = head;
+				if (tail - head < capacity_)
+					break;
+				if (policy_ == OverflowPolicy::kRejectNewest) {
+					resetSlot(slot);
+					producerFree_[producerFreeCount_++] = slot;
+					bump(rejected_);
+					return PushResult::kRejected;
+				}
+				/* Only the producer writes ring cells, so this read is stable. */
+				const std::uint32_t oldest =
+					ring_[head % capacity_].load(std::memory_order_relaxed);
+				if (head_.compare_exchange_strong(head, head + 1,
+								  std::memory_order_acq_rel)) {
+					producerHeadCache_ = head + 1;
+					resetSlot(oldest);
+					producerFree_[producerFreeCount_++] = oldest;
+					bump(dropped_);
+					result = PushResult::kPushedDroppedOldest;
+					break;
+				}
+				/* The consumer took it first: look again. */
 			}
-			/* Only the producer writes ring cells, so this read is stable. */
-			const std::uint32_t oldest =
-				ring_[head % capacity_].load(std::memory_order_relaxed);
-			if (head_.compare_exchange_strong(head, head + 1,
-							  std::memory_order_acq_rel)) {
-				storage_[oldest] = T{};
-				producerFree_[producerFreeCount_++] = oldest;
-				dropped_.fetch_add(1, std::memory_order_relaxed);
-				result = PushResult::kPushedDroppedOldest;
-				break;
-			}
-			/* The consumer took it first: there is room now. */
 		}
 		ring_[tail % capacity_].store(slot, std::memory_order_relaxed);
 		tail_.store(tail + 1, std::memory_order_release);
-		pushed_.fetch_add(1, std::memory_order_relaxed);
+		bump(pushed_);
 		return result;
 	}
 
@@ -111,18 +117,21 @@ public:
 	{
 		for (;;) {
 			std::uint64_t head = head_.load(std::memory_order_acquire);
-			const std::uint64_t tail = tail_.load(std::memory_order_acquire);
-			if (head == tail)
-				return false;
+			if (head >= consumerTailCache_) {
+				consumerTailCache_ = tail_.load(std::memory_order_acquire);
+				if (head >= consumerTailCache_)
+					return false;
+			}
 			const std::uint32_t slot =
 				ring_[head % capacity_].load(std::memory_order_relaxed);
+			/* The claim: after it the slot is the consumer's alone. */
 			if (!head_.compare_exchange_strong(head, head + 1,
 							   std::memory_order_acq_rel))
 				continue; /* the producer dropped it meanwhile */
 			out = std::move(storage_[slot]);
-			storage_[slot] = T{};
+			resetSlot(slot);
 			returnSlot(slot);
-			popped_.fetch_add(1, std::memory_order_relaxed);
+			bump(popped_);
 			return true;
 		}
 	}
@@ -192,6 +201,19 @@ private:
 	 * Slots: at most `capacity` in the ring and one held by the consumer, so of the
 	 * capacity + 2 at least one is free whenever the producer starts a push.
 	 */
+	/* Drops what a moved-from element may still hold (a pooled frame reference). */
+	void resetSlot(std::uint32_t slot)
+	{
+		if constexpr (!std::is_trivially_copyable_v<T>)
+			storage_[slot] = T{};
+	}
+
+	/* A counter with one writer: a plain load and store, no locked instruction. */
+	static void bump(std::atomic<std::uint64_t> &counter)
+	{
+		counter.store(counter.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+	}
+
 	std::uint32_t takeFreeSlot()
 	{
 		if (producerFreeCount_ == 0) {
@@ -228,13 +250,15 @@ private:
 
 	/* Producer-only. */
 	alignas(64) std::size_t producerFreeCount_ = 0;
+	std::uint64_t producerHeadCache_ = 0;
 	std::uint64_t returnedHead_ = 0;
 	std::atomic<std::uint64_t> pushed_{0};
 	std::atomic<std::uint64_t> dropped_{0};
 	std::atomic<std::uint64_t> rejected_{0};
 
 	/* Consumer-only. */
-	alignas(64) std::atomic<std::uint64_t> popped_{0};
+	alignas(64) std::uint64_t consumerTailCache_ = 0;
+	std::atomic<std::uint64_t> popped_{0};
 };
 
 } /* namespace wayword */
