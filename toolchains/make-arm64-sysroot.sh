@@ -10,8 +10,10 @@
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
-dir=${1:-$here/../build/sysroot-arm64}
 case "${1:-}" in -h|--help) sed -n '2,9p' "$0"; exit 0 ;; esac
+dir=${1:-$here/../build/sysroot-arm64}
+mkdir -p "$(dirname "$dir")"
+dir="$(cd "$(dirname "$dir")" && pwd)/$(basename "$dir")"
 
 packages=(
   libc6-dev libstdc++-12-dev
