@@ -17,7 +17,8 @@ function(wayword_add_gtest name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} wayword_test_support GTest::gtest_main)
   wayword_set_warnings(${name})
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABEL}" DISCOVERY_TIMEOUT 120)
+  # One label: gtest_discover_tests flattens a list given in PROPERTIES.
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 120)
 endfunction()
 
 add_subdirectory(core)
