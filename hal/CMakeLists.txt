@@ -19,3 +19,14 @@ target_link_libraries(wayword_hal
   PUBLIC wayword::core
   PRIVATE opencv_core opencv_imgcodecs)
 wayword_set_warnings(wayword_hal)
+
+# The simulated device: a backend of its own, built where Eigen and OpenCV's
+# freetype module (libopencv-contrib-dev) exist. The arm64 sysroot has neither: a
+# phone has no use for a simulator.
+if(TARGET Eigen3::Eigen AND TARGET opencv_freetype)
+  add_subdirectory(sim)
+  set(WAYWORD_HAVE_SIM ON PARENT_SCOPE)
+else()
+  message(STATUS "wayword::hal_sim skipped (needs Eigen3 and OpenCV freetype)")
+  set(WAYWORD_HAVE_SIM OFF PARENT_SCOPE)
+endif()

@@ -5,4 +5,9 @@ add_executable(wayword
   inspect_command.cpp
 )
 target_link_libraries(wayword PRIVATE wayword::hal wayword::core)
+if(WAYWORD_HAVE_SIM)
+  target_sources(wayword PRIVATE sim_command.cpp)
+  target_link_libraries(wayword PRIVATE wayword::hal_sim opencv_imgproc opencv_imgcodecs)
+  target_compile_definitions(wayword PRIVATE WAYWORD_HAVE_SIM)
+endif()
 wayword_set_warnings(wayword)

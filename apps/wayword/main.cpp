@@ -17,6 +17,9 @@ struct Subcommand {
 
 constexpr Subcommand kSubcommands[] = {
 	{"inspect", wayword::app::inspectCommand, "validate a replay directory and show what it holds"},
+#ifdef WAYWORD_HAVE_SIM
+	{"sim", wayword::app::simCommand, "render a simulated Tango-like session into a replay directory"},
+#endif
 };
 
 void printUsage(std::FILE *out)

@@ -140,10 +140,17 @@ void Expected<T>::checkValue() const
 
 } /* namespace wayword */
 
-/* Returns from the enclosing function when a Status-valued expression fails. */
-#define WAYWORD_RETURN_IF_ERROR(expr)                      \
-	do {                                               \
-		::wayword::Status wayword_status_ = (expr); \
-		if (!wayword_status_.isOk())                \
-			return wayword_status_;             \
+/*
+ * Returns from the enclosing function when a Status-valued expression fails. The
+ * local's name is made unique per use so that nested uses (a lambda passed to a
+ * checked call) do not shadow each other.
+ */
+#define WAYWORD_CONCAT_INNER(a, b) a##b
+#define WAYWORD_CONCAT(a, b) WAYWORD_CONCAT_INNER(a, b)
+#define WAYWORD_RETURN_IF_ERROR(expr) WAYWORD_RETURN_IF_ERROR_IMPL(WAYWORD_CONCAT(wayword_status_, __COUNTER__), expr)
+#define WAYWORD_RETURN_IF_ERROR_IMPL(name, expr)   \
+	do {                                       \
+		::wayword::Status name = (expr);   \
+		if (!name.isOk())                  \
+			return name;               \
 	} while (0)
