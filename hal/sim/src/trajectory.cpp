@@ -16,22 +16,43 @@ double smoothstep(double x)
 	return x * x * (3.0 - 2.0 * x);
 }
 
-/* A dense polyline of the walking path (all laps), with cumulative length. */
+/*
+ * The walking path (all laps) as a uniform cubic B-spline over control points, with
+ * an arc-length table. Positions and tangents come from the spline itself, so they
+ * are smooth; the table only maps distance to the spline parameter.
+ */
 struct Path {
-	std::vector<Eigen::Vector2d> points;
-	std::vector<double> length;
+	std::vector<Eigen::Vector2d> control;
+	std::vector<double> parameter; /* spline parameter at each table entry */
+	std::vector<double> length;    /* arc length at each table entry */
+
+	/* Position and unit tangent at spline parameter u in [1, control.size() - 2). */
+	Eigen::Vector2d evaluate(double u, Eigen::Vector2d &tangent) const
+	{
+		std::size_t i = static_cast<std::size_t>(u);
+		i = std::clamp<std::size_t>(i, 1, control.size() - 3);
+		const double t = u - static_cast<double>(i);
+		const double b0 = (1 - t) * (1 - t) * (1 - t) / 6, b1 = (3 * t * t * t - 6 * t * t + 4) / 6;
+		const double b2 = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6, b3 = t * t * t / 6;
+		const double d0 = -(1 - t) * (1 - t) / 2, d1 = (3 * t * t - 4 * t) / 2;
+		const double d2 = (-3 * t * t + 2 * t + 1) / 2, d3 = t * t / 2;
+		const Eigen::Vector2d &c0 = control[i - 1], &c1 = control[i], &c2 = control[i + 1], &c3 = control[i + 2];
+		tangent = (d0 * c0 + d1 * c1 + d2 * c2 + d3 * c3).normalized();
+		return b0 * c0 + b1 * c1 + b2 * c2 + b3 * c3;
+	}
 
 	Eigen::Vector2d at(double s, Eigen::Vector2d &tangent) const
 	{
 		s = std::clamp(s, 0.0, length.back());
 		const auto it = std::upper_bound(length.begin(), length.end(), s);
-		std::size_t i = static_cast<std::size_t>(std::max<long>(1, it - length.begin())) - 1;
-		i = std::min(i, points.size() - 2);
-		const double span = length[i + 1] - length[i];
-		const double u = span > 0 ? (s - length[i]) / span : 0.0;
-		tangent = (points[i + 1] - points[i]).normalized();
-		return points[i] + u * (points[i + 1] - points[i]);
+		std::size_t k = static_cast<std::size_t>(std::max<long>(1, it - length.begin())) - 1;
+		k = std::min(k, length.size() - 2);
+		const double span = length[k + 1] - length[k];
+		const double f = span > 0 ? (s - length[k]) / span : 0.0;
+		return evaluate(parameter[k] + f * (parameter[k + 1] - parameter[k]), tangent);
 	}
+
+	double total() const { return length.back(); }
 };
 
 /*
@@ -77,19 +98,18 @@ Path buildPath(const Scene &scene, std::mt19937_64 &random)
 	}
 
 	Path path;
-	const std::size_t n = control.size();
-	for (std::size_t i = 1; i + 2 < n; ++i) {
-		for (int k = 0; k < 20; ++k) {
-			const double u = k / 20.0;
-			const double b0 = (1 - u) * (1 - u) * (1 - u) / 6, b1 = (3 * u * u * u - 6 * u * u + 4) / 6;
-			const double b2 = (-3 * u * u * u + 3 * u * u + 3 * u + 1) / 6, b3 = u * u * u / 6;
-			path.points.push_back(b0 * control[i - 1] + b1 * control[i] + b2 * control[i + 1] + b3 * control[i + 2]);
-		}
+	path.control = std::move(control);
+	constexpr int kSteps = 64; /* table entries per spline segment */
+	const double first = 1.0, last = static_cast<double>(path.control.size()) - 2.0 - 1e-9;
+	Eigen::Vector2d tangent, previous = path.evaluate(first, tangent);
+	double length = 0.0;
+	for (double u = first; u <= last; u += 1.0 / kSteps) {
+		const Eigen::Vector2d p = path.evaluate(u, tangent);
+		length += (p - previous).norm();
+		previous = p;
+		path.parameter.push_back(u);
+		path.length.push_back(length);
 	}
-	path.length.resize(path.points.size());
-	path.length[0] = 0.0;
-	for (std::size_t i = 1; i < path.points.size(); ++i)
-		path.length[i] = path.length[i - 1] + (path.points[i] - path.points[i - 1]).norm();
 	return path;
 }
 
@@ -124,17 +144,18 @@ Expected<WalkTrajectory> WalkTrajectory::build(const World &world, std::uint64_t
 	const double oneLap = 2 * (scene.layout.width - scene.layout.corridor_width) +
 			      2 * (scene.layout.depth - scene.layout.corridor_width);
 	trajectory.loopLength_ = oneLap;
-	const double totalLength = std::min(path.length.back() - 1.0, oneLap * motion.laps);
+	const double totalLength = std::min(path.total() - 1.0, oneLap * motion.laps);
 
 	/* Where along the path each sign is passed, for pauses. */
 	std::vector<double> signStops;
 	for (const WordBox &box : world.words()) {
 		double best = 1e30, bestS = 0;
-		for (std::size_t i = 0; i < path.points.size(); i += 4) {
-			const double d = (path.points[i] - box.centre.head<2>()).norm();
-			if (d < best && path.length[i] < oneLap) {
+		for (double along = 0.0; along < oneLap; along += 0.05) {
+			Eigen::Vector2d tangent;
+			const double d = (path.at(along, tangent) - box.centre.head<2>()).norm();
+			if (d < best) {
 				best = d;
-				bestS = path.length[i];
+				bestS = along;
 			}
 		}
 		for (int lap = 0; lap < motion.laps; ++lap)

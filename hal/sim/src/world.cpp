@@ -245,7 +245,7 @@ Status signTexture(const SignSpec &sign, cv::Ptr<cv::freetype::FreeType2> &font,
 	inkImage.convertTo(inkF, CV_32FC3);
 	cv::Mat blended = plateF.mul(cv::Scalar::all(1.0) - alpha) + inkF.mul(alpha);
 	blended.convertTo(plate, CV_8UC3);
-	cv::rectangle(plate, {0, 0}, {w - 1, h - 1}, light ? cv::Scalar(200, 200, 200) : cv::Scalar(120, 120, 120), 3);
+	cv::rectangle(plate, {0, 0}, {w - 1, h - 1}, light ? cv::Scalar(130, 130, 130) : cv::Scalar(175, 175, 175), 3);
 	return Status::ok();
 }
 
