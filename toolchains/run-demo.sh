@@ -1,14 +1,28 @@
 #!/usr/bin/env bash
 # The README's first command: installs what is missing (Debian 12, apt-get), builds
 # the default preset into build/, and runs Wayword's main job on its embedded
-# default session. Until the text-SLAM pipeline lands, the main job is
-# `wayword inspect` on the small replay shipped in tests/data/tiny_replay.
+# default: the simulated office walk (9 traverses of a 20 m x 12 m corridor loop with
+# the 25 lexicon signs). The session is rendered once into build/sessions/ and
+# reused by later runs; until the text-SLAM pipeline lands, the job then validates
+# and summarises the session with `wayword inspect`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 toolchains/install-deps.sh
 cmake --preset default >/dev/null
 cmake --build --preset default -j"$(nproc)"
+
+session=build/sessions/default-seed1
+stamp="$session/.wayword-complete"
+if [[ -f "$stamp" && "$(cat "$stamp")" == "$(build/bin/wayword --version)" ]]; then
+  echo "+ reusing the simulated session in $session"
+else
+  rm -rf "$session"
+  mkdir -p build/sessions
+  echo "+ build/bin/wayword sim --out $session --seed 1     (about 2 minutes, once)"
+  build/bin/wayword sim --out "$session" --seed 1
+  build/bin/wayword --version > "$stamp"
+fi
 echo
-echo "+ build/bin/wayword inspect tests/data/tiny_replay"
-build/bin/wayword inspect tests/data/tiny_replay
+echo "+ build/bin/wayword inspect $session"
+build/bin/wayword inspect "$session"

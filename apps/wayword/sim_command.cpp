@@ -28,7 +28,7 @@ const std::vector<OptionSpec> kOptions = {
 	{"laps", "N", "traverses of the loop (default 9, as in the paper)"},
 	{"seed", "S", "random seed; the same seed gives byte-identical output (default 1)"},
 	{"duration", "T", "stop after T seconds (default: all laps)"},
-	{"format", "png|jpg", "colour image format (default: the scene's, png)"},
+	{"format", "jpg|png", "colour image format (default: the scene's, jpg at quality 95)"},
 	{"ideal", nullptr, "no sensor noise, blur, dropouts or VIO drift (geometry checks)"},
 	{"overlays", "DIR", "also write every 10th colour frame, half size, with its ground-truth word quads drawn"},
 	{"write-scene", "FILE", "write the scene (default or --scene) to FILE for editing, then exit"},
@@ -201,9 +201,8 @@ int simCommand(const std::vector<std::string> &args)
 		    static_cast<unsigned long long>((*recorder)->depthCount()),
 		    static_cast<unsigned long long>((*recorder)->odometryCount()),
 		    static_cast<unsigned long long>((*recorder)->imuCount()), source.words().size(),
-		    toSeconds((*recorder)->rgbCount() > 0 ? static_cast<Duration>(static_cast<double>((*recorder)->rgbCount()) /
-									       options.scene.sensors.rgb.rate * 1e9)
-							  : 0));
+		    (*recorder)->rgbCount() > 1 ? static_cast<double>((*recorder)->rgbCount() - 1) / options.scene.sensors.rgb.rate
+						 : 0.0);
 	return 0;
 }
 

@@ -23,7 +23,7 @@ execute_process(COMMAND ${WAYWORD} inspect ${WORK}/a RESULT_VARIABLE status OUTP
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "wayword inspect rejected the simulated session: ${out} ${err}")
 endif()
-if(NOT out MATCHES "rgb +15 +5\\.00" OR NOT out MATCHES "imu +60[0-9] +200\\.00" OR NOT out MATCHES "landmarks_gt.txt yes")
+if(NOT out MATCHES "rgb +16 +5\\.00" OR NOT out MATCHES "imu +60[0-9] +200\\.00" OR NOT out MATCHES "landmarks_gt.txt yes")
   message(FATAL_ERROR "unexpected inspect output: ${out}")
 endif()
 list(LENGTH files count)

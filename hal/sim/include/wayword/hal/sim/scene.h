@@ -93,7 +93,7 @@ struct RgbSpec {
 	double rate = 5.0;          /* Hz */
 	double exposure_ms = 12.0;  /* nominal; auto-exposure varies it */
 	double noise = 2.0;         /* sensor noise, DN */
-	std::string format = "png"; /* png or jpg */
+	std::string format = "jpg"; /* jpg (quality 95, as a phone camera writes) or png */
 };
 
 struct DepthSpec {
