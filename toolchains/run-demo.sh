@@ -14,14 +14,15 @@ cmake --build --preset default -j"$(nproc)"
 
 session=build/sessions/default-seed1
 stamp="$session/.wayword-complete"
-if [[ -f "$stamp" && "$(cat "$stamp")" == "$(build/bin/wayword --version)" ]]; then
+fingerprint="$(sha256sum build/bin/wayword | cut -c1-16)"   # a rebuilt simulator renders anew
+if [[ -f "$stamp" && "$(cat "$stamp")" == "$fingerprint" ]]; then
   echo "+ reusing the simulated session in $session"
 else
   rm -rf "$session"
   mkdir -p build/sessions
   echo "+ build/bin/wayword sim --out $session --seed 1     (about 2 minutes, once)"
   build/bin/wayword sim --out "$session" --seed 1
-  build/bin/wayword --version > "$stamp"
+  echo "$fingerprint" > "$stamp"
 fi
 echo
 echo "+ build/bin/wayword inspect $session"

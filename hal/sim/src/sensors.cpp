@@ -84,21 +84,26 @@ ImuSample ImuSimulator::sample(double t, Timestamp stamp)
 double VioSimulator::yawWalkPerSqrtMetre(double drift_percent)
 {
 	/* RMS lateral error of a yaw random walk after L m: sigma * L^1.5 / sqrt(3). */
-	const double L = 100.0;
-	return 0.8 * drift_percent / 100.0 * L * std::sqrt(3.0) / std::pow(L, 1.5);
+	return 0.3 * drift_percent / 100.0 * kReference * std::sqrt(3.0) / std::pow(kReference, 1.5);
 }
 
-double VioSimulator::scaleSigma(double drift_percent)
+double VioSimulator::velocityBiasSigma(double drift_percent)
 {
-	return 0.6 * drift_percent / 100.0;
+	/*
+	 * Integrated error of an Ornstein-Uhlenbeck velocity bias (stationary sigma per
+	 * axis, correlation length l) after L = l metres, over two axes:
+	 * RMS = sqrt(2 * 2 * e^-1) * sigma * l = 1.2131 sigma l.
+	 */
+	return 0.95 * drift_percent / 100.0 / 1.2131;
 }
 
 VioSimulator::VioSimulator(const VioSpec &spec, std::uint64_t seed, bool ideal) : random_(seed ^ 0xABCDEF12ull)
 {
 	if (!ideal) {
 		yawWalk_ = yawWalkPerSqrtMetre(spec.drift_percent);
-		positionWalk_ = 0.1 * spec.drift_percent / 100.0; /* m per sqrt(m): small next to the rest */
-		scale_ = std::normal_distribution<double>(0.0, scaleSigma(spec.drift_percent))(random_);
+		biasSigma_ = velocityBiasSigma(spec.drift_percent);
+		std::normal_distribution<double> n(0.0, biasSigma_);
+		bias_ = Eigen::Vector2d(n(random_), n(random_));
 	}
 }
 
@@ -116,11 +121,13 @@ Eigen::Isometry3d VioSimulator::next(const Eigen::Isometry3d &T_world_camera_tru
 	if (distance > 0.0 && yawWalk_ > 0.0)
 		yaw_ += std::normal_distribution<double>(0.0, yawWalk_ * std::sqrt(distance))(random_);
 	const Eigen::Matrix3d yaw = Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-	position_ += yaw * step * (1.0 + scale_);
-	if (distance > 0.0 && positionWalk_ > 0.0) {
-		Eigen::Vector3d walk = gaussian3(random_, positionWalk_ * std::sqrt(distance));
-		walk.z() *= 0.3;
-		position_ += walk;
+	position_ += yaw * step;
+	if (distance > 0.0 && biasSigma_ > 0.0) {
+		/* The velocity bias decorrelates over kReference metres of walking. */
+		const double keep = std::exp(-distance / kReference);
+		std::normal_distribution<double> n(0.0, biasSigma_ * std::sqrt(1.0 - keep * keep));
+		bias_ = bias_ * keep + Eigen::Vector2d(n(random_), n(random_));
+		position_.head<2>() += bias_ * distance;
 	}
 	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
 	T.linear() = yaw * T_world_camera_true.rotation();

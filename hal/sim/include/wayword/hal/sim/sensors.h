@@ -53,12 +53,14 @@ private:
 /*
  * VioSimulator: the device's visual-inertial odometry, drifting as a real one does.
  *
- * Roll and pitch stay exact (VIO sees gravity); yaw takes a random walk and the
- * position integrates the true displacement through that yaw error and a per-session
- * scale error, plus a small position random walk, all growing with the distance
- * travelled. drift_percent is the RMS horizontal position error after 100 m of
- * straight walking, in percent of the distance; it splits into scale (0.6) and yaw
- * (0.8) contributions whose squares add to one.
+ * Roll and pitch stay exact (VIO sees gravity). Yaw takes a random walk, and the
+ * position integrates the true displacement through that yaw error plus a slowly
+ * varying horizontal velocity bias (an Ornstein-Uhlenbeck process over distance,
+ * correlation length 100 m), so the error grows about linearly with the distance
+ * walked, on a loop as on a straight line, as a real VIO's does. drift_percent is
+ * the RMS horizontal position error after 100 m of straight walking, in percent of
+ * the distance; it splits into bias (0.95) and yaw (0.3) contributions whose squares
+ * add to about one.
  *
  * Thread contract: thread-bound.
  */
@@ -71,19 +73,19 @@ public:
 	Eigen::Isometry3d next(const Eigen::Isometry3d &T_world_camera_true);
 
 	double yawError() const { return yaw_; }
-	double scaleError() const { return scale_; }
 
 	/* Noise parameters derived from drift_percent (documented above). */
 	static double yawWalkPerSqrtMetre(double drift_percent);
-	static double scaleSigma(double drift_percent);
+	static double velocityBiasSigma(double drift_percent);
+	static constexpr double kReference = 100.0; /* m */
 
 private:
 	std::mt19937_64 random_;
 	bool started_ = false;
 	double yaw_ = 0.0;
-	double scale_ = 0.0;
 	double yawWalk_ = 0.0;
-	double positionWalk_ = 0.0;
+	double biasSigma_ = 0.0;
+	Eigen::Vector2d bias_ = Eigen::Vector2d::Zero();
 	Eigen::Vector3d previousTrue_ = Eigen::Vector3d::Zero();
 	Eigen::Vector3d position_ = Eigen::Vector3d::Zero();
 };
