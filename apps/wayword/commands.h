@@ -10,5 +10,6 @@ namespace wayword::app {
 
 int inspectCommand(const std::vector<std::string> &args);
 int simCommand(const std::vector<std::string> &args);
+int smoothCommand(const std::vector<std::string> &args);
 
 } /* namespace wayword::app */

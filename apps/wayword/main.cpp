@@ -20,6 +20,9 @@ constexpr Subcommand kSubcommands[] = {
 #ifdef WAYWORD_HAVE_SIM
 	{"sim", wayword::app::simCommand, "render a simulated Tango-like session into a replay directory"},
 #endif
+#ifdef WAYWORD_HAVE_SMOOTHER
+	{"smooth", wayword::app::smoothCommand, "solve a SLAM dataset (iSAM or g2o format) incrementally or in batch"},
+#endif
 };
 
 void printUsage(std::FILE *out)

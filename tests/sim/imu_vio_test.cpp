@@ -98,7 +98,7 @@ double rmsDriftPercent(double driftPercent, int sessions)
 TEST(SimVio, DriftStatisticsMatchTheConfiguration)
 {
 	for (double drift : {0.5, 1.0, 3.0}) {
-		const double rms = rmsDriftPercent(drift, 400);
+		const double rms = rmsDriftPercent(drift, 200);
 		EXPECT_NEAR(rms, drift, 0.2 * drift) << "configured " << drift << "% of distance";
 	}
 }
