@@ -34,3 +34,18 @@ set_tests_properties(wayword.help wayword.unknown_command wayword.inspect.help
   wayword.inspect.bad_option PROPERTIES LABELS "portable;apps")
 # Runs the binary from a CMake script, so not through the cross-compiling emulator.
 set_tests_properties(wayword.inspect.broken_replay PROPERTIES LABELS "apps")
+
+if(TARGET wayword::smoother)
+  set(square ${CMAKE_CURRENT_SOURCE_DIR}/../data/square_loop.txt)
+  add_test(NAME wayword.smooth.help COMMAND wayword smooth --help)
+  set_tests_properties(wayword.smooth.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: wayword smooth")
+  add_test(NAME wayword.smooth.incremental COMMAND wayword smooth ${square} --out ${CMAKE_CURRENT_BINARY_DIR}/square.g2o)
+  set_tests_properties(wayword.smooth.incremental PROPERTIES
+    PASS_REGULAR_EXPRESSION "4 poses, 6 measurements.*incremental: final chi2 [0-9.e-]+ .*\\(3 steps\\)")
+  add_test(NAME wayword.smooth.batch COMMAND wayword smooth ${square} --batch)
+  set_tests_properties(wayword.smooth.batch PROPERTIES PASS_REGULAR_EXPRESSION "batch: final chi2")
+  add_test(NAME wayword.smooth.missing COMMAND wayword smooth /nonexistent.g2o)
+  set_tests_properties(wayword.smooth.missing PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(wayword.smooth.help wayword.smooth.incremental wayword.smooth.batch wayword.smooth.missing
+    PROPERTIES LABELS "apps")
+endif()
