@@ -2,6 +2,7 @@
 // robot would receive it, or in one batch, and writes the estimate as g2o vertices.
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "commands.h"
 #include "wayword/core/clock.h"
 #include "wayword/core/stage_timer.h"
+#include "wayword/smoother/incremental_2d.h"
 #include "wayword/smoother/pose_graph_2d.h"
 
 namespace wayword::app {
@@ -21,6 +23,7 @@ const std::vector<OptionSpec> kOptions = {
 	{"batch", nullptr, "solve once with all measurements (Levenberg-Marquardt to convergence)"},
 	{"incremental", nullptr, "feed the measurements pose by pose and update after each (default)"},
 	{"noise", "KIND", "auto (default), sqrt-information, information or covariance"},
+	{"relinearize-every", "N", "incremental: relinearise and reorder every N steps (default 100)"},
 	{"stats", "FILE", "write chi2, iterations and per-step timing as JSON"},
 	{"help", nullptr, "show this help"},
 };
@@ -112,19 +115,17 @@ int smoothCommand(const std::vector<std::string> &args)
 		iterations = report->iterations;
 	} else {
 		/* A step ends where the next measurement brings a new pose. */
-		/*
-		 * Each step brings one new pose with its measurements. This revision updates by
-		 * one Levenberg-Marquardt iteration over the whole graph per step, warm-started:
-		 * the reference the incremental square-root smoother of issue 5 has to beat.
-		 */
-		smoother::BatchOptions step;
-		step.max_iterations = 1;
+		/* Each step brings one new pose with its measurements, as a robot would. */
+		smoother::IncrementalOptions incrementalOptions;
+		if (const auto every = line->value("relinearize-every"))
+			incrementalOptions.relinearize_every = std::max(1, std::atoi(every->c_str()));
+		smoother::IncrementalSmoother2D smoother(*dataset, incrementalOptions);
 		std::vector<bool> seen(static_cast<std::size_t>(dataset->pose_count), false);
-		seen[static_cast<std::size_t>(dataset->measurements[0].from)] = true;
-		for (const auto &[id, value] : dataset->initial_poses)
-			seen[static_cast<std::size_t>(id)] = true;
-		/* New variables start from the current estimate, as they would on a robot. */
-		auto mark = [&seen, &estimate](const smoother::Measurement &m) { smoother::extendEstimate2D(m, seen, estimate); };
+		auto mark = [&seen](const smoother::Measurement &m) {
+			seen[static_cast<std::size_t>(m.from)] = true;
+			if (m.kind == smoother::MeasurementKind::kPose2Between)
+				seen[static_cast<std::size_t>(m.to)] = true;
+		};
 		mark(dataset->measurements[0]);
 		for (std::size_t k = 1; k <= total; ++k) {
 			const bool newPose = k == total ||
@@ -133,23 +134,26 @@ int smoothCommand(const std::vector<std::string> &args)
 					       !seen[static_cast<std::size_t>(dataset->measurements[k].from)]));
 			if (newPose) {
 				StageTimer::Scope timed(stepTimer);
-				Expected<smoother::BatchReport> report = smoother::solveBatch2D(*dataset, k, estimate, step);
-				if (!report) {
-					std::fprintf(stderr, "wayword smooth: after measurement %zu: %s\n", k,
-						     report.status().toString().c_str());
+				Status status = smoother.update(k);
+				/* The last step ends with a full relinearisation, as iSAM's does. */
+				if (status && k == total)
+					status = smoother.relinearize();
+				if (!status) {
+					std::fprintf(stderr, "wayword smooth: after measurement %zu: %s\n", k, status.toString().c_str());
 					return 1;
 				}
-				iterations += report->iterations;
 			}
 			if (k < total)
 				mark(dataset->measurements[k]);
 		}
+		estimate = smoother.estimate();
+		iterations = static_cast<int>(smoother.stats().relinearizations);
 	}
 	const double seconds = toSeconds(MonotonicClock::now() - start);
 	const double finalChi2 = smoother::chi2(*dataset, estimate, total);
 	const TimingSummary timing = stepTimer.summary();
 	std::printf("%s: %d poses, %zu measurements\n", dataset->path.c_str(), dataset->used_poses, total);
-	std::printf("%s: final chi2 %.6g after %d iterations, %.3f s in total; per step: median %.3f ms, p99 %.3f ms, max %.3f ms (%llu steps)\n",
+	std::printf("%s: final chi2 %.6g after %d iterations or relinearisations, %.3f s in total; per step: median %.3f ms, p99 %.3f ms, max %.3f ms (%llu steps)\n",
 		    line->has("batch") ? "batch" : "incremental", finalChi2, iterations, seconds, timing.median_ms,
 		    timing.p99_ms, timing.max_ms, static_cast<unsigned long long>(timing.count));
 	if (const auto out = line->value("out")) {
