@@ -39,35 +39,32 @@ IncrementalSmoother2D::IncrementalSmoother2D(const Dataset &dataset, Incremental
 	}
 }
 
+int IncrementalSmoother2D::addVariable(int id, int dim, bool isPose)
+{
+	const int v = static_cast<int>(variableDim_.size());
+	variableDim_.push_back(dim);
+	variableId_.push_back(id);
+	variableIsPose_.push_back(isPose);
+	variablePosition_.push_back(static_cast<int>(rows_.size()));
+	positionVariable_.push_back(v);
+	rows_.emplace_back();
+	delta_.push_back(Eigen::VectorXd::Zero(dim));
+	return v;
+}
+
 int IncrementalSmoother2D::variableOfPose(int pose)
 {
 	int &v = poseVariable_[static_cast<std::size_t>(pose)];
-	if (v < 0) {
-		v = static_cast<int>(variableDim_.size());
-		variableDim_.push_back(3);
-		variableId_.push_back(pose);
-		variableIsPose_.push_back(true);
-		variablePosition_.push_back(static_cast<int>(rows_.size()));
-		positionVariable_.push_back(v);
-		rows_.emplace_back();
-		delta_.push_back(Eigen::VectorXd::Zero(3));
-	}
+	if (v < 0)
+		v = addVariable(pose, 3, true);
 	return v;
 }
 
 int IncrementalSmoother2D::variableOfLandmark(int landmark)
 {
 	int &v = landmarkVariable_[static_cast<std::size_t>(landmark)];
-	if (v < 0) {
-		v = static_cast<int>(variableDim_.size());
-		variableDim_.push_back(2);
-		variableId_.push_back(landmark);
-		variableIsPose_.push_back(false);
-		variablePosition_.push_back(static_cast<int>(rows_.size()));
-		positionVariable_.push_back(v);
-		rows_.emplace_back();
-		delta_.push_back(Eigen::VectorXd::Zero(2));
-	}
+	if (v < 0)
+		v = addVariable(landmark, 2, false);
 	return v;
 }
 

@@ -67,6 +67,8 @@ private:
 		Eigen::VectorXd rhs;
 	};
 
+	/* A new variable appended at the end of the order (a new last row of R). */
+	int addVariable(int id, int dim, bool isPose);
 	int variableOfPose(int pose);
 	int variableOfLandmark(int landmark);
 	void linearize(const Measurement &m, Pending &out) const;
