@@ -52,6 +52,13 @@ int IncrementalSmoother2D::addVariable(int id, int dim, bool isPose)
 	return v;
 }
 
+void IncrementalSmoother2D::markTouched(int position)
+{
+	if (touched_.size() < rows_.size())
+		touched_.resize(rows_.size(), 0);
+	touched_[static_cast<std::size_t>(position)] = 1;
+}
+
 int IncrementalSmoother2D::variableOfPose(int pose)
 {
 	int &v = poseVariable_[static_cast<std::size_t>(pose)];
@@ -164,6 +171,7 @@ Status IncrementalSmoother2D::eliminate(Pending pending)
 			}
 		}
 		row.rhs = R.block(0, width, dk, 1);
+		markTouched(k);
 		++stats_.rows_eliminated;
 
 		/* What is left of the new rows lies right of block k. */
@@ -184,9 +192,24 @@ Status IncrementalSmoother2D::eliminate(Pending pending)
 
 void IncrementalSmoother2D::solve()
 {
+	/*
+	 * Back-substitution that skips what cannot have changed (in the spirit of
+	 * iSAM2's wildfire): a row is recomputed only when new measurements touched it
+	 * or a variable it depends on moved by more than kWildfire.
+	 */
+	constexpr double kWildfire = 1e-9;
+	std::fill(changed_.begin(), changed_.end(), 0);
+	changed_.resize(delta_.size(), 0);
+	touched_.resize(rows_.size(), 0);
 	for (std::size_t p = rows_.size(); p-- > 0;) {
 		const Row &row = rows_[p];
 		const auto v = static_cast<std::size_t>(positionVariable_[p]);
+		bool recompute = touched_[p] != 0;
+		for (std::size_t c = 1; c < row.cols.size() && !recompute; ++c)
+			recompute = changed_[static_cast<std::size_t>(positionVariable_[static_cast<std::size_t>(row.cols[c])])] != 0;
+		touched_[p] = 0;
+		if (!recompute)
+			continue;
 		if (row.cols.empty()) {
 			delta_[v].setZero();
 			continue;
@@ -194,7 +217,9 @@ void IncrementalSmoother2D::solve()
 		Eigen::VectorXd rhs = row.rhs;
 		for (std::size_t c = 1; c < row.cols.size(); ++c)
 			rhs -= row.blocks[c] * delta_[static_cast<std::size_t>(positionVariable_[static_cast<std::size_t>(row.cols[c])])];
-		delta_[v] = row.blocks[0].triangularView<Eigen::Upper>().solve(rhs);
+		const Eigen::VectorXd next = row.blocks[0].triangularView<Eigen::Upper>().solve(rhs);
+		changed_[v] = (next - delta_[v]).cwiseAbs().maxCoeff() > kWildfire;
+		delta_[v] = next;
 	}
 }
 
@@ -375,6 +400,7 @@ Status IncrementalSmoother2D::relinearize()
 			row.blocks.push_back(std::move(block));
 		}
 		row.rhs = d.segment(o, dim);
+		markTouched(p);
 	}
 	solve();
 	applyDelta(estimate_);

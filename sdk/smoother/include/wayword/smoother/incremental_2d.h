@@ -69,6 +69,7 @@ private:
 
 	/* A new variable appended at the end of the order (a new last row of R). */
 	int addVariable(int id, int dim, bool isPose);
+	void markTouched(int position);
 	int variableOfPose(int pose);
 	int variableOfLandmark(int landmark);
 	void linearize(const Measurement &m, Pending &out) const;
@@ -88,6 +89,8 @@ private:
 	std::vector<bool> variableIsPose_;
 	std::vector<Row> rows_;           /* by position */
 	std::vector<Eigen::VectorXd> delta_; /* by variable */
+	std::vector<char> touched_;          /* by position: row changed since the last solve */
+	std::vector<char> changed_;          /* by variable: delta moved in this solve */
 	std::size_t added_ = 0;
 	int gaugePose_ = -1;
 	int stepsSinceRelinearization_ = 0;
