@@ -124,6 +124,34 @@ Status imageError(const std::string &directory, const char *list, const ImageEnt
 
 } /* namespace */
 
+/*
+ * Decodes the image in fileBuffer_ straight into a buffer of `pool`. OpenCV reuses a
+ * destination of the right size and type, so a changed data pointer means the image
+ * did not match the calibration.
+ */
+Status ReplaySource::decodeIntoPool(const ImageEntry &entry, const char *list, const char *stream, std::size_t size,
+				    const CameraIntrinsics &camera, int type, int flags, FramePool &pool, FrameRef &buffer)
+{
+	buffer = pool.acquire();
+	if (!buffer)
+		return makeError(StatusCode::kResourceExhausted, stream, " frame pool empty");
+	cv::Mat pixels(camera.height, camera.width, type, buffer.data());
+	try {
+		cv::Mat encoded(1, static_cast<int>(size), CV_8U, fileBuffer_.data());
+		if (cv::imdecode(encoded, flags, &pixels).empty())
+			pixels.release();
+	} catch (const cv::Exception &e) {
+		return imageError(dataset_.directory(), list, entry, "cannot be decoded: " + e.err);
+	}
+	if (pixels.empty())
+		return imageError(dataset_.directory(), list, entry, "cannot be decoded (truncated or corrupt)");
+	if (pixels.data != buffer.data())
+		return imageError(dataset_.directory(), list, entry,
+				  detail::concat("is ", pixels.cols, "x", pixels.rows, " but calibration.yaml says ", stream,
+						 " is ", camera.width, "x", camera.height));
+	return Status::ok();
+}
+
 Status ReplaySource::decodeRgb(const ImageEntry &entry, std::uint64_t sequence, Sample &out)
 {
 	const CameraIntrinsics &camera = dataset_.calibration().rgb;
@@ -146,25 +174,9 @@ Status ReplaySource::decodeRgb(const ImageEntry &entry, std::uint64_t sequence, 
 		return imageError(dataset_.directory(), "rgb.txt", entry,
 				  "cannot be decoded: JPEG is truncated (no end-of-image marker)");
 
-	FrameRef buffer = rgbPool_->acquire();
-	if (!buffer)
-		return Status(StatusCode::kResourceExhausted, "rgb frame pool empty");
-	cv::Mat pixels(camera.height, camera.width, CV_8UC3, buffer.data());
-	try {
-		cv::Mat encoded(1, static_cast<int>(size), CV_8U, fileBuffer_.data());
-		if (cv::imdecode(encoded, cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION, &pixels).empty())
-			pixels.release();
-	} catch (const cv::Exception &e) {
-		return imageError(dataset_.directory(), "rgb.txt", entry, "cannot be decoded: " + e.err);
-	}
-	if (pixels.empty())
-		return imageError(dataset_.directory(), "rgb.txt", entry,
-				  "cannot be decoded (truncated or not an image)");
-	if (pixels.data != buffer.data())
-		return imageError(dataset_.directory(), "rgb.txt", entry,
-				  detail::concat("is ", pixels.cols, "x", pixels.rows,
-						 " but calibration.yaml says rgb is ", camera.width, "x",
-						 camera.height));
+	FrameRef buffer;
+	WAYWORD_RETURN_IF_ERROR(decodeIntoPool(entry, "rgb.txt", "rgb", size, camera, CV_8UC3,
+					       cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION, *rgbPool_, buffer));
 
 	RgbFrame frame;
 	frame.timestamp = entry.timestamp;
@@ -195,25 +207,9 @@ Status ReplaySource::decodeDepth(const ImageEntry &entry, std::uint64_t sequence
 				  detail::concat("is a ", bitDepth, "-bit PNG of colour type ", colourType,
 						 "; depth must be 16-bit grey (type 0)"));
 
-	FrameRef buffer = depthPool_->acquire();
-	if (!buffer)
-		return Status(StatusCode::kResourceExhausted, "depth frame pool empty");
-	cv::Mat pixels(camera.height, camera.width, CV_16UC1, buffer.data());
-	try {
-		cv::Mat encoded(1, static_cast<int>(size), CV_8U, fileBuffer_.data());
-		if (cv::imdecode(encoded, cv::IMREAD_UNCHANGED, &pixels).empty())
-			pixels.release();
-	} catch (const cv::Exception &e) {
-		return imageError(dataset_.directory(), "depth.txt", entry, "cannot be decoded: " + e.err);
-	}
-	if (pixels.empty())
-		return imageError(dataset_.directory(), "depth.txt", entry,
-				  "cannot be decoded (truncated or corrupt PNG)");
-	if (pixels.data != buffer.data())
-		return imageError(dataset_.directory(), "depth.txt", entry,
-				  detail::concat("is ", pixels.cols, "x", pixels.rows,
-						 " but calibration.yaml says depth is ", camera.width, "x",
-						 camera.height));
+	FrameRef buffer;
+	WAYWORD_RETURN_IF_ERROR(decodeIntoPool(entry, "depth.txt", "depth", size, camera, CV_16UC1, cv::IMREAD_UNCHANGED,
+					       *depthPool_, buffer));
 
 	DepthFrame frame;
 	frame.timestamp = entry.timestamp;

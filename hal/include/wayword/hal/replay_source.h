@@ -51,6 +51,8 @@ public:
 private:
 	ReplaySource(ReplayDataset dataset, ReplayOptions options);
 
+	Status decodeIntoPool(const ImageEntry &entry, const char *list, const char *stream, std::size_t size,
+			      const CameraIntrinsics &camera, int type, int flags, FramePool &pool, FrameRef &buffer);
 	Status decodeRgb(const ImageEntry &entry, std::uint64_t sequence, Sample &out);
 	Status decodeDepth(const ImageEntry &entry, std::uint64_t sequence, Sample &out);
 	void pace(Timestamp t);
