@@ -95,4 +95,21 @@ void printHelp(const char *name, const char *usage, const char *description,
 	}
 }
 
+std::optional<CommandLine> parseCommand(const CommandSpec &spec, const std::vector<std::string> &args,
+					int &exit_code)
+{
+	Expected<CommandLine> line = CommandLine::parse(args, spec.options);
+	if (!line) {
+		std::fprintf(stderr, "wayword %s: %s\n", spec.name, line.status().message().c_str());
+		exit_code = 2;
+		return std::nullopt;
+	}
+	if (line->has("help")) {
+		printHelp(spec.name, spec.usage, spec.description, spec.options);
+		exit_code = 0;
+		return std::nullopt;
+	}
+	return std::move(*line);
+}
+
 } /* namespace wayword::app */

@@ -40,4 +40,20 @@ private:
 void printHelp(const char *name, const char *usage, const char *description,
 	       const std::vector<OptionSpec> &options);
 
+/* What a subcommand tells its users: name, usage line, description, options. */
+struct CommandSpec {
+	const char *name;
+	const char *usage;
+	const char *description;
+	const std::vector<OptionSpec> &options;
+};
+
+/*
+ * The start every subcommand shares: parses `args`; on a usage error prints it
+ * ("wayword NAME: ...") and sets `exit_code` to 2, on --help prints the help and sets
+ * it to 0; in both cases returns nothing and the command returns `exit_code`.
+ */
+std::optional<CommandLine> parseCommand(const CommandSpec &spec, const std::vector<std::string> &args,
+					int &exit_code);
+
 } /* namespace wayword::app */

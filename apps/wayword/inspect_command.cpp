@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -90,15 +91,10 @@ int inspectCommand(const std::vector<std::string> &args)
 		"IMU, calibration, lexicon and ground truth) and prints its streams, rates,\n"
 		"duration, image sizes and which optional files exist. Every image is decoded\n"
 		"unless --no-decode is given. Exit status: 0 valid, 1 invalid, 2 usage error.";
-	Expected<CommandLine> line = CommandLine::parse(args, kOptions);
-	if (!line) {
-		std::fprintf(stderr, "wayword inspect: %s\n", line.status().message().c_str());
-		return 2;
-	}
-	if (line->has("help")) {
-		printHelp("inspect", kUsage, kDescription, kOptions);
-		return 0;
-	}
+	int exitCode = 0;
+	const std::optional<CommandLine> line = parseCommand({"inspect", kUsage, kDescription, kOptions}, args, exitCode);
+	if (!line)
+		return exitCode;
 	if (line->positional().size() != 1) {
 		std::fprintf(stderr, "wayword inspect: expected one REPLAY_DIR (see --help)\n");
 		return 2;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,15 +67,10 @@ int simCommand(const std::vector<std::string> &args)
 		"(RGB 1280x720 and depth 360x180 at 5 Hz, IMU at 200 Hz, drifting VIO at 30 Hz,\n"
 		"signs with the Gettysburg lexicon, door signs, distractors) and writes it as a\n"
 		"replay directory with ground truth (groundtruth.txt, words.txt, landmarks_gt.txt).";
-	Expected<CommandLine> line = CommandLine::parse(args, kOptions);
-	if (!line) {
-		std::fprintf(stderr, "wayword sim: %s\n", line.status().message().c_str());
-		return 2;
-	}
-	if (line->has("help")) {
-		printHelp("sim", kUsage, kDescription, kOptions);
-		return 0;
-	}
+	int exitCode = 0;
+	const std::optional<CommandLine> line = parseCommand({"sim", kUsage, kDescription, kOptions}, args, exitCode);
+	if (!line)
+		return exitCode;
 	if (!line->positional().empty()) {
 		std::fprintf(stderr, "wayword sim: unexpected argument '%s' (see --help)\n", line->positional()[0].c_str());
 		return 2;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,15 +66,10 @@ int smoothCommand(const std::vector<std::string> &args)
 		"Incremental mode feeds each pose with its measurements in file order and updates\n"
 		"the estimate after each; it prints the final chi2 and the per-step timing.\n"
 		"This revision solves 2D datasets; 3D ones are read but not yet solved.";
-	Expected<CommandLine> line = CommandLine::parse(args, kOptions);
-	if (!line) {
-		std::fprintf(stderr, "wayword smooth: %s\n", line.status().message().c_str());
-		return 2;
-	}
-	if (line->has("help")) {
-		printHelp("smooth", kUsage, kDescription, kOptions);
-		return 0;
-	}
+	int exitCode = 0;
+	const std::optional<CommandLine> line = parseCommand({"smooth", kUsage, kDescription, kOptions}, args, exitCode);
+	if (!line)
+		return exitCode;
 	if (line->positional().size() != 1 || (line->has("batch") && line->has("incremental"))) {
 		std::fprintf(stderr, "wayword smooth: expected one DATASET and at most one of --batch, --incremental\n");
 		return 2;
@@ -114,37 +110,21 @@ int smoothCommand(const std::vector<std::string> &args)
 		}
 		iterations = report->iterations;
 	} else {
-		/* A step ends where the next measurement brings a new pose. */
 		/* Each step brings one new pose with its measurements, as a robot would. */
 		smoother::IncrementalOptions incrementalOptions;
 		if (const auto every = line->value("relinearize-every"))
 			incrementalOptions.relinearize_every = std::max(1, std::atoi(every->c_str()));
 		smoother::IncrementalSmoother2D smoother(*dataset, incrementalOptions);
-		std::vector<bool> seen(static_cast<std::size_t>(dataset->pose_count), false);
-		auto mark = [&seen](const smoother::Measurement &m) {
-			seen[static_cast<std::size_t>(m.from)] = true;
-			if (m.kind == smoother::MeasurementKind::kPose2Between)
-				seen[static_cast<std::size_t>(m.to)] = true;
-		};
-		mark(dataset->measurements[0]);
-		for (std::size_t k = 1; k <= total; ++k) {
-			const bool newPose = k == total ||
-					     (dataset->measurements[k].kind == smoother::MeasurementKind::kPose2Between &&
-					      (!seen[static_cast<std::size_t>(dataset->measurements[k].to)] ||
-					       !seen[static_cast<std::size_t>(dataset->measurements[k].from)]));
-			if (newPose) {
-				StageTimer::Scope timed(stepTimer);
-				Status status = smoother.update(k);
-				/* The last step ends with a full relinearisation, as iSAM's does. */
-				if (status && k == total)
-					status = smoother.relinearize();
-				if (!status) {
-					std::fprintf(stderr, "wayword smooth: after measurement %zu: %s\n", k, status.toString().c_str());
-					return 1;
-				}
+		for (const std::size_t end : smoother::poseSteps(*dataset)) {
+			StageTimer::Scope timed(stepTimer);
+			Status status = smoother.update(end);
+			/* The last step ends with a full relinearisation, as iSAM's does. */
+			if (status && end == total)
+				status = smoother.relinearize();
+			if (!status) {
+				std::fprintf(stderr, "wayword smooth: after measurement %zu: %s\n", end, status.toString().c_str());
+				return 1;
 			}
-			if (k < total)
-				mark(dataset->measurements[k]);
 		}
 		estimate = smoother.estimate();
 		iterations = static_cast<int>(smoother.stats().relinearizations);

@@ -113,23 +113,20 @@ Estimate2D runIncremental(const Dataset &dataset, int relinearizeEvery)
 	IncrementalOptions options;
 	options.relinearize_every = relinearizeEvery;
 	IncrementalSmoother2D smoother(dataset, options);
-	std::vector<bool> seen(static_cast<std::size_t>(dataset.pose_count), false);
-	seen[static_cast<std::size_t>(dataset.measurements[0].from)] = true;
-	const std::size_t total = dataset.measurements.size();
-	for (std::size_t k = 1; k <= total; ++k) {
-		const bool newPose = k == total || (dataset.measurements[k].kind == MeasurementKind::kPose2Between &&
-						    !seen[static_cast<std::size_t>(dataset.measurements[k].to)]);
-		if (newPose) {
-			EXPECT_TRUE(smoother.update(k).isOk());
-		}
-		if (k < total) {
-			seen[static_cast<std::size_t>(dataset.measurements[k].from)] = true;
-			if (dataset.measurements[k].kind == MeasurementKind::kPose2Between)
-				seen[static_cast<std::size_t>(dataset.measurements[k].to)] = true;
-		}
-	}
+	for (const std::size_t end : poseSteps(dataset))
+		EXPECT_TRUE(smoother.update(end).isOk());
 	EXPECT_TRUE(smoother.relinearize().isOk());
 	return smoother.estimate();
+}
+
+TEST(IncrementalSmoother2D, StepsEndWhereANewPoseArrives)
+{
+	test::TempDir dir;
+	test::writeText(dir / "loop.txt", test::readText(std::string(WAYWORD_TEST_DATA_DIR) + "/square_loop.txt"));
+	Expected<Dataset> dataset = readDataset(dir / "loop.txt");
+	ASSERT_TRUE(dataset);
+	/* Odometry 0-1 | 1-2, landmark | 2-3, closure 3-0, landmark. */
+	EXPECT_EQ(poseSteps(*dataset), (std::vector<std::size_t>{1, 3, 6}));
 }
 
 TEST(IncrementalSmoother2D, MatchesTheBatchOptimumOnASmallLoop)

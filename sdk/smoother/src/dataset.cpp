@@ -257,4 +257,29 @@ Expected<Dataset> readDataset(const std::string &path, NoiseConvention noiseConv
 	return dataset;
 }
 
+std::vector<std::size_t> poseSteps(const Dataset &dataset)
+{
+	std::vector<std::size_t> ends;
+	const std::size_t total = dataset.measurements.size();
+	std::vector<bool> seen(static_cast<std::size_t>(dataset.pose_count), false);
+	auto mark = [&seen](const Measurement &m) {
+		seen[static_cast<std::size_t>(m.from)] = true;
+		if (m.kind == MeasurementKind::kPose2Between || m.kind == MeasurementKind::kPose3Between)
+			seen[static_cast<std::size_t>(m.to)] = true;
+	};
+	if (total == 0)
+		return ends;
+	mark(dataset.measurements[0]);
+	for (std::size_t k = 1; k < total; ++k) {
+		const Measurement &m = dataset.measurements[k];
+		const bool between = m.kind == MeasurementKind::kPose2Between || m.kind == MeasurementKind::kPose3Between;
+		/* A step ends where the next measurement brings a pose not seen before. */
+		if (between && (!seen[static_cast<std::size_t>(m.to)] || !seen[static_cast<std::size_t>(m.from)]))
+			ends.push_back(k);
+		mark(m);
+	}
+	ends.push_back(total);
+	return ends;
+}
+
 } /* namespace wayword::smoother */

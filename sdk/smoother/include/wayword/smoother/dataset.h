@@ -63,4 +63,11 @@ struct Dataset {
  */
 Expected<Dataset> readDataset(const std::string &path, NoiseConvention noise = NoiseConvention::kAuto);
 
+/*
+ * How a robot would receive the dataset: one step per new pose, with its
+ * measurements. Returns, per step, the index one past its last measurement; the
+ * last entry is measurements.size().
+ */
+std::vector<std::size_t> poseSteps(const Dataset &dataset);
+
 } /* namespace wayword::smoother */
