@@ -196,7 +196,7 @@ Status SimSource::next(Sample &out)
 	}
 }
 
-void SimSource::recordVisibleWords(double, Timestamp stamp, const Eigen::Isometry3d &T_world_camera, const cv::Mat &canvasIds)
+void SimSource::recordVisibleWords(Timestamp stamp, const Eigen::Isometry3d &T_world_camera, const cv::Mat &canvasIds)
 {
 	const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
 	const PinholeCamera &canvas = camera_->canvas();
@@ -246,7 +246,7 @@ Status SimSource::renderRgb(double t, Timestamp stamp, std::uint64_t sequence, S
 	const RgbSpec &spec = options_.scene.sensors.rgb;
 	const Eigen::Isometry3d T_world_camera = trajectory_->cameraPose(t);
 	renderer_->render(T_world_camera, camera_->canvas(), canvasTarget_);
-	recordVisibleWords(t, stamp, T_world_camera, canvasTarget_.surface_id);
+	recordVisibleWords(stamp, T_world_camera, canvasTarget_.surface_id);
 	camera_->warp(canvasTarget_.colour, distorted_, cv::INTER_LINEAR);
 
 	cv::Mat output(spec.height, spec.width, CV_8UC3, buffer.data());

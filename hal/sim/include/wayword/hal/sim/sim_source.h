@@ -72,7 +72,7 @@ private:
 
 	Status renderRgb(double t, Timestamp stamp, std::uint64_t sequence, Sample &out);
 	Status renderDepth(double t, Timestamp stamp, std::uint64_t sequence, Sample &out);
-	void recordVisibleWords(double t, Timestamp stamp, const Eigen::Isometry3d &T_world_camera, const cv::Mat &canvasIds);
+	void recordVisibleWords(Timestamp stamp, const Eigen::Isometry3d &T_world_camera, const cv::Mat &canvasIds);
 	double exposureGain(double t) const;
 
 	SimOptions options_;
