@@ -1,6 +1,9 @@
 // wayword smooth: solves a SLAM dataset (iSAM text format or g2o) step by step, as a
 // robot would receive it, or in one batch, and writes the estimate as g2o vertices.
 
+#include <sys/resource.h>
+
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -12,7 +15,7 @@
 #include "commands.h"
 #include "wayword/core/clock.h"
 #include "wayword/core/stage_timer.h"
-#include "wayword/smoother/incremental_2d.h"
+#include "wayword/smoother/dataset_solver.h"
 #include "wayword/smoother/pose_graph_2d.h"
 
 namespace wayword::app {
@@ -20,16 +23,26 @@ namespace wayword::app {
 namespace {
 
 const std::vector<OptionSpec> kOptions = {
-	{"out", "FILE", "write the final estimate as g2o VERTEX_SE2 / VERTEX_XY lines"},
-	{"batch", nullptr, "solve once with all measurements (Levenberg-Marquardt to convergence)"},
+	{"out", "FILE", "write the final estimate as g2o vertices (VERTEX_SE2/SE3:QUAT, VERTEX_XY/TRACKXYZ)"},
+	{"batch", nullptr, "solve once with all measurements (2D: Levenberg-Marquardt; 3D: Gauss-Newton)"},
 	{"incremental", nullptr, "feed the measurements pose by pose and update after each (default)"},
 	{"noise", "KIND", "auto (default), sqrt-information, information or covariance"},
-	{"relinearize-every", "N", "incremental: relinearise and reorder every N steps (default 100)"},
-	{"stats", "FILE", "write chi2, iterations and per-step timing as JSON"},
+	{"relinearize-every", "N", "incremental: relinearise and reorder every N steps (default 100, 0: never)"},
+	{"nonzeros", "N", "capacity of the square-root factor in doubles (default: sized from the dataset)"},
+	{"stats", "FILE", "write chi2, smoother counters and per-step timing as JSON"},
+	{"progress", nullptr, "print a progress line while solving"},
 	{"help", nullptr, "show this help"},
 };
 
-Status writeG2o(const std::string &path, const smoother::Dataset &dataset, const smoother::Estimate2D &estimate)
+long peakResidentKiB()
+{
+	struct rusage usage {};
+	getrusage(RUSAGE_SELF, &usage);
+	return usage.ru_maxrss;
+}
+
+/* The 2D batch reference's estimate, in the same g2o form as DatasetSolver::writeG2o. */
+Status writeEstimate2D(const std::string &path, const smoother::Dataset &dataset, const smoother::Estimate2D &estimate)
 {
 	std::vector<bool> used(estimate.poses.size(), false);
 	for (const smoother::Measurement &m : dataset.measurements) {
@@ -38,20 +51,32 @@ Status writeG2o(const std::string &path, const smoother::Dataset &dataset, const
 			used[static_cast<std::size_t>(m.to)] = true;
 	}
 	std::ofstream out(path);
-	if (!out)
-		return makeError(StatusCode::kIoError, path, ": cannot write");
 	out.precision(17);
 	for (std::size_t i = 0; i < estimate.poses.size(); ++i)
 		if (used[i])
 			out << "VERTEX_SE2 " << i << ' ' << estimate.poses[i].x() << ' ' << estimate.poses[i].y() << ' '
-		    << estimate.poses[i].z() << '\n';
-	/* Landmarks after the poses, numbered on from the highest pose id, as g2o has one namespace. */
+			    << estimate.poses[i].z() << '\n';
 	for (std::size_t l = 0; l < estimate.landmarks.size(); ++l)
 		if (estimate.landmark_known[l])
 			out << "VERTEX_XY " << estimate.poses.size() + l << ' ' << estimate.landmarks[l].x() << ' '
 			    << estimate.landmarks[l].y() << '\n';
 	if (!out)
-		return makeError(StatusCode::kIoError, path, ": write failed");
+		return makeError(StatusCode::kIoError, path, ": cannot write");
+	return Status::ok();
+}
+
+/* Gauss-Newton on the smoother's own factorisation: relinearise until chi2 settles. */
+Status solveByRelinearizing(smoother::DatasetSolver &solver, int &iterations)
+{
+	double previous = solver.chi2();
+	for (iterations = 0; iterations < 50;) {
+		WAYWORD_RETURN_IF_ERROR(solver.smoother().relinearize());
+		++iterations;
+		const double current = solver.chi2();
+		if (std::abs(previous - current) <= 1e-9 * std::max(current, 1e-12))
+			break;
+		previous = current;
+	}
 	return Status::ok();
 }
 
@@ -61,11 +86,12 @@ int smoothCommand(const std::vector<std::string> &args)
 {
 	static const char *kUsage = "DATASET --out RESULT.g2o [--incremental|--batch] [--stats stats.json]";
 	static const char *kDescription =
-		"Solves a pose graph or landmark SLAM dataset: the iSAM text format (ODOMETRY, EDGE2,\n"
-		"LANDMARK; square-root information) or g2o (VERTEX_SE2, EDGE_SE2; information).\n"
-		"Incremental mode feeds each pose with its measurements in file order and updates\n"
-		"the estimate after each; it prints the final chi2 and the per-step timing.\n"
-		"This revision solves 2D datasets; 3D ones are read but not yet solved.";
+		"Solves a pose graph or landmark SLAM dataset, 2D or 3D: the iSAM text format\n"
+		"(ODOMETRY, EDGE2, LANDMARK, EDGE3, POINT3; square-root information) or g2o\n"
+		"(VERTEX_SE2, EDGE_SE2, VERTEX_SE3:QUAT, EDGE_SE3:QUAT; information).\n"
+		"Incremental mode feeds each pose with its measurements in file order, updates the\n"
+		"estimate after each (the last step ends with a full relinearisation, as iSAM's\n"
+		"does) and prints the final chi2 and the per-step timing.";
 	int exitCode = 0;
 	const std::optional<CommandLine> line = parseCommand({"smooth", kUsage, kDescription, kOptions}, args, exitCode);
 	if (!line)
@@ -85,72 +111,112 @@ int smoothCommand(const std::vector<std::string> &args)
 			return 2;
 		}
 	}
+	smoother::SmootherOptions options;
+	std::size_t nonzeros = 0;
+	for (const char *key : {"relinearize-every", "nonzeros"}) {
+		const auto text = line->value(key);
+		if (!text)
+			continue;
+		char *end = nullptr;
+		const long long value = std::strtoll(text->c_str(), &end, 10);
+		if (end == text->c_str() || *end != '\0' || value < 0) {
+			std::fprintf(stderr, "wayword smooth: --%s '%s' is not a non-negative integer\n", key, text->c_str());
+			return 2;
+		}
+		if (std::string(key) == "nonzeros")
+			nonzeros = static_cast<std::size_t>(value);
+		else
+			options.relinearize_every = static_cast<int>(value);
+	}
 	Expected<smoother::Dataset> dataset = smoother::readDataset(line->positional()[0], noise);
 	if (!dataset) {
 		std::fprintf(stderr, "wayword smooth: %s\n", dataset.status().toString().c_str());
 		return 1;
 	}
-	if (dataset->three_d) {
-		std::fprintf(stderr, "wayword smooth: %s is a 3D dataset; this revision solves 2D datasets only\n",
-			     dataset->path.c_str());
-		return 1;
-	}
 
 	const std::size_t total = dataset->measurements.size();
-	smoother::Estimate2D estimate = smoother::initialEstimate2D(*dataset, total);
+	const bool batch = line->has("batch");
+	const bool progress = line->has("progress");
+	smoother::DatasetSolver solver(*dataset, options, nonzeros);
 	StageTimer stepTimer("step", 1 << 16);
 	const Timestamp start = MonotonicClock::now();
 	int iterations = 0;
-	if (line->has("batch")) {
+	auto fail = [](const Status &status) {
+		std::fprintf(stderr, "wayword smooth: %s\n", status.toString().c_str());
+		return 1;
+	};
+	std::optional<smoother::Estimate2D> batch2D;
+	if (batch) {
 		StageTimer::Scope timed(stepTimer);
-		Expected<smoother::BatchReport> report = smoother::solveBatch2D(*dataset, total, estimate);
-		if (!report) {
-			std::fprintf(stderr, "wayword smooth: %s\n", report.status().toString().c_str());
-			return 1;
+		Status added = solver.addMeasurements(total);
+		if (!added)
+			return fail(added);
+		if (!dataset->three_d) {
+			/* 2D: the independent reference, Levenberg-Marquardt with sparse Cholesky. */
+			batch2D = smoother::initialEstimate2D(*dataset, total);
+			Expected<smoother::BatchReport> report = smoother::solveBatch2D(*dataset, total, *batch2D);
+			if (!report)
+				return fail(report.status());
+			iterations = report->iterations;
+		} else {
+			added = solveByRelinearizing(solver, iterations);
+			if (!added)
+				return fail(added);
 		}
-		iterations = report->iterations;
 	} else {
-		/* Each step brings one new pose with its measurements, as a robot would. */
-		smoother::IncrementalOptions incrementalOptions;
-		if (const auto every = line->value("relinearize-every"))
-			incrementalOptions.relinearize_every = std::max(1, std::atoi(every->c_str()));
-		smoother::IncrementalSmoother2D smoother(*dataset, incrementalOptions);
-		for (const std::size_t end : smoother::poseSteps(*dataset)) {
+		const std::vector<std::size_t> steps = smoother::poseSteps(*dataset);
+		std::size_t done = 0;
+		for (const std::size_t end : steps) {
 			StageTimer::Scope timed(stepTimer);
-			Status status = smoother.update(end);
+			Status status = solver.addMeasurements(end);
+			if (status)
+				status = solver.smoother().update();
 			/* The last step ends with a full relinearisation, as iSAM's does. */
 			if (status && end == total)
-				status = smoother.relinearize();
+				status = solver.smoother().relinearize();
 			if (!status) {
 				std::fprintf(stderr, "wayword smooth: after measurement %zu: %s\n", end, status.toString().c_str());
 				return 1;
 			}
+			if (progress && (++done % 500 == 0 || end == total))
+				std::fprintf(stderr, "\rstep %zu/%zu", done, steps.size());
 		}
-		estimate = smoother.estimate();
-		iterations = static_cast<int>(smoother.stats().relinearizations);
+		if (progress)
+			std::fprintf(stderr, "\n");
 	}
 	const double seconds = toSeconds(MonotonicClock::now() - start);
-	const double finalChi2 = smoother::chi2(*dataset, estimate, total);
+	const double finalChi2 = batch2D ? smoother::chi2(*dataset, *batch2D, total) : solver.chi2();
 	const TimingSummary timing = stepTimer.summary();
-	std::printf("%s: %d poses, %zu measurements\n", dataset->path.c_str(), dataset->used_poses, total);
-	std::printf("%s: final chi2 %.6g after %d iterations or relinearisations, %.3f s in total; per step: median %.3f ms, p99 %.3f ms, max %.3f ms (%llu steps)\n",
-		    line->has("batch") ? "batch" : "incremental", finalChi2, iterations, seconds, timing.median_ms,
-		    timing.p99_ms, timing.max_ms, static_cast<unsigned long long>(timing.count));
+	const smoother::SmootherStats &stats = solver.smoother().stats();
+	std::printf("%s: %s, %d poses, %d landmarks, %zu measurements\n", dataset->path.c_str(), dataset->three_d ? "3D" : "2D",
+		    dataset->used_poses, dataset->landmark_count, total);
+	std::printf("%s: final chi2 %.6g, %.3f s in total; per step: median %.3f ms, p99 %.3f ms, max %.3f ms (%llu steps)\n",
+		    batch ? "batch" : "incremental", finalChi2, seconds, timing.median_ms, timing.p99_ms, timing.max_ms,
+		    static_cast<unsigned long long>(timing.count));
+	std::printf("smoother: %llu folds, %llu relinearisations (%llu for fill, %llu compactions), %llu rejected factors, "
+		    "R %.1f MB live, arena peak %.1f MB, peak RSS %.1f MB\n",
+		    static_cast<unsigned long long>(stats.folds), static_cast<unsigned long long>(stats.relinearizations),
+		    static_cast<unsigned long long>(stats.fill_rebuilds), static_cast<unsigned long long>(stats.compactions),
+		    static_cast<unsigned long long>(stats.rejected_factors), static_cast<double>(stats.nonzeros) * 8.0 / 1e6,
+		    static_cast<double>(stats.peak_scalars) * 8.0 / 1e6, static_cast<double>(peakResidentKiB()) / 1024.0);
 	if (const auto out = line->value("out")) {
-		Status written = writeG2o(*out, *dataset, estimate);
-		if (!written) {
-			std::fprintf(stderr, "wayword smooth: %s\n", written.toString().c_str());
-			return 1;
-		}
+		Status written = batch2D ? writeEstimate2D(*out, *dataset, *batch2D) : solver.writeG2o(*out);
+		if (!written)
+			return fail(written);
 	}
-	if (const auto stats = line->value("stats")) {
-		std::ofstream json(*stats);
-		json << "{\n  \"dataset\": \"" << dataset->path << "\",\n  \"mode\": \"" << (line->has("batch") ? "batch" : "incremental")
+	if (const auto statsPath = line->value("stats")) {
+		std::ofstream json(*statsPath);
+		json.precision(10);
+		json << "{\n  \"dataset\": \"" << dataset->path << "\",\n  \"mode\": \"" << (batch ? "batch" : "incremental")
 		     << "\",\n  \"chi2\": " << finalChi2 << ",\n  \"iterations\": " << iterations << ",\n  \"total_s\": " << seconds
 		     << ",\n  \"steps\": " << timing.count << ",\n  \"step_ms\": {\"median\": " << timing.median_ms
-		     << ", \"p99\": " << timing.p99_ms << ", \"max\": " << timing.max_ms << "}\n}\n";
+		     << ", \"p99\": " << timing.p99_ms << ", \"max\": " << timing.max_ms << "},\n  \"folds\": " << stats.folds
+		     << ",\n  \"relinearizations\": " << stats.relinearizations << ",\n  \"fill_rebuilds\": " << stats.fill_rebuilds
+		     << ",\n  \"compactions\": " << stats.compactions << ",\n  \"rejected_factors\": " << stats.rejected_factors
+		     << ",\n  \"arena_peak_bytes\": " << stats.peak_scalars * 8 << ",\n  \"peak_rss_kib\": " << peakResidentKiB()
+		     << "\n}\n";
 		if (!json) {
-			std::fprintf(stderr, "wayword smooth: %s: cannot write stats\n", stats->c_str());
+			std::fprintf(stderr, "wayword smooth: %s: cannot write stats\n", statsPath->c_str());
 			return 1;
 		}
 	}

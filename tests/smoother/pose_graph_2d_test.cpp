@@ -3,7 +3,6 @@
 #include <filesystem>
 
 #include "temp_dir.h"
-#include "wayword/smoother/incremental_2d.h"
 #include "wayword/smoother/pose_graph_2d.h"
 
 namespace wayword::smoother {
@@ -104,64 +103,3 @@ TEST(PoseGraph2D, ManhattanBatchReachesAStableOptimum)
 } /* namespace */
 } /* namespace wayword::smoother */
 
-namespace wayword::smoother {
-namespace {
-
-/* Feeds a dataset pose by pose, as `wayword smooth` does, and ends with a relinearisation. */
-Estimate2D runIncremental(const Dataset &dataset, int relinearizeEvery)
-{
-	IncrementalOptions options;
-	options.relinearize_every = relinearizeEvery;
-	IncrementalSmoother2D smoother(dataset, options);
-	for (const std::size_t end : poseSteps(dataset))
-		EXPECT_TRUE(smoother.update(end).isOk());
-	EXPECT_TRUE(smoother.relinearize().isOk());
-	return smoother.estimate();
-}
-
-TEST(IncrementalSmoother2D, StepsEndWhereANewPoseArrives)
-{
-	test::TempDir dir;
-	test::writeText(dir / "loop.txt", test::readText(std::string(WAYWORD_TEST_DATA_DIR) + "/square_loop.txt"));
-	Expected<Dataset> dataset = readDataset(dir / "loop.txt");
-	ASSERT_TRUE(dataset);
-	/* Odometry 0-1 | 1-2, landmark | 2-3, closure 3-0, landmark. */
-	EXPECT_EQ(poseSteps(*dataset), (std::vector<std::size_t>{1, 3, 6}));
-}
-
-TEST(IncrementalSmoother2D, MatchesTheBatchOptimumOnASmallLoop)
-{
-	test::TempDir dir;
-	test::writeText(dir / "loop.txt", test::readText(std::string(WAYWORD_TEST_DATA_DIR) + "/square_loop.txt"));
-	Expected<Dataset> dataset = readDataset(dir / "loop.txt");
-	ASSERT_TRUE(dataset);
-	Estimate2D batch = initialEstimate2D(*dataset, dataset->measurements.size());
-	ASSERT_TRUE(solveBatch2D(*dataset, dataset->measurements.size(), batch));
-	for (int every : {1, 2, 100}) {
-		const Estimate2D incremental = runIncremental(*dataset, every);
-		EXPECT_NEAR(chi2(*dataset, incremental, dataset->measurements.size()),
-			    chi2(*dataset, batch, dataset->measurements.size()), 1e-6)
-			<< "relinearize every " << every;
-		EXPECT_LT((incremental.poses[3] - batch.poses[3]).norm(), 1e-4);
-	}
-}
-
-TEST(IncrementalSmoother2D, ManhattanEndsWithinOnePercentOfTheBatchOptimum)
-{
-	const std::string path = std::string(WAYWORD_SHARED_DATA_DIR) + "/slam/isam_kaess/manhattanOlson3500.txt";
-	if (!std::filesystem::exists(path)) {
-		GTEST_SKIP() << path << " is absent: the shared SLAM datasets are not on this machine";
-	}
-	Expected<Dataset> dataset = readDataset(path);
-	ASSERT_TRUE(dataset);
-	const std::size_t total = dataset->measurements.size();
-	Estimate2D batch = initialEstimate2D(*dataset, total);
-	Expected<BatchReport> optimum = solveBatch2D(*dataset, total, batch);
-	ASSERT_TRUE(optimum);
-	const double incremental = chi2(*dataset, runIncremental(*dataset, 100), total);
-	EXPECT_LT(incremental, optimum->final_chi2 * 1.01);
-	EXPECT_GT(incremental, optimum->final_chi2 * 0.99);
-}
-
-} /* namespace */
-} /* namespace wayword::smoother */

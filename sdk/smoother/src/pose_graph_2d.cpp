@@ -7,11 +7,6 @@
 
 namespace wayword::smoother {
 
-double wrapAngle(double angle)
-{
-	return std::remainder(angle, 2.0 * M_PI);
-}
-
 namespace {
 
 Eigen::Matrix2d rotation(double theta)

@@ -6,6 +6,7 @@
 
 #include "wayword/core/status.h"
 #include "wayword/smoother/dataset.h"
+#include "wayword/smoother/variables.h"
 
 namespace wayword::smoother {
 
@@ -23,8 +24,6 @@ Eigen::Vector3d betweenResidual(const Eigen::Vector3d &pose_i, const Eigen::Vect
 /* Residual of a landmark measured in a pose's frame: R_i^T (l - t_i) - z. */
 Eigen::Vector2d pointResidual(const Eigen::Vector3d &pose_i, const Eigen::Vector2d &landmark, const Eigen::Vector2d &z,
 			      Eigen::Matrix<double, 2, 3> *d_r_d_i = nullptr, Eigen::Matrix2d *d_r_d_l = nullptr);
-
-double wrapAngle(double angle);
 
 /* Initial values by composing odometry (or the file's vertices) and first sightings. */
 Estimate2D initialEstimate2D(const Dataset &dataset, std::size_t measurement_count);
