@@ -28,6 +28,8 @@ const std::vector<OptionSpec> kOptions = {
 	{"incremental", nullptr, "feed the measurements pose by pose and update after each (default)"},
 	{"noise", "KIND", "auto (default), sqrt-information, information or covariance"},
 	{"relinearize-every", "N", "incremental: relinearise and reorder every N steps (default 100, 0: never)"},
+	{"final-relinearize", nullptr, "incremental: end with a full relinearisation (as iSAM's batch step)"},
+	{"background-flops", "N", "incremental: work per update on a relinearisation spread over updates (default 2e7, 0: all at once)"},
 	{"nonzeros", "N", "capacity of the square-root factor in doubles (default: sized from the dataset)"},
 	{"stats", "FILE", "write chi2, smoother counters and per-step timing as JSON"},
 	{"progress", nullptr, "print a progress line while solving"},
@@ -90,8 +92,7 @@ int smoothCommand(const std::vector<std::string> &args)
 		"(ODOMETRY, EDGE2, LANDMARK, EDGE3, POINT3; square-root information) or g2o\n"
 		"(VERTEX_SE2, EDGE_SE2, VERTEX_SE3:QUAT, EDGE_SE3:QUAT; information).\n"
 		"Incremental mode feeds each pose with its measurements in file order, updates the\n"
-		"estimate after each (the last step ends with a full relinearisation, as iSAM's\n"
-		"does) and prints the final chi2 and the per-step timing.";
+		"estimate after each, and prints the final chi2 and the per-step timing.";
 	int exitCode = 0;
 	const std::optional<CommandLine> line = parseCommand({"smooth", kUsage, kDescription, kOptions}, args, exitCode);
 	if (!line)
@@ -113,6 +114,14 @@ int smoothCommand(const std::vector<std::string> &args)
 	}
 	smoother::SmootherOptions options;
 	std::size_t nonzeros = 0;
+	if (const auto text = line->value("background-flops")) {
+		char *end = nullptr;
+		options.background_flops_per_update = std::strtod(text->c_str(), &end);
+		if (end == text->c_str() || *end != '\0' || !(options.background_flops_per_update >= 0.0)) {
+			std::fprintf(stderr, "wayword smooth: --background-flops '%s' is not a non-negative number\n", text->c_str());
+			return 2;
+		}
+	}
 	for (const char *key : {"relinearize-every", "nonzeros"}) {
 		const auto text = line->value(key);
 		if (!text)
@@ -146,6 +155,7 @@ int smoothCommand(const std::vector<std::string> &args)
 		return 1;
 	};
 	std::optional<smoother::Estimate2D> batch2D;
+	double slowestFoldMs = 0.0, slowestRebuildMs = 0.0;
 	if (batch) {
 		StageTimer::Scope timed(stepTimer);
 		Status added = solver.addMeasurements(total);
@@ -167,17 +177,22 @@ int smoothCommand(const std::vector<std::string> &args)
 		const std::vector<std::size_t> steps = smoother::poseSteps(*dataset);
 		std::size_t done = 0;
 		for (const std::size_t end : steps) {
+			const Timestamp stepStart = MonotonicClock::now();
+			const std::uint64_t rebuildsBefore = solver.smoother().stats().relinearizations;
 			StageTimer::Scope timed(stepTimer);
 			Status status = solver.addMeasurements(end);
 			if (status)
 				status = solver.smoother().update();
 			/* The last step ends with a full relinearisation, as iSAM's does. */
-			if (status && end == total)
+			if (status && end == total && line->has("final-relinearize"))
 				status = solver.smoother().relinearize();
 			if (!status) {
 				std::fprintf(stderr, "wayword smooth: after measurement %zu: %s\n", end, status.toString().c_str());
 				return 1;
 			}
+			const double stepMs = toSeconds(MonotonicClock::now() - stepStart) * 1e3;
+			double &slowest = solver.smoother().stats().relinearizations != rebuildsBefore ? slowestRebuildMs : slowestFoldMs;
+			slowest = std::max(slowest, stepMs);
 			if (progress && (++done % 500 == 0 || end == total))
 				std::fprintf(stderr, "\rstep %zu/%zu", done, steps.size());
 		}
@@ -199,6 +214,9 @@ int smoothCommand(const std::vector<std::string> &args)
 		    static_cast<unsigned long long>(stats.fill_rebuilds), static_cast<unsigned long long>(stats.compactions),
 		    static_cast<unsigned long long>(stats.rejected_factors), static_cast<double>(stats.nonzeros) * 8.0 / 1e6,
 		    static_cast<double>(stats.peak_scalars) * 8.0 / 1e6, static_cast<double>(peakResidentKiB()) / 1024.0);
+	if (!batch)
+		std::printf("slowest step: %.3f ms among incremental folds, %.3f ms among steps with a rebuild\n", slowestFoldMs,
+			    slowestRebuildMs);
 	if (const auto out = line->value("out")) {
 		Status written = batch2D ? writeEstimate2D(*out, *dataset, *batch2D) : solver.writeG2o(*out);
 		if (!written)

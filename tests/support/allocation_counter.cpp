@@ -11,8 +11,13 @@ thread_local std::uint64_t tAllocations = 0;
 
 void *allocate(std::size_t size, std::size_t alignment)
 {
-	if (tCounting)
+	if (tCounting) {
 		++tAllocations;
+		/* Debugging aid: WAYWORD_ALLOCATION_TRAP=1 stops at the first counted allocation (run under gdb). */
+		static const bool trap = std::getenv("WAYWORD_ALLOCATION_TRAP") != nullptr;
+		if (trap)
+			__builtin_trap();
+	}
 	if (size == 0)
 		size = 1;
 	void *p = alignment > alignof(std::max_align_t)

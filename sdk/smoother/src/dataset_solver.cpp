@@ -47,11 +47,11 @@ SmootherCapacities DatasetSolver::capacitiesFor(const Dataset &dataset, std::siz
 	c.factors = static_cast<int>(dataset.measurements.size()) + 1;
 	/*
 	 * R of a pose graph with loops fills in to tens of blocks per row after AMD; the
-	 * arena also holds rows rewritten since the last rebuild.
+	 * arena also holds rows rewritten since the last compaction.
 	 */
 	const std::size_t dim = dataset.three_d ? 6 : 3;
-	c.nonzeros = nonzeros > 0 ? nonzeros : std::max<std::size_t>(std::size_t{1} << 20, 160 * dim * dim * static_cast<std::size_t>(c.variables));
-	c.front_width = 3000;
+	c.nonzeros = nonzeros > 0 ? nonzeros : std::max<std::size_t>(std::size_t{1} << 20, 96 * dim * dim * static_cast<std::size_t>(c.variables));
+	c.front_width = 6000;
 	c.step_rows = 120;
 	return c;
 }

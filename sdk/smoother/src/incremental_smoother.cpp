@@ -25,15 +25,21 @@ IncrementalSmoother::IncrementalSmoother(const SmootherCapacities &capacities, c
 	sqrt.blocks = capacities_.nonzeros / 4 + V;
 	sqrt.front_rows = capacities_.step_rows;
 	sqrt.front_width = capacities_.front_width;
-	sri_ = std::make_unique<detail::SquareRootInformation>(sqrt);
+	auto makeLayout = [&](Layout &layout) {
+		layout.sri = std::make_unique<detail::SquareRootInformation>(sqrt);
+		layout.position.assign(V, -1);
+		layout.variable_at.assign(V, -1);
+		layout.linearization.assign(V, Value::Zero());
+	};
+	makeLayout(live_);
+	if (options_.background_flops_per_update > 0.0)
+		makeLayout(next_);
 
 	types_.assign(V, VariableType::kPose2);
-	linearization_.assign(V, Value::Zero());
 	estimate_.assign(V, Value::Zero());
-	position_.assign(V, -1);
-	variableAt_.assign(V, -1);
 	factors_.assign(F, Factor{});
 	state_.assign(F, FactorState::kPending);
+	inNext_.assign(F, 0);
 	pending_.assign(F, 0);
 	linear_ = std::make_unique<detail::LinearFactor[]>(static_cast<std::size_t>(capacities_.step_rows));
 	rowsFor_.assign(V, 0);
@@ -70,9 +76,10 @@ Expected<int> IncrementalSmoother::addVariable(VariableType type, const Value &i
 				 " is not finite (or not a unit quaternion)");
 	const auto v = static_cast<std::size_t>(variableCount_);
 	types_[v] = type;
-	linearization_[v] = estimate_[v] = type == VariableType::kPose3 ? pose3Value(translationOf(initial), rotationOf(initial))
-									 : initial;
-	position_[v] = -1;
+	estimate_[v] = type == VariableType::kPose3 ? pose3Value(translationOf(initial), rotationOf(initial)) : initial;
+	live_.position[v] = -1;
+	if (next_.sri)
+		next_.position[v] = -1;
 	return variableCount_++;
 }
 
@@ -109,13 +116,13 @@ Expected<int> IncrementalSmoother::addFactor(const Factor &factor)
 	return id;
 }
 
-void IncrementalSmoother::linearize(int id, detail::LinearFactor &out) const
+void IncrementalSmoother::linearize(int id, const Layout &layout, detail::LinearFactor &out) const
 {
 	const Factor &f = factors_[static_cast<std::size_t>(id)];
 	const int arity = factorArity(f.kind);
 	std::array<const Value *, 3> values{};
 	for (int k = 0; k < arity; ++k)
-		values[static_cast<std::size_t>(k)] = &linearization_[static_cast<std::size_t>(f.variables[static_cast<std::size_t>(k)])];
+		values[static_cast<std::size_t>(k)] = &layout.linearization[static_cast<std::size_t>(f.variables[static_cast<std::size_t>(k)])];
 	ResidualVector r;
 	evaluateFactor(f, values, r, &out.blocks);
 	const int d = residualDim(f);
@@ -135,7 +142,7 @@ void IncrementalSmoother::linearize(int id, detail::LinearFactor &out) const
 	for (int k = 0; k < arity; ++k) {
 		const auto slot = static_cast<std::size_t>(k);
 		const int dim = tangentDim(types_[static_cast<std::size_t>(f.variables[slot])]);
-		out.positions[slot] = position_[static_cast<std::size_t>(f.variables[slot])];
+		out.positions[slot] = layout.position[static_cast<std::size_t>(f.variables[slot])];
 		JacobianBlock &J = out.blocks[slot];
 		for (int c = 0; c < dim; ++c)
 			for (int i = 0; i < d; ++i) {
@@ -149,34 +156,35 @@ void IncrementalSmoother::linearize(int id, detail::LinearFactor &out) const
 		out.rhs[i] = -w * e[i];
 }
 
-void IncrementalSmoother::place(int variable)
+void IncrementalSmoother::place(int variable, Layout &layout)
 {
 	const auto v = static_cast<std::size_t>(variable);
-	const int p = sri_->append(tangentDim(types_[v]));
-	position_[v] = p;
-	variableAt_[static_cast<std::size_t>(p)] = variable;
-	linearization_[v] = estimate_[v];
+	const int p = layout.sri->append(tangentDim(types_[v]));
+	layout.position[v] = p;
+	layout.variable_at[static_cast<std::size_t>(p)] = variable;
+	layout.linearization[v] = estimate_[v];
 }
 
-void IncrementalSmoother::unplace(int first_new_position)
+void IncrementalSmoother::unplace(int first_new_position, Layout &layout)
 {
-	for (int p = first_new_position; p < sri_->size(); ++p)
-		position_[static_cast<std::size_t>(variableAt_[static_cast<std::size_t>(p)])] = -1;
-	sri_->truncate(first_new_position);
+	for (int p = first_new_position; p < layout.sri->size(); ++p)
+		layout.position[static_cast<std::size_t>(layout.variable_at[static_cast<std::size_t>(p)])] = -1;
+	layout.sri->truncate(first_new_position);
 }
 
 void IncrementalSmoother::refreshEstimates(bool all)
 {
-	for (int p = 0; p < sri_->size(); ++p)
-		if (all || sri_->changed(p)) {
-			const auto v = static_cast<std::size_t>(variableAt_[static_cast<std::size_t>(p)]);
-			estimate_[v] = retract(types_[v], linearization_[v], sri_->delta(p));
+	const detail::SquareRootInformation &sri = *live_.sri;
+	for (int p = 0; p < sri.size(); ++p)
+		if (all || sri.changed(p)) {
+			const auto v = static_cast<std::size_t>(live_.variable_at[static_cast<std::size_t>(p)]);
+			estimate_[v] = retract(types_[v], live_.linearization[v], sri.delta(p));
 		}
 }
 
 void IncrementalSmoother::updatePeak()
 {
-	stats_.peak_scalars = std::max(stats_.peak_scalars, sri_->scalarsUsed());
+	stats_.peak_scalars = std::max(stats_.peak_scalars, live_.sri->scalarsUsed());
 }
 
 Status IncrementalSmoother::update()
@@ -188,7 +196,7 @@ Status IncrementalSmoother::update()
 		const Factor &f = factors_[static_cast<std::size_t>(pending_[static_cast<std::size_t>(i)])];
 		for (int k = 0; k < factorArity(f.kind); ++k) {
 			const int v = f.variables[static_cast<std::size_t>(k)];
-			if (position_[static_cast<std::size_t>(v)] < 0)
+			if (live_.position[static_cast<std::size_t>(v)] < 0)
 				rowsFor_[static_cast<std::size_t>(v)] += residualDim(f);
 		}
 	}
@@ -197,7 +205,7 @@ Status IncrementalSmoother::update()
 		const Factor &f = factors_[static_cast<std::size_t>(pending_[static_cast<std::size_t>(i)])];
 		for (int k = 0; k < factorArity(f.kind); ++k) {
 			const auto v = static_cast<std::size_t>(f.variables[static_cast<std::size_t>(k)]);
-			if (position_[v] < 0 && rowsFor_[v] > 0) {
+			if (live_.position[v] < 0 && rowsFor_[v] > 0) {
 				if (undetermined < 0 && rowsFor_[v] < tangentDim(types_[v])) {
 					undetermined = static_cast<int>(v);
 					have = rowsFor_[v];
@@ -212,23 +220,30 @@ Status IncrementalSmoother::update()
 				 tangentDim(types_[static_cast<std::size_t>(undetermined)]),
 				 " residual rows it needs; its factors stay pending until more arrive");
 
-	bool rebuildNow = options_.relinearize_every > 0 && updatesSinceRebuild_ >= options_.relinearize_every;
-	if (!rebuildNow && pendingCount_ > 0) {
+	const bool due = options_.relinearize_every > 0 && updatesSinceRebuild_ >= options_.relinearize_every;
+	const bool background = next_.sri != nullptr && lastRebuildFlops_ > options_.sync_rebuild_flops;
+	if (due && !background)
+		return rebuild(true);
+	if (pendingCount_ > 0) {
 		Status folded = foldPending();
 		if (folded.code() == StatusCode::kResourceExhausted)
-			rebuildNow = true;
-		else if (!folded)
+			return rebuild(true);
+		if (!folded)
 			return folded;
 	}
-	if (rebuildNow)
-		return rebuild(true);
+	if (due && background_ == Background::kIdle)
+		startBackground();
+	if (background_ != Background::kIdle)
+		return advanceBackground();
 	return Status::ok();
 }
 
 Status IncrementalSmoother::foldPending()
 {
 	int i = 0;
+	bool reorderAfter = false;
 	Status result = Status::ok();
+	detail::SquareRootInformation &sri = *live_.sri;
 	while (i < pendingCount_) {
 		int rows = 0, j = i;
 		while (j < pendingCount_) {
@@ -238,25 +253,34 @@ Status IncrementalSmoother::foldPending()
 			rows += d;
 			++j;
 		}
-		const int firstNew = sri_->size();
+		const int firstNew = sri.size();
 		for (int c = i; c < j; ++c) {
 			const Factor &f = factors_[static_cast<std::size_t>(pending_[static_cast<std::size_t>(c)])];
 			for (int k = 0; k < factorArity(f.kind); ++k)
-				if (position_[static_cast<std::size_t>(f.variables[static_cast<std::size_t>(k)])] < 0)
-					place(f.variables[static_cast<std::size_t>(k)]);
+				if (live_.position[static_cast<std::size_t>(f.variables[static_cast<std::size_t>(k)])] < 0)
+					place(f.variables[static_cast<std::size_t>(k)], live_);
 		}
 		for (int c = i; c < j; ++c)
-			linearize(pending_[static_cast<std::size_t>(c)], linear_[static_cast<std::size_t>(c - i)]);
+			linearize(pending_[static_cast<std::size_t>(c)], live_, linear_[static_cast<std::size_t>(c - i)]);
 		const double limit = lastRebuildFlops_ > 0.0 ? options_.fold_cost_ratio * lastRebuildFlops_
 							     : std::numeric_limits<double>::infinity();
-		Status folded = sri_->fold(linear_.get(), j - i, limit);
+		Status folded = sri.fold(linear_.get(), j - i, limit);
+		if (folded.code() == StatusCode::kResourceExhausted && sri.foldNeedsSpace()) {
+			/* Reclaim the space of rows earlier folds rewrote, and try again. */
+			sri.compact();
+			++stats_.compactions;
+			folded = sri.fold(linear_.get(), j - i, limit);
+		}
+		if (folded.code() == StatusCode::kResourceExhausted && !sri.foldNeedsSpace() && next_.sri &&
+		    lastRebuildFlops_ > options_.sync_rebuild_flops) {
+			/* A costly fold (a long loop): do it, and re-order in the background (once it is in). */
+			reorderAfter = true;
+			folded = sri.fold(linear_.get(), j - i, std::numeric_limits<double>::infinity());
+		}
 		if (!folded) {
-			unplace(firstNew);
+			unplace(firstNew, live_);
 			if (folded.code() == StatusCode::kResourceExhausted) {
-				if (sri_->scalarsUsed() > sri_->scalarCapacity() * 9 / 10)
-					++stats_.compactions;
-				else
-					++stats_.fill_rebuilds;
+				++stats_.fill_rebuilds;
 			} else {
 				/* Degenerate factors: refused and counted, the rest stays consistent. */
 				for (int c = i; c < j; ++c) {
@@ -277,9 +301,11 @@ Status IncrementalSmoother::foldPending()
 	/* What was folded or rejected leaves the pending list. */
 	std::copy(pending_.begin() + i, pending_.begin() + pendingCount_, pending_.begin());
 	pendingCount_ -= i;
-	sri_->solve(false);
+	sri.solve(false, options_.wildfire_threshold);
 	refreshEstimates(false);
 	updatePeak();
+	if (reorderAfter && background_ == Background::kIdle)
+		startBackground();
 	return result;
 }
 
@@ -288,18 +314,19 @@ Status IncrementalSmoother::relinearize()
 	return rebuild(true);
 }
 
-Status IncrementalSmoother::rebuild(bool include_pending)
+Status IncrementalSmoother::prepare(Layout &target, bool include_pending)
 {
-	++stats_.relinearizations;
-	updatesSinceRebuild_ = 0;
+	const bool intoLive = &target == &live_;
+	if (!intoLive)
+		std::fill_n(target.position.begin(), variableCount_, -1);
 	/* rowsFor_ marks the variables this rebuild places for the first time. */
 	if (include_pending)
 		for (int i = 0; i < pendingCount_; ++i) {
 			const Factor &f = factors_[static_cast<std::size_t>(pending_[static_cast<std::size_t>(i)])];
 			for (int k = 0; k < factorArity(f.kind); ++k) {
 				const auto v = static_cast<std::size_t>(f.variables[static_cast<std::size_t>(k)]);
-				if (position_[v] < 0) {
-					position_[v] = 0;
+				if (live_.position[v] < 0) {
+					live_.position[v] = 0;
 					rowsFor_[v] = 1;
 				}
 			}
@@ -308,16 +335,16 @@ Status IncrementalSmoother::rebuild(bool include_pending)
 	int n = 0;
 	for (int v = 0; v < variableCount_; ++v) {
 		const auto i = static_cast<std::size_t>(v);
-		if (position_[i] < 0) {
+		if (live_.position[i] < 0) {
 			compact_[i] = -1;
 			continue;
 		}
-		linearization_[i] = estimate_[i];
+		target.linearization[i] = estimate_[i];
 		compact_[i] = n;
 		order_[static_cast<std::size_t>(n)] = v;
 		++n;
 	}
-	auto inRebuild = [this, include_pending](int id) {
+	auto inSet = [this, include_pending](int id) {
 		const FactorState s = state_[static_cast<std::size_t>(id)];
 		return s == FactorState::kActive || (include_pending && s == FactorState::kPending);
 	};
@@ -325,7 +352,7 @@ Status IncrementalSmoother::rebuild(bool include_pending)
 	/* Variable adjacency (compact numbers), without duplicates or the diagonal. */
 	std::fill_n(adjacencyStart_.begin(), n + 1, 0);
 	for (int id = 0; id < factorCount_; ++id) {
-		if (!inRebuild(id))
+		if (!inSet(id))
 			continue;
 		const Factor &f = factors_[static_cast<std::size_t>(id)];
 		const int arity = factorArity(f.kind);
@@ -336,7 +363,7 @@ Status IncrementalSmoother::rebuild(bool include_pending)
 		adjacencyStart_[static_cast<std::size_t>(c) + 1] += adjacencyStart_[static_cast<std::size_t>(c)];
 	std::copy_n(adjacencyStart_.begin(), n, amdW_.begin()); /* fill cursors */
 	for (int id = 0; id < factorCount_; ++id) {
-		if (!inRebuild(id))
+		if (!inSet(id))
 			continue;
 		const Factor &f = factors_[static_cast<std::size_t>(id)];
 		const int arity = factorArity(f.kind);
@@ -380,43 +407,54 @@ Status IncrementalSmoother::rebuild(bool include_pending)
 	/* amdLast_[k] is the k-th variable to eliminate; the newest few go last, in age order (iSAM). */
 	const int recent = std::min(n, std::max(0, options_.recent_last));
 	int p = 0;
-	for (int k = 0; k < n; ++k) {
-		const int c = amdLast_[static_cast<std::size_t>(k)];
-		if (c < n - recent) {
-			const int v = order_[static_cast<std::size_t>(c)];
-			position_[static_cast<std::size_t>(v)] = p;
-			variableAt_[static_cast<std::size_t>(p)] = v;
-			++p;
-		}
-	}
-	for (int c = n - recent; c < n; ++c, ++p) {
+	auto assign = [&](int c) {
 		const int v = order_[static_cast<std::size_t>(c)];
-		position_[static_cast<std::size_t>(v)] = p;
-		variableAt_[static_cast<std::size_t>(p)] = v;
-	}
+		target.position[static_cast<std::size_t>(v)] = p;
+		target.variable_at[static_cast<std::size_t>(p)] = v;
+		++p;
+	};
+	for (int k = 0; k < n; ++k)
+		if (amdLast_[static_cast<std::size_t>(k)] < n - recent)
+			assign(amdLast_[static_cast<std::size_t>(k)]);
+	for (int c = n - recent; c < n; ++c)
+		assign(c);
 	for (int q = 0; q < n; ++q)
-		dims_[static_cast<std::size_t>(q)] = tangentDim(types_[static_cast<std::size_t>(variableAt_[static_cast<std::size_t>(q)])]);
-	sri_->reset(dims_.data(), n);
+		dims_[static_cast<std::size_t>(q)] = tangentDim(types_[static_cast<std::size_t>(target.variable_at[static_cast<std::size_t>(q)])]);
+	target.sri->reset(dims_.data(), n);
 
 	/* The same adjacency by position. */
 	int cursor = 0;
 	for (int q = 0; q < n; ++q) {
 		positionAdjacencyStart_[static_cast<std::size_t>(q)] = cursor;
-		const int c = compact_[static_cast<std::size_t>(variableAt_[static_cast<std::size_t>(q)])];
+		const int c = compact_[static_cast<std::size_t>(target.variable_at[static_cast<std::size_t>(q)])];
 		for (int e = adjacencyStart_[static_cast<std::size_t>(c)]; e < adjacencyStart_[static_cast<std::size_t>(c) + 1]; ++e)
 			positionAdjacency_[static_cast<std::size_t>(cursor++)] =
-				position_[static_cast<std::size_t>(order_[static_cast<std::size_t>(adjacency_[static_cast<std::size_t>(e)])])];
+				target.position[static_cast<std::size_t>(order_[static_cast<std::size_t>(adjacency_[static_cast<std::size_t>(e)])])];
 	}
 	positionAdjacencyStart_[static_cast<std::size_t>(n)] = cursor;
+	Status built = target.sri->buildStructure(positionAdjacencyStart_.data(), positionAdjacency_.data());
+	if (!built && intoLive)
+		return makeError(StatusCode::kResourceExhausted, "smoother: the square-root factor of ", n,
+				 " variables needs more than the ", capacities_.nonzeros,
+				 " scalars of the nonzeros capacity; raise capacities.nonzeros");
+	return built;
+}
 
-	Status status = sri_->buildStructure(positionAdjacencyStart_.data(), positionAdjacency_.data());
+Status IncrementalSmoother::rebuild(bool include_pending)
+{
+	background_ = Background::kIdle; /* a rebuild in the background is overtaken */
+	++stats_.relinearizations;
+	updatesSinceRebuild_ = 0;
+	Status status = prepare(live_, include_pending);
 	if (status) {
-		for (int id = 0; id < factorCount_; ++id)
-			if (inRebuild(id)) {
-				linearize(id, linear_[0]);
-				sri_->assemble(linear_[0]);
+		for (int id = 0; id < factorCount_; ++id) {
+			const FactorState s = state_[static_cast<std::size_t>(id)];
+			if (s == FactorState::kActive || (include_pending && s == FactorState::kPending)) {
+				linearize(id, live_, linear_[0]);
+				live_.sri->assemble(linear_[0]);
 			}
-		status = sri_->factorize();
+		}
+		status = live_.sri->factorize();
 	}
 	if (!status) {
 		if (include_pending && pendingCount_ > 0) {
@@ -424,7 +462,7 @@ Status IncrementalSmoother::rebuild(bool include_pending)
 			for (int v = 0; v < variableCount_; ++v)
 				if (rowsFor_[static_cast<std::size_t>(v)] != 0) {
 					rowsFor_[static_cast<std::size_t>(v)] = 0;
-					position_[static_cast<std::size_t>(v)] = -1;
+					live_.position[static_cast<std::size_t>(v)] = -1;
 				}
 			for (int i = 0; i < pendingCount_; ++i)
 				state_[static_cast<std::size_t>(pending_[static_cast<std::size_t>(i)])] = FactorState::kRejected;
@@ -437,6 +475,12 @@ Status IncrementalSmoother::rebuild(bool include_pending)
 		}
 		return status;
 	}
+	finishRebuild(include_pending);
+	return Status::ok();
+}
+
+void IncrementalSmoother::finishRebuild(bool include_pending)
+{
 	for (int v = 0; v < variableCount_; ++v)
 		rowsFor_[static_cast<std::size_t>(v)] = 0;
 	if (include_pending) {
@@ -444,31 +488,128 @@ Status IncrementalSmoother::rebuild(bool include_pending)
 			state_[static_cast<std::size_t>(pending_[static_cast<std::size_t>(i)])] = FactorState::kActive;
 		pendingCount_ = 0;
 	}
-	lastRebuildFlops_ = sri_->lastFactorizeFlops();
-	sri_->solve(true);
+	lastRebuildFlops_ = live_.sri->lastFactorizeFlops();
+	live_.sri->solve(true, options_.wildfire_threshold);
 	refreshEstimates(true);
-	stats_.nonzeros = sri_->nonZeroScalars();
+	stats_.nonzeros = live_.sri->nonZeroScalars();
 	updatePeak();
+}
+
+void IncrementalSmoother::startBackground()
+{
+	updatesSinceRebuild_ = 0;
+	for (int id = 0; id < factorCount_; ++id)
+		inNext_[static_cast<std::size_t>(id)] = state_[static_cast<std::size_t>(id)] == FactorState::kActive;
+	if (!prepare(next_, false)) {
+		background_ = Background::kIdle; /* no room for it: the live factor carries on */
+		++stats_.background_abandoned;
+		return;
+	}
+	assembleCursor_ = 0;
+	background_ = Background::kAssembling;
+}
+
+Status IncrementalSmoother::advanceBackground()
+{
+	/* Rough cost of linearising and assembling one factor, in flops. */
+	constexpr double kAssembleFlops = 2000.0;
+	double budget = options_.background_flops_per_update;
+	detail::SquareRootInformation &sri = *next_.sri;
+	if (background_ == Background::kAssembling) {
+		for (; assembleCursor_ < factorCount_ && budget > 0.0; ++assembleCursor_)
+			if (inNext_[static_cast<std::size_t>(assembleCursor_)]) {
+				linearize(assembleCursor_, next_, linear_[0]);
+				sri.assemble(linear_[0]);
+				budget -= kAssembleFlops;
+			}
+		if (assembleCursor_ < factorCount_)
+			return Status::ok();
+		sri.beginFactorize();
+		background_ = Background::kFactorizing;
+	}
+	if (background_ == Background::kFactorizing) {
+		if (budget <= 0.0)
+			return Status::ok();
+		bool done = false;
+		if (!sri.factorizeSome(budget, done)) {
+			background_ = Background::kIdle; /* numerically singular at the new point: keep the live factor */
+			++stats_.background_abandoned;
+			return Status::ok();
+		}
+		if (!done)
+			return Status::ok();
+		background_ = Background::kCatchingUp;
+		return Status::ok();
+	}
+	/* Catching up: what the live factor received meanwhile, folded into the new one. */
+	for (int v = 0; v < variableCount_; ++v)
+		if (live_.position[static_cast<std::size_t>(v)] >= 0 && next_.position[static_cast<std::size_t>(v)] < 0)
+			place(v, next_);
+	/* Small chunks within the budget, at least one per update so that it always catches up. */
+	constexpr int kCatchUpRows = 12;
+	int id = 0;
+	while (budget > 0.0) {
+		int count = 0, rows = 0;
+		for (; id < factorCount_; ++id) {
+			if (inNext_[static_cast<std::size_t>(id)] || state_[static_cast<std::size_t>(id)] != FactorState::kActive)
+				continue;
+			const int d = residualDim(factors_[static_cast<std::size_t>(id)]);
+			if (count > 0 && rows + d > kCatchUpRows)
+				break;
+			linearize(id, next_, linear_[static_cast<std::size_t>(count)]);
+			inNext_[static_cast<std::size_t>(id)] = 1;
+			rows += d;
+			++count;
+		}
+		if (count == 0) {
+			switchToNext();
+			return Status::ok();
+		}
+		Status folded = sri.fold(linear_.get(), count, std::numeric_limits<double>::infinity());
+		if (!folded && sri.foldNeedsSpace()) {
+			sri.compact();
+			folded = sri.fold(linear_.get(), count, std::numeric_limits<double>::infinity());
+		}
+		if (!folded) {
+			background_ = Background::kIdle; /* cannot catch up: keep the live factor */
+			++stats_.background_abandoned;
+			return Status::ok();
+		}
+		budget -= sri.lastFoldFlops();
+	}
 	return Status::ok();
+}
+
+void IncrementalSmoother::switchToNext()
+{
+	std::swap(live_, next_);
+	background_ = Background::kIdle;
+	++stats_.relinearizations;
+	++stats_.background_rebuilds;
+	lastRebuildFlops_ = live_.sri->lastFactorizeFlops();
+	live_.sri->solve(true, options_.wildfire_threshold);
+	refreshEstimates(true);
+	stats_.nonzeros = live_.sri->nonZeroScalars();
+	updatePeak();
 }
 
 Status IncrementalSmoother::marginalCovariance(int variable, Eigen::Matrix<double, 6, 6> &out) const
 {
-	if (variable < 0 || variable >= variableCount_ || position_[static_cast<std::size_t>(variable)] < 0)
+	if (variable < 0 || variable >= variableCount_ || live_.position[static_cast<std::size_t>(variable)] < 0)
 		return makeError(StatusCode::kInvalidArgument, "smoother: variable ", variable, " is not in the estimate");
 	out.setZero();
-	const int p = position_[static_cast<std::size_t>(variable)];
-	return sri_->marginal(&p, 1, out.data(), 6);
+	const int p = live_.position[static_cast<std::size_t>(variable)];
+	return live_.sri->marginal(&p, 1, out.data(), 6);
 }
 
 Status IncrementalSmoother::jointMarginalCovariance(int a, int b, Eigen::Matrix<double, 12, 12> &out) const
 {
 	for (const int v : {a, b})
-		if (v < 0 || v >= variableCount_ || position_[static_cast<std::size_t>(v)] < 0)
+		if (v < 0 || v >= variableCount_ || live_.position[static_cast<std::size_t>(v)] < 0)
 			return makeError(StatusCode::kInvalidArgument, "smoother: variable ", v, " is not in the estimate");
 	out.setZero();
-	const int p[2] = {position_[static_cast<std::size_t>(a)], position_[static_cast<std::size_t>(b)]};
-	return sri_->marginal(p, 2, out.data(), 12);
+	const int p[2] = {live_.position[static_cast<std::size_t>(a)], live_.position[static_cast<std::size_t>(b)]};
+	return live_.sri->marginal(p, 2, out.data(), 12);
 }
 
 double IncrementalSmoother::factorChi2(int id) const

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 
 #include <Eigen/Cholesky>
 
@@ -47,6 +49,7 @@ SquareRootInformation::SquareRootInformation(const SqrtCapacities &c)
 	frontData_.assign(static_cast<std::size_t>(kTopRows + c.front_rows) * static_cast<std::size_t>(c.front_width + 1), 0.0);
 	reflect_.assign(static_cast<std::size_t>(c.front_width + 1), 0.0);
 	undo_.assign(n, Undo{});
+	product_.assign(6 * (6 * n + 1), 0.0);
 	solveY_.assign(n * 6, 0.0);
 	solveAcc_.assign(n * 6, 0.0);
 }
@@ -145,9 +148,7 @@ Status SquareRootInformation::buildStructure(const int *start, const int *adjace
 		for (int e = 0; e < length; ++e)
 			width += dims_[static_cast<std::size_t>(list_[static_cast<std::size_t>(e)])];
 		if (!allocateRow(k, length, width))
-			return makeError(StatusCode::kResourceExhausted, "the square-root factor needs more than ", data_.size(),
-					 " scalars or ", cols_.size(), " blocks (at variable position ", k, " of ", n,
-					 "); raise the smoother's nonzeros capacity");
+			return Status(StatusCode::kResourceExhausted, {}); /* the owner names the capacity */
 		const RowView &row = rows_[static_cast<std::size_t>(k)];
 		int offset = 0;
 		for (int e = 0; e < length; ++e) {
@@ -191,10 +192,25 @@ void SquareRootInformation::assemble(const LinearFactor &f)
 
 Status SquareRootInformation::factorize()
 {
-	const int n = size_;
+	beginFactorize();
+	bool done = false;
+	return factorizeSome(std::numeric_limits<double>::infinity(), done);
+}
+
+void SquareRootInformation::beginFactorize()
+{
 	factorizeFlops_ = 0.0;
-	std::fill_n(linkHead_.begin(), n, -1);
-	for (int k = 0; k < n; ++k) {
+	factorizeCursor_ = 0;
+	std::fill_n(linkHead_.begin(), size_, -1);
+}
+
+Status SquareRootInformation::factorizeSome(double flop_budget, bool &done)
+{
+	const int n = size_;
+	const double stopAt = factorizeFlops_ + flop_budget;
+	done = false;
+	for (; factorizeCursor_ < n && factorizeFlops_ < stopAt; ++factorizeCursor_) {
+		const int k = factorizeCursor_;
 		const RowView &rk = rows_[static_cast<std::size_t>(k)];
 		const int dk = dims_[static_cast<std::size_t>(k)];
 		const int strideK = rk.width + 1;
@@ -210,16 +226,36 @@ Status SquareRootInformation::factorize()
 			const int strideI = ri.width + 1;
 			const double *I = rowData(i);
 			const auto e0 = static_cast<std::size_t>(nextEntry_[static_cast<std::size_t>(i)]);
-			const ConstRowBlock B(I + colOffset_[e0], di, dk, Eigen::OuterStride<>(strideI));
+			const int offK = colOffset_[e0];
+			const int suffix = strideI - offK; /* row i from block column k on, right-hand side included */
 			const std::size_t end = ri.col_begin + static_cast<std::size_t>(ri.col_count);
-			for (std::size_t e = e0; e < end; ++e) {
-				const int j = cols_[e];
-				const int dj = dims_[static_cast<std::size_t>(j)];
-				RowBlock target(K + slot_[static_cast<std::size_t>(j)], dk, dj, Eigen::OuterStride<>(strideK));
-				target.noalias() -= B.transpose().lazyProduct(ConstRowBlock(I + colOffset_[e], di, dj, Eigen::OuterStride<>(strideI)));
+			if (suffix == strideK) {
+				/* Same pattern from k on (the common case along chains): subtract in place. */
+				for (int r = 0; r < dk; ++r) {
+					Eigen::Map<Eigen::VectorXd> target(K + r * strideK, strideK);
+					for (int q = 0; q < di; ++q)
+						target -= I[q * strideI + offK + r] * Eigen::Map<const Eigen::VectorXd>(I + q * strideI + offK, suffix);
+				}
+			} else {
+				/* B^T (row i suffix) into scratch, then scattered into row k's blocks. */
+				for (int r = 0; r < dk; ++r) {
+					Eigen::Map<Eigen::VectorXd> product(&product_[static_cast<std::size_t>(r) * static_cast<std::size_t>(suffix)], suffix);
+					product.setZero();
+					for (int q = 0; q < di; ++q)
+						product += I[q * strideI + offK + r] * Eigen::Map<const Eigen::VectorXd>(I + q * strideI + offK, suffix);
+				}
+				for (std::size_t e = e0; e < end; ++e) {
+					const int j = cols_[e];
+					const int dj = dims_[static_cast<std::size_t>(j)];
+					const int from = colOffset_[e] - offK;
+					const int to = slot_[static_cast<std::size_t>(j)];
+					for (int r = 0; r < dk; ++r)
+						for (int q = 0; q < dj; ++q)
+							K[r * strideK + to + q] -= product_[static_cast<std::size_t>(r * suffix + from + q)];
+				}
+				for (int r = 0; r < dk; ++r)
+					K[r * strideK + rk.width] -= product_[static_cast<std::size_t>(r * suffix + suffix - 1)];
 			}
-			RowBlock rhs(K + rk.width, dk, 1, Eigen::OuterStride<>(strideK));
-			rhs.noalias() -= B.transpose().lazyProduct(ConstRowBlock(I + ri.width, di, 1, Eigen::OuterStride<>(strideI)));
 			factorizeFlops_ += 2.0 * di * dk * (ri.width - colOffset_[e0] + 1);
 			/* Row i's next block column, if any, is where it contributes next. */
 			nextEntry_[static_cast<std::size_t>(i)] = static_cast<int>(e0 + 1);
@@ -257,7 +293,36 @@ Status SquareRootInformation::factorize()
 		}
 		touched_[static_cast<std::size_t>(k)] = 1;
 	}
+	done = factorizeCursor_ >= n;
 	return Status::ok();
+}
+
+void SquareRootInformation::compact()
+{
+	/* Live rows in address order, slid down over the space of rewritten ones. */
+	int live = 0;
+	for (int p = 0; p < size_; ++p)
+		if (rows_[static_cast<std::size_t>(p)].col_count > 0)
+			list_[static_cast<std::size_t>(live++)] = p;
+	std::sort(list_.begin(), list_.begin() + live, [this](int a, int b) {
+		return rows_[static_cast<std::size_t>(a)].data_begin < rows_[static_cast<std::size_t>(b)].data_begin;
+	});
+	std::size_t colTop = 0, dataTop = 0;
+	for (int i = 0; i < live; ++i) {
+		RowView &row = rows_[static_cast<std::size_t>(list_[static_cast<std::size_t>(i)])];
+		const auto scalars = static_cast<std::size_t>(dims_[static_cast<std::size_t>(list_[static_cast<std::size_t>(i)])]) *
+				     static_cast<std::size_t>(row.width + 1);
+		const auto count = static_cast<std::size_t>(row.col_count);
+		std::memmove(&data_[dataTop], &data_[row.data_begin], scalars * sizeof(double));
+		std::memmove(&cols_[colTop], &cols_[row.col_begin], count * sizeof(int));
+		std::memmove(&colOffset_[colTop], &colOffset_[row.col_begin], count * sizeof(int));
+		row.data_begin = dataTop;
+		row.col_begin = colTop;
+		dataTop += scalars;
+		colTop += count;
+	}
+	dataTop_ = dataTop;
+	colTop_ = colTop;
 }
 
 void SquareRootInformation::restore(int undo_count)
@@ -272,7 +337,7 @@ Status SquareRootInformation::fold(const LinearFactor *factors, int count, doubl
 	for (int f = 0; f < count; ++f)
 		m += factors[f].rows;
 	if (m > frontRows_)
-		return makeError(StatusCode::kResourceExhausted, "fold of ", m, " rows exceeds the front (", frontRows_, ")");
+		return Status(StatusCode::kResourceExhausted, {}); /* expected: the owner rebuilds; no message, no allocation */
 
 	/* Symbolic: the block rows the new rows reach, in order (each row fills in its pattern). */
 	int u = 0;
@@ -323,10 +388,11 @@ Status SquareRootInformation::fold(const LinearFactor *factors, int count, doubl
 		for (int i = 0; i < u; ++i)
 			positionInFront_[static_cast<std::size_t>(front_[static_cast<std::size_t>(i)])] = -1;
 	};
-	if (W > frontWidth_ || flops > max_flops || dataTop_ + scalars > data_.size() || colTop_ + blocks > cols_.size()) {
+	lastFoldFlops_ = flops;
+	needsSpace_ = dataTop_ + scalars > data_.size() || colTop_ + blocks > cols_.size();
+	if (W > frontWidth_ || flops > max_flops || needsSpace_) {
 		clearMarks();
-		return makeError(StatusCode::kResourceExhausted, "fold spans ", W, " columns and ", flops,
-				 " flops; rebuild instead");
+		return Status(StatusCode::kResourceExhausted, {}); /* expected: the owner rebuilds (no message, no allocation) */
 	}
 	for (int i = 0; i < u; ++i)
 		positionInFront_[static_cast<std::size_t>(front_[static_cast<std::size_t>(i)])] = i;
@@ -464,14 +530,13 @@ Status SquareRootInformation::fold(const LinearFactor *factors, int count, doubl
 	return Status::ok();
 }
 
-void SquareRootInformation::solve(bool all)
+void SquareRootInformation::solve(bool all, double threshold)
 {
 	/*
 	 * Back-substitution that skips what cannot have changed (in the spirit of
 	 * iSAM2's wildfire): a row is recomputed only when it was rewritten or a
-	 * variable it depends on moved by more than kWildfire.
+	 * variable it depends on moved by more than `threshold`.
 	 */
-	constexpr double kWildfire = 1e-9;
 	for (int p = size_; p-- > 0;) {
 		const auto i = static_cast<std::size_t>(p);
 		const RowView &row = rows_[i];
@@ -485,20 +550,20 @@ void SquareRootInformation::solve(bool all)
 		}
 		const int d = dims_[i];
 		const int stride = row.width + 1;
+		const int rest = row.width - d;
 		const double *K = rowData(p);
-		double x[6];
-		for (int r = 0; r < d; ++r) {
-			double v = K[r * stride + row.width];
-			for (int e = 1; e < row.col_count; ++e) {
-				const auto entry = row.col_begin + static_cast<std::size_t>(e);
-				const int c = cols_[entry];
-				const double *dc = &delta_[static_cast<std::size_t>(c) * 6];
-				const double *a = K + r * stride + colOffset_[entry];
-				for (int q = 0; q < dims_[static_cast<std::size_t>(c)]; ++q)
-					v -= a[q] * dc[q];
-			}
-			x[r] = v;
+		/* The deltas this row depends on, gathered in the row's column order. */
+		double *gathered = product_.data();
+		for (int e = 1; e < row.col_count; ++e) {
+			const auto entry = row.col_begin + static_cast<std::size_t>(e);
+			const int c = cols_[entry];
+			std::copy_n(&delta_[static_cast<std::size_t>(c) * 6], dims_[static_cast<std::size_t>(c)],
+				    gathered + colOffset_[entry] - d);
 		}
+		const Eigen::Map<const Eigen::VectorXd> g(gathered, rest);
+		double x[6];
+		for (int r = 0; r < d; ++r)
+			x[r] = K[r * stride + row.width] - Eigen::Map<const Eigen::VectorXd>(K + r * stride + d, rest).dot(g);
 		for (int r = d; r-- > 0;) {
 			double v = x[r];
 			for (int q = r + 1; q < d; ++q)
@@ -510,7 +575,7 @@ void SquareRootInformation::solve(bool all)
 			moved = std::max(moved, std::abs(x[r] - delta_[i * 6 + static_cast<std::size_t>(r)]));
 			delta_[i * 6 + static_cast<std::size_t>(r)] = x[r];
 		}
-		changed_[i] = all || moved > kWildfire;
+		changed_[i] = all || moved > threshold;
 	}
 }
 

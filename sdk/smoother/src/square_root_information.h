@@ -68,6 +68,16 @@ public:
 	void assemble(const LinearFactor &factor);
 	/* Step 3: factors in place, R^T R = H and R^T d = J^T rhs; names the failing position. */
 	Status factorize();
+	/* Step 3 in slices: rows in order until about `flop_budget` is spent; `done` after the last. */
+	void beginFactorize();
+	Status factorizeSome(double flop_budget, bool &done);
+
+	/* Slides the live rows together, reclaiming the space of rows a fold rewrote. */
+	void compact();
+	/* Whether the last fold that failed for resources lacked arena space (compaction helps). */
+	bool foldNeedsSpace() const { return needsSpace_; }
+	/* Estimated work of the last fold attempted, in flops. */
+	double lastFoldFlops() const { return lastFoldFlops_; }
 
 	/*
 	 * Folds new rows into R. kResourceExhausted, with R unchanged, when the front or
@@ -76,8 +86,11 @@ public:
 	 */
 	Status fold(const LinearFactor *factors, int count, double max_flops);
 
-	/* Back-substitution; `all` recomputes every row, else only what can have changed. */
-	void solve(bool all);
+	/*
+	 * Back-substitution; `all` recomputes every row, else only rows rewritten since
+	 * or depending on a variable that moved by more than `threshold`.
+	 */
+	void solve(bool all, double threshold);
 	const double *delta(int position) const { return &delta_[static_cast<std::size_t>(position) * 6]; }
 	bool changed(int position) const { return changed_[static_cast<std::size_t>(position)] != 0; }
 
@@ -126,11 +139,14 @@ private:
 	std::vector<int> marker_, parent_, childHead_, childNext_, list_;
 	std::vector<int> linkHead_, linkNext_, nextEntry_, slot_;
 	std::vector<int> front_, frontMerge_, frontOffset_, positionInFront_;
-	std::vector<double> frontData_, reflect_;
+	std::vector<double> frontData_, reflect_, product_;
 	std::vector<Undo> undo_;
 	mutable std::vector<double> solveY_, solveAcc_;
 	int frontRows_ = 0, frontWidth_ = 0;
 	double factorizeFlops_ = 0.0;
+	int factorizeCursor_ = 0;
+	bool needsSpace_ = false;
+	double lastFoldFlops_ = 0.0;
 };
 
 } /* namespace wayword::smoother::detail */

@@ -32,8 +32,19 @@ struct SmootherOptions {
 	int relinearize_every = 100;
 	/* After re-ordering, this many of the newest variables are placed last (iSAM's constrained order). */
 	int recent_last = 8;
-	/* A fold costing more than this share of the last rebuild's work is done as a rebuild. */
-	double fold_cost_ratio = 1.0;
+	/* A fold costing more than this multiple of the last rebuild's work re-orders (a rebuild) instead. */
+	double fold_cost_ratio = 4.0;
+	/* Back-substitution stops where a variable's update moves by less than this (tangent units). */
+	double wildfire_threshold = 1e-6;
+	/*
+	 * Scheduled relinearisations run in the background of later updates, about this
+	 * many flops of work in each, so that no single update pays for a whole rebuild;
+	 * the estimate switches to the new factor when it has caught up. This keeps a
+	 * second factor (twice the nonzeros). 0: rebuild within the update that needs it.
+	 */
+	double background_flops_per_update = 2e7;
+	/* Rebuilds whose last run cost less than this are done at once, within the update. */
+	double sync_rebuild_flops = 2e7;
 };
 
 struct SmootherStats {
@@ -41,7 +52,9 @@ struct SmootherStats {
 	std::uint64_t folds = 0;             /* incremental updates of R */
 	std::uint64_t relinearizations = 0;  /* full rebuilds, scheduled or requested */
 	std::uint64_t fill_rebuilds = 0;     /* rebuilds because a fold would cost more (loop closures) */
-	std::uint64_t compactions = 0;       /* rebuilds because the arenas were full */
+	std::uint64_t compactions = 0;       /* arena compactions (rows rewritten by folds reclaimed) */
+	std::uint64_t background_rebuilds = 0; /* rebuilds spread over updates and switched to */
+	std::uint64_t background_abandoned = 0; /* background rebuilds given up (no room, singular) */
 	std::uint64_t rejected_factors = 0;  /* factors refused (bad input, unknown variable, undetermined) */
 	std::size_t peak_scalars = 0;        /* high-water mark of the square-root factor's arena */
 	std::size_t nonzeros = 0;            /* live scalars of R after the last rebuild */
@@ -98,7 +111,7 @@ public:
 	/* Current estimate (the initial value until a first update places the variable). */
 	const Value &value(int variable) const { return estimate_[static_cast<std::size_t>(variable)]; }
 	const Factor &factor(int id) const { return factors_[static_cast<std::size_t>(id)]; }
-	bool isPlaced(int variable) const { return position_[static_cast<std::size_t>(variable)] >= 0; }
+	bool isPlaced(int variable) const { return live_.position[static_cast<std::size_t>(variable)] >= 0; }
 
 	/*
 	 * Marginal covariance of a variable in its tangent space (dim x dim, top-left of
@@ -115,25 +128,39 @@ public:
 
 private:
 	enum class FactorState : std::uint8_t { kPending, kActive, kRejected };
+	enum class Background : std::uint8_t { kIdle, kAssembling, kFactorizing, kCatchingUp };
 
-	void linearize(int factor, detail::LinearFactor &out) const;
-	void place(int variable);
-	void unplace(int first_new_position);
+	/* A square-root factor with the variable order and linearisation point it was built at. */
+	struct Layout {
+		std::unique_ptr<detail::SquareRootInformation> sri;
+		std::vector<int> position, variable_at;
+		std::vector<Value> linearization;
+	};
+
+	void linearize(int factor, const Layout &layout, detail::LinearFactor &out) const;
+	void place(int variable, Layout &layout);
+	void unplace(int first_new_position, Layout &layout);
 	Status foldPending();
+	/* Builds `target` afresh: order, structure, then (if `assemble`) every factor in it. */
+	Status prepare(Layout &target, bool include_pending);
 	Status rebuild(bool include_pending);
+	void finishRebuild(bool include_pending);
+	void startBackground();
+	Status advanceBackground();
+	void switchToNext();
 	void refreshEstimates(bool all);
 	void updatePeak();
 
 	SmootherCapacities capacities_;
 	SmootherOptions options_;
-	std::unique_ptr<detail::SquareRootInformation> sri_;
+	Layout live_, next_;
 
 	int variableCount_ = 0, factorCount_ = 0;
 	std::vector<VariableType> types_;
-	std::vector<Value> linearization_, estimate_;
-	std::vector<int> position_, variableAt_;
+	std::vector<Value> estimate_;
 	std::vector<Factor> factors_;
 	std::vector<FactorState> state_;
+	std::vector<char> inNext_; /* factor is part of the factor being rebuilt in the background */
 	std::vector<int> pending_;
 	int pendingCount_ = 0;
 
@@ -143,6 +170,8 @@ private:
 	std::vector<int> amdPe_, amdIw_, amdLen_, amdNv_, amdNext_, amdLast_, amdHead_, amdElen_, amdDegree_, amdW_;
 	std::vector<int> compact_, dims_, order_;
 
+	Background background_ = Background::kIdle;
+	int assembleCursor_ = 0;
 	int updatesSinceRebuild_ = 0;
 	double lastRebuildFlops_ = 0.0;
 	SmootherStats stats_;
