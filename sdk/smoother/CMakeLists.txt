@@ -11,6 +11,7 @@ add_library(wayword_smoother
   src/dataset_solver.cpp
   src/factors.cpp
   src/incremental_smoother.cpp
+  src/odometry_composer.cpp
   src/pose_graph_2d.cpp
   src/square_root_information.cpp
   src/variables.cpp)

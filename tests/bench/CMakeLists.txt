@@ -14,3 +14,11 @@ if(WAYWORD_HAVE_SIM)
   target_link_libraries(bench_sim PRIVATE wayword::hal_sim benchmark::benchmark)
   wayword_set_warnings(bench_sim)
 endif()
+
+# The smoother against Ceres (Debian libceres-dev), when both are there.
+find_package(Ceres QUIET)
+if(TARGET wayword::smoother AND Ceres_FOUND)
+  add_executable(bench_smoother bench_smoother.cpp)
+  target_link_libraries(bench_smoother PRIVATE wayword::smoother Ceres::ceres)
+  wayword_set_warnings(bench_smoother)
+endif()

@@ -1,3 +1,4 @@
 wayword_add_gtest(smoother_test LABEL smoother
-  SOURCES dataset_test.cpp factors_test.cpp incremental_smoother_test.cpp pose_graph_2d_test.cpp
+  SOURCES dataset_test.cpp factors_test.cpp incremental_smoother_test.cpp odometry_composer_test.cpp
+    pose_graph_2d_test.cpp
   LIBRARIES wayword::smoother)

@@ -43,14 +43,23 @@ Value pointFrom(bool three_d, const Value &pose, const Value &z)
 SmootherCapacities DatasetSolver::capacitiesFor(const Dataset &dataset, std::size_t nonzeros)
 {
 	SmootherCapacities c;
-	c.variables = std::max(1, dataset.used_poses + dataset.landmark_count);
+	/* Landmark ids may be sparse (Victoria Park numbers poses and trees from one counter). */
+	std::vector<bool> seen(static_cast<std::size_t>(dataset.landmark_count), false);
+	int landmarks = 0;
+	for (const Measurement &m : dataset.measurements)
+		if ((m.kind == MeasurementKind::kPoint2InPose || m.kind == MeasurementKind::kPoint3InPose) &&
+		    !seen[static_cast<std::size_t>(m.to)]) {
+			seen[static_cast<std::size_t>(m.to)] = true;
+			++landmarks;
+		}
+	c.variables = std::max(1, dataset.used_poses + landmarks);
 	c.factors = static_cast<int>(dataset.measurements.size()) + 1;
 	/*
 	 * R of a pose graph with loops fills in to tens of blocks per row after AMD; the
 	 * arena also holds rows rewritten since the last compaction.
 	 */
 	const std::size_t dim = dataset.three_d ? 6 : 3;
-	c.nonzeros = nonzeros > 0 ? nonzeros : std::max<std::size_t>(std::size_t{1} << 20, 96 * dim * dim * static_cast<std::size_t>(c.variables));
+	c.nonzeros = nonzeros > 0 ? nonzeros : std::max<std::size_t>(std::size_t{1} << 20, 32 * dim * dim * static_cast<std::size_t>(c.variables));
 	c.front_width = 6000;
 	c.step_rows = 120;
 	return c;

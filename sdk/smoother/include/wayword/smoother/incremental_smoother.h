@@ -33,7 +33,7 @@ struct SmootherOptions {
 	/* After re-ordering, this many of the newest variables are placed last (iSAM's constrained order). */
 	int recent_last = 8;
 	/* A fold costing more than this multiple of the last rebuild's work re-orders (a rebuild) instead. */
-	double fold_cost_ratio = 4.0;
+	double fold_cost_ratio = 2.0;
 	/* Back-substitution stops where a variable's update moves by less than this (tangent units). */
 	double wildfire_threshold = 1e-6;
 	/*
