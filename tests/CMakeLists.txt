@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Tests of wayword::core and wayword::hal carry the label "portable": they are the
+# Tests of wayword::core, wayword::hal and wayword::smoother carry the label "portable": they are the
 # ones the aarch64 preset runs under qemu.
 add_library(wayword_test_support STATIC support/allocation_counter.cpp support/temp_dir.cpp)
 target_include_directories(wayword_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)

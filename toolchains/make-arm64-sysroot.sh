@@ -19,6 +19,7 @@ packages=(
   libc6-dev libstdc++-12-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libeigen3-dev libgtest-dev libgmock-dev
+  libsuitesparse-dev
 )
 stamp_text="${packages[*]}"
 stamp="$dir/.wayword-sysroot"

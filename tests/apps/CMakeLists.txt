@@ -41,11 +41,18 @@ if(TARGET wayword::smoother)
   set_tests_properties(wayword.smooth.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: wayword smooth")
   add_test(NAME wayword.smooth.incremental COMMAND wayword smooth ${square} --out ${CMAKE_CURRENT_BINARY_DIR}/square.g2o)
   set_tests_properties(wayword.smooth.incremental PROPERTIES
-    PASS_REGULAR_EXPRESSION "4 poses, 6 measurements.*incremental: final chi2 [0-9.e-]+ .*\\(3 steps\\)")
+    PASS_REGULAR_EXPRESSION "2D, 4 poses, 1 landmarks, 6 measurements.*incremental: final chi2 [0-9.e-]+, .*\\(3 steps\\)")
+  # 3D: a square loop of EDGE3 records, solved and written as VERTEX_SE3:QUAT.
+  add_test(NAME wayword.smooth.three_d COMMAND wayword smooth ${CMAKE_CURRENT_SOURCE_DIR}/../data/square_loop_3d.txt
+    --out ${CMAKE_CURRENT_BINARY_DIR}/square3d.g2o --stats ${CMAKE_CURRENT_BINARY_DIR}/square3d.json)
+  set_tests_properties(wayword.smooth.three_d PROPERTIES
+    PASS_REGULAR_EXPRESSION "3D, 4 poses, 0 landmarks, 4 measurements.*incremental: final chi2 0\\.0[0-9]+")
+  add_test(NAME wayword.smooth.bad_option COMMAND wayword smooth ${square} --relinearize-every many)
+  set_tests_properties(wayword.smooth.bad_option PROPERTIES WILL_FAIL TRUE)
   add_test(NAME wayword.smooth.batch COMMAND wayword smooth ${square} --batch)
   set_tests_properties(wayword.smooth.batch PROPERTIES PASS_REGULAR_EXPRESSION "batch: final chi2")
   add_test(NAME wayword.smooth.missing COMMAND wayword smooth /nonexistent.g2o)
   set_tests_properties(wayword.smooth.missing PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(wayword.smooth.help wayword.smooth.incremental wayword.smooth.batch wayword.smooth.missing
-    PROPERTIES LABELS "apps")
+    wayword.smooth.three_d wayword.smooth.bad_option PROPERTIES LABELS "apps")
 endif()
