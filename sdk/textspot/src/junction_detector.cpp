@@ -1,0 +1,147 @@
+#include "wayword/textspot/junction_detector.h"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+namespace wayword::textspot {
+
+namespace {
+
+/* The 16-pixel Bresenham circle of radius 3 used by FAST, clockwise from the top. */
+constexpr std::array<int, 16> kCircleX = {0, 1, 2, 3, 3, 3, 2, 1, 0, -1, -2, -3, -3, -3, -2, -1};
+constexpr std::array<int, 16> kCircleY = {-3, -3, -2, -1, 0, 1, 2, 3, 3, 3, 2, 1, 0, -1, -2, -3};
+
+/* True when `mask` (16 bits) holds 9 consecutive ones, circularly. */
+bool hasArc9(std::uint32_t mask)
+{
+	std::uint32_t m = mask | (mask << 16);
+	std::uint32_t run = m;
+	for (int k = 1; k < 9; ++k)
+		run &= m >> k;
+	return run != 0;
+}
+
+} /* namespace */
+
+JunctionDetector::JunctionDetector(const JunctionDetectorConfig &config)
+	: config_(config), pyramid_(config.max_width, config.max_height, config.levels), encoder_(config.jbp)
+{
+	keypoints_.resize(static_cast<std::size_t>(std::max(1, config.max_keypoints)));
+	visited_.assign(static_cast<std::size_t>(config.max_width) * static_cast<std::size_t>(config.max_height), 0);
+	junctions_.resize(static_cast<std::size_t>(std::max(1, config.max_junctions)));
+}
+
+int JunctionDetector::fastCorners(const GrayView &image, int margin)
+{
+	for (int i = 0; i < 16; ++i)
+		circle_[static_cast<std::size_t>(i)] = kCircleY[static_cast<std::size_t>(i)] * image.stride + kCircleX[static_cast<std::size_t>(i)];
+	const int t = config_.fast_threshold;
+	const int capacity = static_cast<int>(keypoints_.size());
+	int count = 0;
+	margin = std::max(margin, 3);
+	for (int y = margin; y < image.height - margin; ++y) {
+		const std::uint8_t *row = image.data + y * image.stride;
+		for (int x = margin; x < image.width - margin; ++x) {
+			const std::uint8_t *p = row + x;
+			const int hi = *p + t, lo = *p - t;
+			/* An arc of 9 covers at least two of the four compass pixels. */
+			const int n = p[circle_[0]], e = p[circle_[4]], s = p[circle_[8]], w = p[circle_[12]];
+			const int brighter = (n > hi) + (e > hi) + (s > hi) + (w > hi);
+			const int darker = (n < lo) + (e < lo) + (s < lo) + (w < lo);
+			if (brighter < 2 && darker < 2)
+				continue;
+			std::uint32_t bright = 0, dark = 0;
+			for (int i = 0; i < 16; ++i) {
+				const int v = p[circle_[static_cast<std::size_t>(i)]];
+				bright |= static_cast<std::uint32_t>(v > hi) << i;
+				dark |= static_cast<std::uint32_t>(v < lo) << i;
+			}
+			if (!hasArc9(bright) && !hasArc9(dark))
+				continue;
+			if (count == capacity) {
+				++stats_.dropped_keypoints;
+				continue;
+			}
+			keypoints_[static_cast<std::size_t>(count++)] = Keypoint{static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y)};
+		}
+	}
+	return count;
+}
+
+void JunctionDetector::encodePatches(const GrayView &image, int level, int keypoints)
+{
+	encoder_.setStride(image.stride);
+	const int margin = encoder_.margin();
+	const int half = config_.patch / 2;
+	std::fill_n(visited_.begin(), static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height), 0);
+	const float scale = static_cast<float>(1 << level);
+	struct Tally {
+		int count;
+		float sx, sy;
+		JunctionCode code;
+	};
+	std::array<Tally, 48> tally{};
+	for (int k = 0; k < keypoints; ++k) {
+		const Keypoint kp = keypoints_[static_cast<std::size_t>(k)];
+		const int x0 = std::max(margin, kp.x - half), x1 = std::min(image.width - margin, kp.x - half + config_.patch);
+		const int y0 = std::max(margin, kp.y - half), y1 = std::min(image.height - margin, kp.y - half + config_.patch);
+		for (Tally &t : tally)
+			t.count = 0;
+		int best = -1;
+		for (int y = y0; y < y1; ++y)
+			for (int x = x0; x < x1; ++x) {
+				std::uint8_t &seen = visited_[static_cast<std::size_t>(y * image.width + x)];
+				if (seen)
+					continue;
+				seen = 1;
+				++stats_.encoded;
+				JunctionCode code;
+				if (!encoder_.encode(image.data + y * image.stride + x, code))
+					continue;
+				Tally &t = tally[static_cast<std::size_t>(code.descriptorClass())];
+				if (t.count == 0) {
+					t.sx = t.sy = 0.0f;
+					t.code = code;
+				}
+				++t.count;
+				t.sx += static_cast<float>(x);
+				t.sy += static_cast<float>(y);
+				if (best < 0 || t.count > tally[static_cast<std::size_t>(best)].count)
+					best = code.descriptorClass();
+			}
+		if (best < 0)
+			continue;
+		if (count_ == junctions_.size()) {
+			++stats_.dropped_junctions;
+			continue;
+		}
+		const Tally &t = tally[static_cast<std::size_t>(best)];
+		Junction &j = junctions_[count_++];
+		/* Pixel centres: level pixel i covers level-0 pixels [2^l i, 2^l (i + 1)). */
+		j.x = (t.sx / static_cast<float>(t.count) + 0.5f) * scale - 0.5f;
+		j.y = (t.sy / static_cast<float>(t.count) + 0.5f) * scale - 0.5f;
+		j.level = static_cast<std::uint8_t>(level);
+		j.code = t.code;
+	}
+}
+
+bool JunctionDetector::detect(const GrayView &gray)
+{
+	stats_ = JunctionStats{};
+	count_ = 0;
+	if (!pyramid_.build(gray))
+		return false;
+	for (int level = 0; level < pyramid_.levels(); ++level) {
+		const GrayView &image = pyramid_.level(level);
+		if (image.width <= 2 * encoder_.margin() || image.height <= 2 * encoder_.margin())
+			break;
+		const int keypoints = fastCorners(image, encoder_.margin());
+		stats_.keypoints += static_cast<std::uint64_t>(keypoints);
+		encodePatches(image, level, keypoints);
+	}
+	stats_.junctions = count_;
+	return true;
+}
+
+} /* namespace wayword::textspot */

@@ -1,0 +1,169 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "allocation_counter.h"
+#include "wayword/textspot/junction_detector.h"
+
+namespace wayword::textspot {
+namespace {
+
+GrayView view(const cv::Mat &image)
+{
+	return GrayView{image.data, image.cols, image.rows, static_cast<int>(image.step)};
+}
+
+/* Dark strokes 8 px wide on white: a T (bar 40-48, stem 76-84) and an L (40-48, 112-120). */
+cv::Mat strokes()
+{
+	cv::Mat image(160, 260, CV_8UC1, cv::Scalar(235));
+	cv::rectangle(image, cv::Rect(40, 40, 80, 8), cv::Scalar(20), cv::FILLED);   /* T bar */
+	cv::rectangle(image, cv::Rect(76, 40, 8, 80), cv::Scalar(20), cv::FILLED);   /* T stem */
+	cv::rectangle(image, cv::Rect(150, 40, 8, 80), cv::Scalar(20), cv::FILLED);  /* L upright */
+	cv::rectangle(image, cv::Rect(150, 112, 80, 8), cv::Scalar(20), cv::FILLED); /* L foot */
+	return image;
+}
+
+bool encodeAt(const cv::Mat &image, int x, int y, JunctionCode &code)
+{
+	JunctionEncoder encoder;
+	encoder.setStride(static_cast<int>(image.step));
+	return encoder.encode(image.ptr<std::uint8_t>(y) + x, code);
+}
+
+TEST(JunctionEncoder, ClassifiesTCornersAndEnds)
+{
+	const cv::Mat image = strokes();
+	JunctionCode code;
+	/* Where the T's stem meets its bar: left, right and down. */
+	ASSERT_TRUE(encodeAt(image, 80, 44, code));
+	EXPECT_EQ(code.segments, 3);
+	EXPECT_EQ(code.vertical, kPointsDown);
+	EXPECT_EQ(code.horizontal, kPointsLeft | kPointsRight);
+	EXPECT_TRUE(code.pointsDownOnly());
+	/* The L's corner: up and right. */
+	ASSERT_TRUE(encodeAt(image, 154, 116, code));
+	EXPECT_EQ(code.segments, 2);
+	EXPECT_EQ(code.vertical, kPointsUp);
+	EXPECT_EQ(code.horizontal, kPointsRight);
+	EXPECT_TRUE(code.pointsUpOnly());
+	/* The top end of the L's upright: a terminal pointing down. */
+	ASSERT_TRUE(encodeAt(image, 154, 43, code));
+	EXPECT_EQ(code.segments, 1);
+	EXPECT_EQ(code.vertical, kPointsDown);
+	EXPECT_EQ(code.horizontal, kPointsNone);
+	/* The right end of the L's foot: a terminal pointing left. */
+	ASSERT_TRUE(encodeAt(image, 226, 116, code));
+	EXPECT_EQ(code.segments, 1);
+	EXPECT_EQ(code.horizontal, kPointsLeft);
+}
+
+TEST(JunctionEncoder, RejectsUniformAreasAndStraightStrokes)
+{
+	const cv::Mat image = strokes();
+	JunctionCode code;
+	EXPECT_FALSE(encodeAt(image, 15, 15, code));   /* background */
+	EXPECT_FALSE(encodeAt(image, 154, 80, code));  /* the middle of a straight stroke */
+	cv::Mat blob(60, 60, CV_8UC1, cv::Scalar(235));
+	cv::rectangle(blob, cv::Rect(10, 10, 40, 40), cv::Scalar(20), cv::FILLED);
+	EXPECT_FALSE(encodeAt(blob, 30, 30, code));    /* inside a filled area */
+	EXPECT_FALSE(encodeAt(blob, 12, 12, code));    /* a filled corner: an area, not strokes */
+}
+
+TEST(JunctionEncoder, PolarityDoesNotMatter)
+{
+	cv::Mat image = strokes();
+	cv::Mat inverted = 255 - image;
+	JunctionCode dark, light;
+	ASSERT_TRUE(encodeAt(image, 80, 44, dark));
+	ASSERT_TRUE(encodeAt(inverted, 80, 44, light));
+	EXPECT_EQ(dark.pattern, light.pattern);
+}
+
+TEST(ImagePyramid, HalvesAndSmooths)
+{
+	cv::Mat image(101, 203, CV_8UC1, cv::Scalar(100));
+	image(cv::Rect(0, 0, 100, 101)).setTo(200);
+	ImagePyramid pyramid(256, 128, 4);
+	ASSERT_TRUE(pyramid.build(view(image)));
+	EXPECT_EQ(pyramid.level(1).width, 102);
+	EXPECT_EQ(pyramid.level(1).height, 51);
+	EXPECT_EQ(pyramid.level(3).width, 26);
+	EXPECT_EQ(pyramid.level(1).at(10, 10), 200);
+	EXPECT_EQ(pyramid.level(1).at(90, 10), 100);
+	const int edge = pyramid.level(1).at(50, 10);
+	EXPECT_GT(edge, 100);
+	EXPECT_LT(edge, 200);
+	cv::Mat tooLarge(200, 300, CV_8UC1, cv::Scalar(0));
+	EXPECT_FALSE(pyramid.build(view(tooLarge)));
+}
+
+cv::Mat word(const char *text, double scale)
+{
+	cv::Mat image(200, 640, CV_8UC1, cv::Scalar(230));
+	cv::putText(image, text, cv::Point(20, 130), cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(25), 7, cv::LINE_AA);
+	return image;
+}
+
+TEST(JunctionDetector, FindsLetterTopsPointingDownAndBottomsPointingUp)
+{
+	const cv::Mat image = word("TELEFON", 2.4); /* letters about 60 px tall, strokes 7 px */
+	JunctionDetectorConfig config;
+	config.max_width = 640;
+	config.max_height = 200;
+	JunctionDetector detector(config);
+	ASSERT_TRUE(detector.detect(view(image)));
+	const auto junctions = detector.junctions();
+	ASSERT_GT(junctions.size(), 20u);
+	/* Text from y 75 to 130: tops point down, bottoms point up. */
+	int topDown = 0, bottomUp = 0, wrongWay = 0;
+	for (const Junction &j : junctions) {
+		if (j.y < 95 && j.code.pointsDownOnly())
+			++topDown;
+		if (j.y > 110 && j.code.pointsUpOnly())
+			++bottomUp;
+		if ((j.y < 90 && j.code.pointsUpOnly()) || (j.y > 115 && j.code.pointsDownOnly()))
+			++wrongWay;
+		EXPECT_GE(j.y, 60);
+		EXPECT_LE(j.y, 145);
+	}
+	EXPECT_GT(topDown, 5);
+	EXPECT_GT(bottomUp, 5);
+	EXPECT_LT(wrongWay, (topDown + bottomUp) / 3);
+	/* Nothing in an empty image. */
+	cv::Mat empty(200, 640, CV_8UC1, cv::Scalar(128));
+	ASSERT_TRUE(detector.detect(view(empty)));
+	EXPECT_EQ(detector.junctions().size(), 0u);
+}
+
+TEST(JunctionDetector, DetectAllocatesNothing)
+{
+	const cv::Mat image = word("EXIT LAB", 2.0);
+	JunctionDetectorConfig config;
+	config.max_width = 640;
+	config.max_height = 200;
+	JunctionDetector detector(config);
+	ASSERT_TRUE(detector.detect(view(image)));
+	test::AllocationScope scope;
+	for (int i = 0; i < 5; ++i)
+		ASSERT_TRUE(detector.detect(view(image)));
+	EXPECT_EQ(scope.allocations(), 0u);
+	EXPECT_GT(detector.lastStats().junctions, 0u);
+}
+
+TEST(JunctionDetector, ACapacityFullIsCountedNotOverrun)
+{
+	const cv::Mat image = word("EXIT LAB", 2.0);
+	JunctionDetectorConfig config;
+	config.max_width = 640;
+	config.max_height = 200;
+	config.max_junctions = 3;
+	config.max_keypoints = 50;
+	JunctionDetector detector(config);
+	ASSERT_TRUE(detector.detect(view(image)));
+	EXPECT_EQ(detector.junctions().size(), 3u);
+	EXPECT_GT(detector.lastStats().dropped_junctions + detector.lastStats().dropped_keypoints, 0u);
+}
+
+} /* namespace */
+} /* namespace wayword::textspot */
