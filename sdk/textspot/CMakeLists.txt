@@ -5,6 +5,7 @@ add_library(wayword_textspot
   src/image_pyramid.cpp
   src/junction.cpp
   src/junction_detector.cpp
+  src/word_proposals.cpp
 )
 add_library(wayword::textspot ALIAS wayword_textspot)
 target_include_directories(wayword_textspot PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -22,3 +22,8 @@ if(TARGET wayword::smoother AND Ceres_FOUND)
   target_link_libraries(bench_smoother PRIVATE wayword::smoother Ceres::ceres)
   wayword_set_warnings(bench_smoother)
 endif()
+
+# The text spotter's stages and proposal recall on a session (tests/bench/bench_textspot.cpp).
+add_executable(bench_textspot bench_textspot.cpp)
+target_link_libraries(bench_textspot PRIVATE wayword::textspot opencv_core opencv_imgproc opencv_imgcodecs)
+wayword_set_warnings(bench_textspot)

@@ -1,0 +1,213 @@
+#include "wayword/textspot/word_proposals.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wayword::textspot {
+
+namespace {
+
+/* Advance widths of capitals, in cap heights, for a typical sans-serif sign face. */
+float letterWidth(char c)
+{
+	switch (c) {
+	case 'I': return 0.30f;
+	case 'J': return 0.52f;
+	case 'M': return 0.92f;
+	case 'W': return 1.02f;
+	case 'E': case 'F': case 'L': case 'T': case 'Z': case 'S': case 'P': return 0.62f;
+	case ' ': return 0.35f;
+	default: return (c >= '0' && c <= '9') ? 0.62f : 0.72f;
+	}
+}
+
+/* Nominal width and narrower ones: a sign seen obliquely is foreshortened, never widened much. */
+constexpr int kWidthFactorCount = 6;
+constexpr float kWidthFactors[kWidthFactorCount] = {0.3f, 0.42f, 0.58f, 0.78f, 1.0f, 1.25f};
+
+float overlap(const Proposal &a, const Proposal &b)
+{
+	const float x0 = std::max(a.x, b.x), y0 = std::max(a.y, b.y);
+	const float x1 = std::min(a.x + a.width, b.x + b.width), y1 = std::min(a.y + a.height, b.y + b.height);
+	if (x1 <= x0 || y1 <= y0)
+		return 0.0f;
+	const float inter = (x1 - x0) * (y1 - y0);
+	return inter / (a.width * a.height + b.width * b.height - inter);
+}
+
+} /* namespace */
+
+float WordProposer::aspectOf(const std::string &word)
+{
+	float width = 0.0f;
+	for (const char c : word)
+		width += letterWidth(c);
+	return width + 0.06f * static_cast<float>(std::max<std::size_t>(word.size(), 1) - 1);
+}
+
+WordProposer::WordProposer(const ProposalConfig &config, const std::vector<std::string> &lexicon, int max_width,
+			   int max_height, int levels)
+	: config_(config), lexicon_(lexicon), levels_(std::max(1, levels))
+{
+	config_.cell = std::max(1, config_.cell);
+	for (const std::string &word : lexicon_) {
+		aspect_.push_back(aspectOf(word));
+		characters_.push_back(std::max(1, static_cast<int>(word.size())));
+	}
+	gridWidth_ = max_width / config_.cell + 2;
+	gridHeight_ = max_height / config_.cell + 2;
+	integral_.assign(static_cast<std::size_t>(levels_) * 3 * static_cast<std::size_t>(gridWidth_) * static_cast<std::size_t>(gridHeight_), 0);
+	candidates_.resize(static_cast<std::size_t>(std::max(1, config_.max_candidates)));
+	shapes_.resize(lexicon_.size() * kWidthFactorCount + 1);
+	proposals_.resize(static_cast<std::size_t>(std::max(1, config_.max_proposals)));
+}
+
+int WordProposer::sum(int level, int channel, int x0, int y0, int x1, int y1) const
+{
+	const std::int32_t *I = &integral_[(static_cast<std::size_t>(level) * 3 + static_cast<std::size_t>(channel)) *
+					   static_cast<std::size_t>(gridWidth_) * static_cast<std::size_t>(gridHeight_)];
+	auto at = [&](int x, int y) { return I[static_cast<std::size_t>(y) * static_cast<std::size_t>(gridWidth_) + static_cast<std::size_t>(x)]; };
+	return at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0);
+}
+
+void WordProposer::propose(std::span<const Junction> junctions, int width, int height)
+{
+	stats_ = ProposalStats{};
+	candidateCount_ = proposalCount_ = 0;
+	const int cell = config_.cell;
+	usedGridWidth_ = std::min(gridWidth_, width / cell + 2);
+	usedGridHeight_ = std::min(gridHeight_, height / cell + 2);
+	const std::size_t plane = static_cast<std::size_t>(gridWidth_) * static_cast<std::size_t>(gridHeight_);
+	for (int l = 0; l < levels_; ++l)
+		for (int c = 0; c < 3; ++c) {
+			std::int32_t *I = &integral_[(static_cast<std::size_t>(l) * 3 + static_cast<std::size_t>(c)) * plane];
+			for (int y = 0; y < usedGridHeight_; ++y)
+				std::fill_n(I + static_cast<std::size_t>(y) * static_cast<std::size_t>(gridWidth_), usedGridWidth_, 0);
+		}
+	/* Counts per cell (stored one cell right and down), then prefix sums. */
+	for (const Junction &j : junctions) {
+		const int l = std::min<int>(j.level, levels_ - 1);
+		const int cx = std::clamp(static_cast<int>(j.x) / cell, 0, usedGridWidth_ - 2) + 1;
+		const int cy = std::clamp(static_cast<int>(j.y) / cell, 0, usedGridHeight_ - 2) + 1;
+		const std::size_t at = static_cast<std::size_t>(cy) * static_cast<std::size_t>(gridWidth_) + static_cast<std::size_t>(cx);
+		std::int32_t *base = &integral_[static_cast<std::size_t>(l) * 3 * plane];
+		++base[at];
+		if (j.code.pointsDownOnly())
+			++base[plane + at];
+		if (j.code.pointsUpOnly())
+			++base[2 * plane + at];
+	}
+	for (int l = 0; l < levels_; ++l)
+		for (int c = 0; c < 3; ++c) {
+			std::int32_t *I = &integral_[(static_cast<std::size_t>(l) * 3 + static_cast<std::size_t>(c)) * plane];
+			for (int y = 1; y < usedGridHeight_; ++y) {
+				std::int32_t row = 0;
+				std::int32_t *line = I + static_cast<std::size_t>(y) * static_cast<std::size_t>(gridWidth_);
+				const std::int32_t *above = line - gridWidth_;
+				for (int x = 1; x < usedGridWidth_; ++x) {
+					row += line[x];
+					line[x] = above[x] + row;
+				}
+			}
+		}
+
+	const int maxX = usedGridWidth_ - 1, maxY = usedGridHeight_ - 1;
+	/* Nominal width and narrower ones: a sign seen obliquely is foreshortened, never widened much. */
+	const float *factors = kWidthFactors;
+	for (int h = config_.min_height; h <= config_.max_height; h += std::max(1, config_.height_step)) {
+		if (h > height)
+			break;
+		const int level = std::clamp(static_cast<int>(std::lround(std::log2(static_cast<double>(h) / config_.text_height_per_level))), 0,
+					     levels_ - 1);
+		const int hc = std::max(3, h / cell);
+		const int stride = std::max(1, static_cast<int>(std::lround(static_cast<float>(h) * config_.stride_fraction / static_cast<float>(cell))));
+		const int third = std::max(1, hc / 3);
+		const int ringY = std::max(1, hc / 2);
+		/* Window shapes (width in cells, characters) for this height, each tested once for all words sharing it. */
+		std::size_t shapes = 0;
+		for (std::size_t w = 0; w < lexicon_.size(); ++w)
+			for (int f = 0; f < kWidthFactorCount; ++f) {
+				const float factor = factors[f];
+				const int n = characters_[w];
+				const int wc = std::max(n, static_cast<int>(std::lround(aspect_[w] * factor * static_cast<float>(h) /
+											     static_cast<float>(cell))));
+				if (wc < maxX)
+					shapes_[shapes++] = Shape{wc, n, static_cast<int>(w)};
+			}
+		std::sort(shapes_.begin(), shapes_.begin() + static_cast<std::ptrdiff_t>(shapes),
+			  [](const Shape &a, const Shape &b) { return a.width != b.width ? a.width < b.width : a.characters < b.characters; });
+		for (std::size_t s = 0; s < shapes; ++s) {
+			if (s > 0 && shapes_[s].width == shapes_[s - 1].width && shapes_[s].characters == shapes_[s - 1].characters)
+				continue;
+			const int n = shapes_[s].characters;
+			const int wc = shapes_[s].width;
+			const std::size_t w = static_cast<std::size_t>(shapes_[s].word);
+			const int minAll = static_cast<int>(std::ceil(config_.min_junctions_per_char * static_cast<float>(n)));
+			const int minOriented = static_cast<int>(std::ceil(config_.min_oriented_per_char * static_cast<float>(n)));
+			{
+				for (int y0 = 0; y0 + hc <= maxY; y0 += stride) {
+					const int y1 = y0 + hc;
+					/* The whole band first: nothing to find in an empty row of windows. */
+					if (sum(level, 0, 0, y0, maxX, y1) < minAll)
+						continue;
+					for (int x0 = 0; x0 + wc <= maxX; x0 += stride) {
+						const int x1 = x0 + wc;
+						++stats_.windows;
+						const int all = sum(level, 0, x0, y0, x1, y1);
+						if (all < minAll)
+							continue;
+						++stats_.passed_count;
+						const int down = sum(level, 1, x0, y0, x1, y0 + third);
+						const int up = sum(level, 2, x0, y1 - third, x1, y1);
+						if (down < minOriented || up < minOriented)
+							continue;
+						++stats_.passed_oriented;
+						int cellsOk = 0;
+						const int half = y0 + hc / 2;
+						for (int c = 0; c < n; ++c) {
+							const int cx0 = x0 + c * wc / n, cx1 = x0 + (c + 1) * wc / n;
+							if (cx1 <= cx0)
+								continue;
+							if (sum(level, 1, cx0, y0, cx1, half) + sum(level, 2, cx0, half, cx1, y1) > 0)
+								++cellsOk;
+						}
+						if (static_cast<float>(cellsOk) < config_.min_character_fraction * static_cast<float>(n))
+							continue;
+						const int rx0 = std::max(0, x0 - ringY), rx1 = std::min(maxX, x1 + ringY);
+						const int ry0 = std::max(0, y0 - ringY), ry1 = std::min(maxY, y1 + ringY);
+						const int outside = sum(level, 0, rx0, ry0, rx1, ry1) - all;
+						if (static_cast<float>(outside) > config_.max_outside_ratio * static_cast<float>(all))
+							continue;
+						if (candidateCount_ == candidates_.size()) {
+							++stats_.dropped_candidates;
+							continue;
+						}
+						Proposal &p = candidates_[candidateCount_++];
+						p.x = static_cast<float>(x0 * cell);
+						p.y = static_cast<float>(y0 * cell);
+						p.width = static_cast<float>(wc * cell);
+						p.height = static_cast<float>(hc * cell);
+						p.word = static_cast<int>(w);
+						p.score = static_cast<float>(down + up) / static_cast<float>(all + outside) *
+							  static_cast<float>(cellsOk) / static_cast<float>(n);
+					}
+				}
+			}
+		}
+	}
+	stats_.candidates = candidateCount_;
+
+	/* Greedy non-maximum suppression across words: the best-supported window of a region wins. */
+	std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(candidateCount_),
+		  [](const Proposal &a, const Proposal &b) { return a.score > b.score; });
+	for (std::size_t i = 0; i < candidateCount_ && proposalCount_ < proposals_.size(); ++i) {
+		bool suppressed = false;
+		for (std::size_t k = 0; k < proposalCount_ && !suppressed; ++k)
+			suppressed = overlap(candidates_[i], proposals_[k]) > config_.nms_overlap;
+		if (!suppressed)
+			proposals_[proposalCount_++] = candidates_[i];
+	}
+	stats_.proposals = proposalCount_;
+}
+
+} /* namespace wayword::textspot */

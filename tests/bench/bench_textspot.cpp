@@ -1,0 +1,183 @@
+// bench_textspot: the text spotter's stages on the frames of a recorded or simulated
+// session, with per-stage median time and the proposal recall against the session's
+// ground-truth word quads (words.txt). Usage:
+//   bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR]
+// It prints a Table I of our own (time and counts per stage) and the recall at 50 %
+// overlap for lexicon words at least 24 px tall.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "wayword/textspot/junction_detector.h"
+#include "wayword/textspot/word_proposals.h"
+
+using namespace wayword::textspot;
+
+namespace {
+
+struct Truth {
+	std::string text;
+	float x0, y0, x1, y1; /* bounding box of the quad */
+	float height;         /* mean of the left and right edges */
+};
+
+double now()
+{
+	return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double median(std::vector<double> v)
+{
+	if (v.empty())
+		return 0.0;
+	std::sort(v.begin(), v.end());
+	return v[v.size() / 2];
+}
+
+float iou(const Proposal &p, const Truth &t)
+{
+	const float x0 = std::max(p.x, t.x0), y0 = std::max(p.y, t.y0);
+	const float x1 = std::min(p.x + p.width, t.x1), y1 = std::min(p.y + p.height, t.y1);
+	if (x1 <= x0 || y1 <= y0)
+		return 0.0f;
+	const float inter = (x1 - x0) * (y1 - y0);
+	return inter / (p.width * p.height + (t.x1 - t.x0) * (t.y1 - t.y0) - inter);
+}
+
+} /* namespace */
+
+int main(int argc, char **argv)
+{
+	if (argc < 2 || std::string(argv[1]) == "--help") {
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR]\n");
+		return argc < 2 ? 2 : 0;
+	}
+	const std::string dir = argv[1];
+	int frames = 200, every = 5;
+	std::string debug;
+	for (int i = 2; i + 1 < argc; i += 2) {
+		const std::string key = argv[i];
+		if (key == "--frames") frames = std::atoi(argv[i + 1]);
+		else if (key == "--every") every = std::max(1, std::atoi(argv[i + 1]));
+		else if (key == "--debug") debug = argv[i + 1];
+	}
+	std::vector<std::string> lexicon;
+	{
+		std::ifstream in(dir + "/lexicon.txt");
+		for (std::string line; std::getline(in, line);)
+			if (!line.empty() && line[0] != '#')
+				lexicon.push_back(line);
+	}
+	std::vector<std::pair<std::string, std::string>> rgb; /* timestamp, path */
+	{
+		std::ifstream in(dir + "/rgb.txt");
+		for (std::string line; std::getline(in, line);) {
+			if (line.empty() || line[0] == '#')
+				continue;
+			std::istringstream fields(line);
+			std::string t, path;
+			fields >> t >> path;
+			rgb.emplace_back(t, path);
+		}
+	}
+	std::map<std::string, std::vector<Truth>> truth;
+	{
+		std::ifstream in(dir + "/words.txt");
+		for (std::string line; std::getline(in, line);) {
+			if (line.empty() || line[0] == '#')
+				continue;
+			std::istringstream fields(line);
+			std::string t;
+			Truth w;
+			float u[8];
+			fields >> t >> w.text;
+			for (float &v : u)
+				fields >> v;
+			w.x0 = std::min({u[0], u[2], u[4], u[6]});
+			w.x1 = std::max({u[0], u[2], u[4], u[6]});
+			w.y0 = std::min({u[1], u[3], u[5], u[7]});
+			w.y1 = std::max({u[1], u[3], u[5], u[7]});
+			w.height = 0.5f * (std::hypot(u[6] - u[0], u[7] - u[1]) + std::hypot(u[4] - u[2], u[5] - u[3]));
+			truth[t].push_back(w);
+		}
+	}
+	if (lexicon.empty() || rgb.empty()) {
+		std::fprintf(stderr, "bench_textspot: %s has no lexicon.txt or rgb.txt entries\n", dir.c_str());
+		return 1;
+	}
+	JunctionDetectorConfig jconfig;
+	JunctionDetector detector(jconfig);
+	WordProposer proposer(ProposalConfig{}, lexicon, jconfig.max_width, jconfig.max_height, jconfig.levels);
+	std::vector<double> tJunctions, tProposals, nJunctions, nProposals, nWindows, nCandidates, nKeypoints;
+	int truths = 0, found = 0, processed = 0;
+	for (std::size_t f = 0; f < rgb.size() && processed < frames; f += static_cast<std::size_t>(every)) {
+		const cv::Mat gray = cv::imread(dir + "/" + rgb[f].second, cv::IMREAD_GRAYSCALE);
+		if (gray.empty())
+			continue;
+		++processed;
+		const GrayView view{gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
+		double t0 = now();
+		detector.detect(view);
+		double t1 = now();
+		proposer.propose(detector.junctions(), gray.cols, gray.rows);
+		double t2 = now();
+		tJunctions.push_back((t1 - t0) * 1e3);
+		tProposals.push_back((t2 - t1) * 1e3);
+		nKeypoints.push_back(static_cast<double>(detector.lastStats().keypoints));
+		nJunctions.push_back(static_cast<double>(detector.lastStats().junctions));
+		nWindows.push_back(static_cast<double>(proposer.lastStats().windows));
+		nCandidates.push_back(static_cast<double>(proposer.lastStats().candidates));
+		nProposals.push_back(static_cast<double>(proposer.proposals().size()));
+		for (const Truth &t : truth[rgb[f].first]) {
+			if (t.height < 24.0f)
+				continue;
+			++truths;
+			float best = 0.0f;
+			for (const Proposal &p : proposer.proposals())
+				best = std::max(best, iou(p, t));
+			found += best >= 0.5f;
+			if (best < 0.5f && std::getenv("BENCH_TEXTSPOT_MISSES"))
+				std::printf("miss %s %s h %.0f box %.0fx%.0f best IoU %.2f\n", rgb[f].first.c_str(), t.text.c_str(),
+					    static_cast<double>(t.height), static_cast<double>(t.x1 - t.x0), static_cast<double>(t.y1 - t.y0),
+					    static_cast<double>(best));
+		}
+		if (!debug.empty()) {
+			cv::Mat out;
+			cv::cvtColor(gray, out, cv::COLOR_GRAY2BGR);
+			for (const Junction &j : detector.junctions())
+				cv::circle(out, cv::Point(static_cast<int>(j.x), static_cast<int>(j.y)), 2,
+					   j.code.pointsDownOnly() ? cv::Scalar(0, 0, 255) : j.code.pointsUpOnly() ? cv::Scalar(255, 0, 0) : cv::Scalar(0, 160, 0),
+					   cv::FILLED);
+			for (const Truth &t : truth[rgb[f].first])
+				cv::rectangle(out, cv::Rect(static_cast<int>(t.x0), static_cast<int>(t.y0), static_cast<int>(t.x1 - t.x0),
+							    static_cast<int>(t.y1 - t.y0)), cv::Scalar(0, 200, 255), 1);
+			for (const Proposal &p : proposer.proposals()) {
+				cv::rectangle(out, cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)),
+					      cv::Scalar(0, 255, 0), 2);
+				cv::putText(out, lexicon[static_cast<std::size_t>(p.word)], cv::Point(static_cast<int>(p.x), static_cast<int>(p.y) - 3),
+					    cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 255, 0), 1);
+			}
+			cv::imwrite(debug + "/" + rgb[f].first + ".png", out);
+		}
+	}
+	std::printf("%d frames of %s (every %d)\n", processed, dir.c_str(), every);
+	std::printf("| stage | median time ms | median count |\n|---|---|---|\n");
+	std::printf("| FAST keypoints + junction encoding (4 levels) | %.2f | %.0f keypoints, %.0f junctions |\n", median(tJunctions),
+		    median(nKeypoints), median(nJunctions));
+	std::printf("| word windows (C1, C2, C3, ring) + NMS | %.2f | %.0f windows, %.0f candidates, %.0f proposals |\n",
+		    median(tProposals), median(nWindows), median(nCandidates), median(nProposals));
+	std::printf("proposal recall at IoU >= 0.5, words >= 24 px: %d / %d = %.3f\n", found, truths,
+		    truths ? static_cast<double>(found) / truths : 0.0);
+	return 0;
+}
