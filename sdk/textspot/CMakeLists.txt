@@ -1,13 +1,19 @@
 # wayword::textspot: the first paper's text spotter: junction binary patterns on a
-# Gaussian pyramid, word proposals, decoders. Depends on core only (images come in
-# as plain views), so it builds for every target.
+# Gaussian pyramid, word proposals, decoders. Detection and proposals take plain
+# image views; the decoder warps crops with OpenCV (core, imgproc).
 add_library(wayword_textspot
   src/image_pyramid.cpp
   src/junction.cpp
+  src/junction_decoder.cpp
   src/junction_detector.cpp
+  src/letter_metrics.cpp
   src/word_proposals.cpp
 )
 add_library(wayword::textspot ALIAS wayword_textspot)
 target_include_directories(wayword_textspot PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wayword_textspot PUBLIC wayword::core)
+target_link_libraries(wayword_textspot PUBLIC wayword::core opencv_core PRIVATE opencv_imgproc)
 wayword_set_warnings(wayword_textspot)
+if(TARGET opencv_freetype)
+  target_link_libraries(wayword_textspot PRIVATE opencv_freetype)
+  target_compile_definitions(wayword_textspot PRIVATE WAYWORD_HAVE_FREETYPE)
+endif()

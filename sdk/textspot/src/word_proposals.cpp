@@ -3,23 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wayword/textspot/letter_metrics.h"
+
 namespace wayword::textspot {
 
 namespace {
-
-/* Advance widths of capitals, in cap heights, for a typical sans-serif sign face. */
-float letterWidth(char c)
-{
-	switch (c) {
-	case 'I': return 0.30f;
-	case 'J': return 0.52f;
-	case 'M': return 0.92f;
-	case 'W': return 1.02f;
-	case 'E': case 'F': case 'L': case 'T': case 'Z': case 'S': case 'P': return 0.62f;
-	case ' ': return 0.35f;
-	default: return (c >= '0' && c <= '9') ? 0.62f : 0.72f;
-	}
-}
 
 /* Nominal width and narrower ones: a sign seen obliquely is foreshortened, never widened much. */
 constexpr int kWidthFactorCount = 6;
@@ -39,10 +27,7 @@ float overlap(const Proposal &a, const Proposal &b)
 
 float WordProposer::aspectOf(const std::string &word)
 {
-	float width = 0.0f;
-	for (const char c : word)
-		width += letterWidth(c);
-	return width + 0.06f * static_cast<float>(std::max<std::size_t>(word.size(), 1) - 1);
+	return wordAspect(word);
 }
 
 WordProposer::WordProposer(const ProposalConfig &config, const std::vector<std::string> &lexicon, int max_width,

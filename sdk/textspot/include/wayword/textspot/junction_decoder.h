@@ -1,0 +1,84 @@
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "wayword/core/status.h"
+#include "wayword/textspot/junction.h"
+
+namespace wayword::textspot {
+
+struct DecoderConfig {
+	int height = 30;          /* crops are warped to this height (the paper: 30 px) */
+	int max_width = 480;      /* and at most this wide */
+	float accept_score = 0.80f;  /* cosine similarity a word must reach */
+	float accept_margin = 0.03f; /* over the second-best word */
+	JunctionParams jbp = {16, 3, 5, 128, 4, true}; /* on the binarised crop: any change is an edge */
+	/*
+	 * TrueType faces the word models are rendered in (file names under
+	 * /usr/share/fonts/truetype/{liberation2,dejavu}); without OpenCV's freetype
+	 * module, OpenCV's Hershey faces are used instead (much less like sign faces).
+	 */
+	std::vector<std::string> fonts = {"LiberationSans-Regular", "LiberationSans-Bold", "DejaVuSans", "DejaVuSans-Bold",
+					  "DejaVuSansCondensed", "DejaVuSansCondensed-Bold", "LiberationSerif-Bold", "DejaVuSerif"};
+	std::vector<int> render_heights = {14, 22, 40}; /* small renderings look like distant, blurred signs */
+};
+
+struct Decoded {
+	int word = -1;        /* index into the lexicon; -1 when rejected */
+	int best = -1;        /* the best word even when rejected (for tuning and debugging) */
+	float score = 0.0f;   /* cosine similarity with the word's model */
+	float margin = 0.0f;  /* over the second-best word */
+};
+
+/*
+ * JunctionDecoder: the paper's junction decoder. A crop is warped to 30 px height
+ * and binarised (Otsu); every pixel's JBP is computed; for a candidate word of n
+ * letters the crop is cut into n letter cells by the word's letter widths and each
+ * cell is described by a 2 x 3 grid of junction counts and a histogram of the 3 x 4 x
+ * 4 junction classes (segments, vertical and horizontal pointing). The descriptor is
+ * compared (cosine) with that word's models, learned from the word rendered in
+ * several fonts at start-up and, optionally, from labelled crops. The best word wins
+ * when its score and its margin over the second pass the thresholds: rejection is
+ * tuned for precision, as the paper asks.
+ *
+ * Thread contract: thread-bound. Ownership: owns its models and scratch images.
+ */
+class JunctionDecoder
+{
+public:
+	JunctionDecoder(const std::vector<std::string> &lexicon, const DecoderConfig &config = {});
+
+	/* Adds a model of `word` (lexicon index) from a labelled grey crop. */
+	Status learn(const cv::Mat &crop, int word);
+	/* Reads a grey crop of one word. */
+	Decoded decode(const cv::Mat &crop);
+
+	const std::vector<std::string> &lexicon() const { return lexicon_; }
+	int modelCount(int word) const { return static_cast<int>(models_[static_cast<std::size_t>(word)].size()); }
+	/* Faces the models were rendered in ("hershey" when TrueType was not available). */
+	const std::vector<std::string> &renderedFaces() const { return faces_; }
+
+private:
+	static constexpr int kCellFeatures = 6 + 48;
+	using Descriptor = std::vector<float>;
+
+	/* Binarised, height-normalised crop with its per-pixel junction classes. */
+	bool prepare(const cv::Mat &crop);
+	Descriptor describe(int word) const;
+	void learnRendered(int word);
+
+	std::vector<std::string> lexicon_;
+	DecoderConfig config_;
+	JunctionEncoder encoder_;
+	std::vector<std::vector<Descriptor>> models_;
+	cv::Mat normalized_, binary_, padded_;
+	std::vector<JunctionCode> codes_;  /* per pixel of the crop (segments 0: none) */
+	std::vector<std::string> faces_;
+	int width_ = 0;
+};
+
+} /* namespace wayword::textspot */
