@@ -3,8 +3,9 @@ add_executable(wayword
   main.cpp
   command_line.cpp
   inspect_command.cpp
+  spot_command.cpp
 )
-target_link_libraries(wayword PRIVATE wayword::hal wayword::core)
+target_link_libraries(wayword PRIVATE wayword::hal wayword::textspot wayword::core opencv_imgproc opencv_imgcodecs)
 if(WAYWORD_HAVE_SIM)
   target_sources(wayword PRIVATE sim_command.cpp)
   target_link_libraries(wayword PRIVATE wayword::hal_sim opencv_imgproc opencv_imgcodecs)

@@ -11,5 +11,7 @@ namespace wayword::app {
 int inspectCommand(const std::vector<std::string> &args);
 int simCommand(const std::vector<std::string> &args);
 int smoothCommand(const std::vector<std::string> &args);
+int spotCommand(const std::vector<std::string> &args);
+int decodeCommand(const std::vector<std::string> &args);
 
 } /* namespace wayword::app */

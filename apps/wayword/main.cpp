@@ -20,6 +20,8 @@ constexpr Subcommand kSubcommands[] = {
 #ifdef WAYWORD_HAVE_SIM
 	{"sim", wayword::app::simCommand, "render a simulated Tango-like session into a replay directory"},
 #endif
+	{"spot", wayword::app::spotCommand, "spot lexicon words in a replay or in images (junction features)"},
+	{"decode", wayword::app::decodeCommand, "read word crops with the junction decoder"},
 #ifdef WAYWORD_HAVE_SMOOTHER
 	{"smooth", wayword::app::smoothCommand, "solve a SLAM dataset (iSAM or g2o format) incrementally or in batch"},
 #endif

@@ -56,3 +56,20 @@ if(TARGET wayword::smoother)
   set_tests_properties(wayword.smooth.help wayword.smooth.incremental wayword.smooth.batch wayword.smooth.missing
     wayword.smooth.three_d wayword.smooth.bad_option PROPERTIES LABELS "apps")
 endif()
+
+# wayword spot / decode: the text spotter as a user runs it.
+add_test(NAME wayword.spot.help COMMAND wayword spot --help)
+set_tests_properties(wayword.spot.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: wayword spot")
+add_test(NAME wayword.spot.no_arguments COMMAND wayword spot)
+set_tests_properties(wayword.spot.no_arguments PROPERTIES WILL_FAIL TRUE)
+add_test(NAME wayword.spot.tiny_replay COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_tiny
+  --lexicon ${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt)
+set_tests_properties(wayword.spot.tiny_replay PROPERTIES PASS_REGULAR_EXPRESSION "spot: 10 frames, [0-9]+ words accepted")
+add_test(NAME wayword.spot.replay_without_out COMMAND wayword spot ${tiny})
+set_tests_properties(wayword.spot.replay_without_out PROPERTIES WILL_FAIL TRUE)
+add_test(NAME wayword.decode.help COMMAND wayword decode --help)
+set_tests_properties(wayword.decode.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: wayword decode")
+add_test(NAME wayword.decode.missing_lexicon COMMAND wayword decode --lexicon /nonexistent/lexicon.txt crop.png)
+set_tests_properties(wayword.decode.missing_lexicon PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(wayword.spot.help wayword.spot.no_arguments wayword.spot.tiny_replay wayword.spot.replay_without_out
+  wayword.decode.help wayword.decode.missing_lexicon PROPERTIES LABELS "apps")

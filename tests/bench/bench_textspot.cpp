@@ -6,7 +6,6 @@
 // overlap for lexicon words at least 24 px tall.
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +19,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "wayword/textspot/junction_detector.h"
+#include "wayword/textspot/text_spotter.h"
 #include "wayword/textspot/word_proposals.h"
 
 using namespace wayword::textspot;
@@ -31,11 +31,6 @@ struct Truth {
 	float x0, y0, x1, y1; /* bounding box of the quad */
 	float height;         /* mean of the left and right edges */
 };
-
-double now()
-{
-	return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 double median(std::vector<double> v)
 {
@@ -60,7 +55,7 @@ float iou(const Proposal &p, const Truth &t)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -116,10 +111,17 @@ int main(int argc, char **argv)
 		std::fprintf(stderr, "bench_textspot: %s has no lexicon.txt or rgb.txt entries\n", dir.c_str());
 		return 1;
 	}
-	JunctionDetectorConfig jconfig;
-	JunctionDetector detector(jconfig);
-	WordProposer proposer(ProposalConfig{}, lexicon, jconfig.max_width, jconfig.max_height, jconfig.levels);
-	std::vector<double> tJunctions, tProposals, nJunctions, nProposals, nWindows, nCandidates, nKeypoints;
+	SpotterConfig config;
+	for (int i = 2; i + 1 < argc; i += 2) {
+		const std::string key = argv[i];
+		if (key == "--accept") config.decoder.accept_score = std::strtof(argv[i + 1], nullptr);
+		else if (key == "--margin") config.decoder.accept_margin = std::strtof(argv[i + 1], nullptr);
+	}
+	TextSpotter spotter(lexicon, config);
+	const JunctionDetector &detector = spotter.junctions();
+	const WordProposer &proposer = spotter.proposer();
+	int detections = 0, correctDetections = 0, wordTruths = 0, wordsFound = 0;
+	std::vector<double> nJunctions, nProposals, nWindows, nCandidates, nKeypoints;
 	int truths = 0, found = 0, processed = 0;
 	for (std::size_t f = 0; f < rgb.size() && processed < frames; f += static_cast<std::size_t>(every)) {
 		const cv::Mat gray = cv::imread(dir + "/" + rgb[f].second, cv::IMREAD_GRAYSCALE);
@@ -127,18 +129,33 @@ int main(int argc, char **argv)
 			continue;
 		++processed;
 		const GrayView view{gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
-		double t0 = now();
-		detector.detect(view);
-		double t1 = now();
-		proposer.propose(detector.junctions(), gray.cols, gray.rows);
-		double t2 = now();
-		tJunctions.push_back((t1 - t0) * 1e3);
-		tProposals.push_back((t2 - t1) * 1e3);
+		(void)view;
+		spotter.spot(gray);
 		nKeypoints.push_back(static_cast<double>(detector.lastStats().keypoints));
 		nJunctions.push_back(static_cast<double>(detector.lastStats().junctions));
 		nWindows.push_back(static_cast<double>(proposer.lastStats().windows));
 		nCandidates.push_back(static_cast<double>(proposer.lastStats().candidates));
 		nProposals.push_back(static_cast<double>(proposer.proposals().size()));
+		/* End to end: a detection is right when it names a visible word it overlaps by half. */
+		for (const Detection &d : spotter.detections()) {
+			++detections;
+			const Proposal box{d.quad[0], d.quad[1], d.quad[2] - d.quad[0], d.quad[7] - d.quad[1], d.word, d.score};
+			bool right = false;
+			for (const Truth &t : truth[rgb[f].first])
+				right = right || (t.text == lexicon[static_cast<std::size_t>(d.word)] && iou(box, t) >= 0.5f);
+			correctDetections += right;
+		}
+		for (const Truth &t : truth[rgb[f].first]) {
+			if (t.height < 24.0f)
+				continue;
+			++wordTruths;
+			bool read = false;
+			for (const Detection &d : spotter.detections()) {
+				const Proposal box{d.quad[0], d.quad[1], d.quad[2] - d.quad[0], d.quad[7] - d.quad[1], d.word, d.score};
+				read = read || (t.text == lexicon[static_cast<std::size_t>(d.word)] && iou(box, t) >= 0.5f);
+			}
+			wordsFound += read;
+		}
 		for (const Truth &t : truth[rgb[f].first]) {
 			if (t.height < 24.0f)
 				continue;
@@ -173,10 +190,15 @@ int main(int argc, char **argv)
 	}
 	std::printf("%d frames of %s (every %d)\n", processed, dir.c_str(), every);
 	std::printf("| stage | median time ms | median count |\n|---|---|---|\n");
-	std::printf("| FAST keypoints + junction encoding (4 levels) | %.2f | %.0f keypoints, %.0f junctions |\n", median(tJunctions),
-		    median(nKeypoints), median(nJunctions));
+	std::printf("| FAST keypoints + junction encoding (4 levels) | %.2f | %.0f keypoints, %.0f junctions |\n",
+		    spotter.junctionTimer().summary().median_ms, median(nKeypoints), median(nJunctions));
 	std::printf("| word windows (C1, C2, C3, ring) + NMS | %.2f | %.0f windows, %.0f candidates, %.0f proposals |\n",
-		    median(tProposals), median(nWindows), median(nCandidates), median(nProposals));
+		    spotter.proposalTimer().summary().median_ms, median(nWindows), median(nCandidates), median(nProposals));
+	std::printf("| junction decoder on every proposal | %.2f | %.1f accepted words per frame |\n",
+		    spotter.decodeTimer().summary().median_ms, processed ? static_cast<double>(detections) / processed : 0.0);
+	std::printf("end to end: precision %d / %d = %.3f, recall (words >= 24 px) %d / %d = %.3f\n", correctDetections, detections,
+		    detections ? static_cast<double>(correctDetections) / detections : 0.0, wordsFound, wordTruths,
+		    wordTruths ? static_cast<double>(wordsFound) / wordTruths : 0.0);
 	std::printf("proposal recall at IoU >= 0.5, words >= 24 px: %d / %d = %.3f\n", found, truths,
 		    truths ? static_cast<double>(found) / truths : 0.0);
 	return 0;

@@ -1,0 +1,281 @@
+// wayword spot / wayword decode: the text spotter on a replay, on images, or the
+// decoder alone on word crops.
+
+#include <sys/resource.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "command_line.h"
+#include "commands.h"
+#include "wayword/hal/replay_dataset.h"
+#include "wayword/textspot/text_spotter.h"
+
+namespace wayword::app {
+
+namespace {
+
+const std::vector<OptionSpec> kSpotOptions = {
+	{"lexicon", "FILE", "the task lexicon (default: REPLAY_DIR/lexicon.txt)"},
+	{"out", "DIR", "replay mode: write detections.txt and stats.json here"},
+	{"frames", "N", "replay mode: spot at most N frames (default: all)"},
+	{"every", "K", "replay mode: spot every K-th frame (default 1)"},
+	{"learn", "LIST", "add decoder models from labelled crops: lines 'CROP WORD', paths relative to LIST"},
+	{"debug-dir", "DIR", "write each frame with junctions, proposals and decoded words drawn on it"},
+	{"help", nullptr, "show this help"},
+};
+
+const std::vector<OptionSpec> kDecodeOptions = {
+	{"lexicon", "FILE", "the task lexicon (required)"},
+	{"decoder", "NAME", "junction (default; the only decoder of this revision)"},
+	{"learn", "LIST", "add models from labelled crops: lines 'CROP WORD', paths relative to LIST"},
+	{"help", nullptr, "show this help"},
+};
+
+std::string seconds(Timestamp t)
+{
+	char text[32];
+	std::snprintf(text, sizeof(text), "%lld.%06lld", static_cast<long long>(t / 1000000000),
+		      static_cast<long long>((t % 1000000000) / 1000));
+	return text;
+}
+
+Status learnList(textspot::JunctionDecoder &decoder, const std::string &list)
+{
+	std::ifstream in(list);
+	if (!in)
+		return makeError(StatusCode::kNotFound, list, ": cannot open the list of labelled crops");
+	const std::filesystem::path base = std::filesystem::path(list).parent_path();
+	int number = 0, learned = 0;
+	for (std::string line; std::getline(in, line);) {
+		++number;
+		if (line.empty() || line[0] == '#')
+			continue;
+		std::istringstream fields(line);
+		std::string crop, word;
+		if (!(fields >> crop >> word))
+			return makeError(StatusCode::kParseError, list, ":", number, ": expected 'CROP WORD'");
+		const auto &lexicon = decoder.lexicon();
+		const auto it = std::find(lexicon.begin(), lexicon.end(), word);
+		if (it == lexicon.end())
+			return makeError(StatusCode::kParseError, list, ":", number, ": '", word, "' is not in the lexicon");
+		const cv::Mat image = cv::imread((base / crop).string(), cv::IMREAD_GRAYSCALE);
+		if (image.empty())
+			return makeError(StatusCode::kIoError, list, ":", number, ": cannot read ", (base / crop).string());
+		WAYWORD_RETURN_IF_ERROR(decoder.learn(image, static_cast<int>(it - lexicon.begin())));
+		++learned;
+	}
+	std::fprintf(stderr, "learned %d labelled crops from %s\n", learned, list.c_str());
+	return Status::ok();
+}
+
+void drawDebug(const cv::Mat &gray, const textspot::TextSpotter &spotter, const std::string &path)
+{
+	cv::Mat out;
+	cv::cvtColor(gray, out, cv::COLOR_GRAY2BGR);
+	for (const textspot::Junction &j : spotter.junctions().junctions())
+		cv::circle(out, cv::Point(static_cast<int>(j.x), static_cast<int>(j.y)), 2,
+			   j.code.pointsDownOnly() ? cv::Scalar(0, 0, 255) : j.code.pointsUpOnly() ? cv::Scalar(255, 0, 0) : cv::Scalar(0, 160, 0),
+			   cv::FILLED);
+	for (const textspot::Proposal &p : spotter.proposer().proposals())
+		cv::rectangle(out, cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)),
+			      cv::Scalar(0, 200, 255), 1);
+	for (const textspot::Detection &d : spotter.detections()) {
+		const cv::Rect box(static_cast<int>(d.quad[0]), static_cast<int>(d.quad[1]), static_cast<int>(d.quad[2] - d.quad[0]),
+				   static_cast<int>(d.quad[7] - d.quad[1]));
+		cv::rectangle(out, box, cv::Scalar(0, 255, 0), 2);
+		cv::putText(out, spotter.lexicon()[static_cast<std::size_t>(d.word)], cv::Point(box.x, box.y - 4), cv::FONT_HERSHEY_SIMPLEX,
+			    0.6, cv::Scalar(0, 255, 0), 2);
+	}
+	cv::imwrite(path, out);
+}
+
+void printTiming(std::FILE *out, const char *indent, const StageTimer &timer, const char *suffix)
+{
+	const TimingSummary t = timer.summary();
+	std::fprintf(out, "%s\"%s\": {\"median_ms\": %.3f, \"p99_ms\": %.3f, \"max_ms\": %.3f}%s\n", indent, timer.name().c_str(), t.median_ms,
+		     t.p99_ms, t.max_ms, suffix);
+}
+
+} /* namespace */
+
+int spotCommand(const std::vector<std::string> &args)
+{
+	static const char *kUsage = "REPLAY_DIR --out DIR [--lexicon FILE]  |  --lexicon FILE IMAGE...";
+	static const char *kDescription =
+		"Spots the words of a task lexicon: junction binary patterns on a Gaussian pyramid, word\n"
+		"windows (the first paper's Algorithm 1) and the junction decoder. On a replay directory\n"
+		"it writes detections.txt ('t TEXT score u0 v0 .. u3 v3') and stats.json; on images it\n"
+		"prints one line per accepted word: 'IMAGE TEXT score u0 v0 u1 v1 u2 v2 u3 v3'.";
+	int exitCode = 0;
+	const std::optional<CommandLine> line = parseCommand({"spot", kUsage, kDescription, kSpotOptions}, args, exitCode);
+	if (!line)
+		return exitCode;
+	if (line->positional().empty()) {
+		std::fprintf(stderr, "wayword spot: expected a REPLAY_DIR or IMAGE files (see --help)\n");
+		return 2;
+	}
+	const std::string first = line->positional()[0];
+	const bool replay = std::filesystem::is_directory(first);
+	if (replay && (!line->value("out") || line->positional().size() != 1)) {
+		std::fprintf(stderr, "wayword spot: a replay needs --out DIR and no other argument\n");
+		return 2;
+	}
+	std::string lexiconPath = line->value("lexicon").value_or(replay ? first + "/lexicon.txt" : "");
+	if (lexiconPath.empty()) {
+		std::fprintf(stderr, "wayword spot: images need --lexicon FILE\n");
+		return 2;
+	}
+	Expected<std::vector<std::string>> lexicon = textspot::readLexicon(lexiconPath);
+	if (!lexicon) {
+		std::fprintf(stderr, "wayword spot: %s\n", lexicon.status().toString().c_str());
+		return 1;
+	}
+	textspot::TextSpotter spotter(*lexicon);
+	if (const auto list = line->value("learn")) {
+		Status learned = learnList(spotter.decoder(), *list);
+		if (!learned) {
+			std::fprintf(stderr, "wayword spot: %s\n", learned.toString().c_str());
+			return 1;
+		}
+	}
+	const std::optional<std::string> debug = line->value("debug-dir");
+	if (debug)
+		std::filesystem::create_directories(*debug);
+
+	if (!replay) {
+		for (const std::string &path : line->positional()) {
+			const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
+			if (gray.empty() || !spotter.spot(gray)) {
+				std::fprintf(stderr, "wayword spot: %s: cannot read, or larger than 1280x720\n", path.c_str());
+				return 1;
+			}
+			for (const textspot::Detection &d : spotter.detections()) {
+				std::printf("%s %s %.3f", path.c_str(), (*lexicon)[static_cast<std::size_t>(d.word)].c_str(), static_cast<double>(d.score));
+				for (const float v : d.quad)
+					std::printf(" %.1f", static_cast<double>(v));
+				std::printf("\n");
+			}
+			if (debug)
+				drawDebug(gray, spotter, *debug + "/" + std::filesystem::path(path).stem().string() + ".png");
+		}
+		return 0;
+	}
+
+	Expected<hal::ReplayDataset> dataset = hal::ReplayDataset::open(first);
+	if (!dataset) {
+		std::fprintf(stderr, "wayword spot: %s\n", dataset.status().toString().c_str());
+		return 1;
+	}
+	const std::string out = *line->value("out");
+	std::filesystem::create_directories(out);
+	std::ofstream detections(out + "/detections.txt");
+	detections << "# words accepted by the junction spotter\n# timestamp TEXT score u0 v0 u1 v1 u2 v2 u3 v3\n";
+	const Expected<double> everyValue = line->number("every", 1), limitValue = line->number("frames", 1e12);
+	if (!everyValue || !limitValue || *everyValue < 1 || *limitValue < 1) {
+		std::fprintf(stderr, "wayword spot: --every and --frames take positive whole numbers\n");
+		return 2;
+	}
+	const long every = static_cast<long>(*everyValue);
+	const long limit = static_cast<long>(*limitValue);
+	long frames = 0, accepted = 0, proposals = 0;
+	const auto &rgb = dataset->rgb();
+	for (std::size_t i = 0; i < rgb.size() && frames < limit; i += static_cast<std::size_t>(every)) {
+		const std::string path = first + "/" + rgb[i].path;
+		const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
+		if (gray.empty() || !spotter.spot(gray)) {
+			std::fprintf(stderr, "\nwayword spot: %s: cannot read, or larger than 1280x720\n", path.c_str());
+			return 1;
+		}
+		++frames;
+		proposals += static_cast<long>(spotter.proposer().proposals().size());
+		for (const textspot::Detection &d : spotter.detections()) {
+			++accepted;
+			detections << seconds(rgb[i].timestamp) << ' ' << (*lexicon)[static_cast<std::size_t>(d.word)] << ' ' << d.score;
+			for (const float v : d.quad)
+				detections << ' ' << v;
+			detections << '\n';
+		}
+		if (debug)
+			drawDebug(gray, spotter, *debug + "/" + seconds(rgb[i].timestamp) + ".png");
+		if (frames % 20 == 0)
+			std::fprintf(stderr, "\rspot: frame %ld of %zu, %ld words accepted", frames, (rgb.size() + static_cast<std::size_t>(every) - 1) / static_cast<std::size_t>(every), accepted);
+	}
+	std::fprintf(stderr, "\rspot: %ld frames, %ld words accepted, %.1f proposals per frame\n", frames, accepted,
+		     frames ? static_cast<double>(proposals) / static_cast<double>(frames) : 0.0);
+	struct rusage usage {};
+	getrusage(RUSAGE_SELF, &usage);
+	std::FILE *stats = std::fopen((out + "/stats.json").c_str(), "w");
+	if (!stats || !detections) {
+		std::fprintf(stderr, "wayword spot: cannot write into %s\n", out.c_str());
+		return 1;
+	}
+	std::fprintf(stats, "{\n  \"frames\": %ld,\n  \"detections\": %ld,\n  \"proposals_per_frame\": %.2f,\n  \"dropped_detections\": %llu,\n",
+		     frames, accepted, frames ? static_cast<double>(proposals) / static_cast<double>(frames) : 0.0,
+		     static_cast<unsigned long long>(spotter.dropped()));
+	std::fprintf(stats, "  \"stages\": {\n");
+	printTiming(stats, "    ", spotter.junctionTimer(), ",");
+	printTiming(stats, "    ", spotter.proposalTimer(), ",");
+	printTiming(stats, "    ", spotter.decodeTimer(), "");
+	std::fprintf(stats, "  },\n  \"peak_rss_kib\": %ld\n}\n", usage.ru_maxrss);
+	std::fclose(stats);
+	return 0;
+}
+
+int decodeCommand(const std::vector<std::string> &args)
+{
+	static const char *kUsage = "--lexicon FILE [--learn LIST] CROP...";
+	static const char *kDescription =
+		"Reads word crops with the junction decoder: prints 'CROP WORD score' per crop, '-' for a\n"
+		"crop it rejects. Models are rendered from the lexicon in TrueType faces at start-up;\n"
+		"--learn adds models from labelled crops.";
+	int exitCode = 0;
+	const std::optional<CommandLine> line = parseCommand({"decode", kUsage, kDescription, kDecodeOptions}, args, exitCode);
+	if (!line)
+		return exitCode;
+	const std::optional<std::string> lexiconPath = line->value("lexicon");
+	if (!lexiconPath || line->positional().empty()) {
+		std::fprintf(stderr, "wayword decode: expected --lexicon FILE and at least one CROP\n");
+		return 2;
+	}
+	if (const auto decoder = line->value("decoder"); decoder && *decoder != "junction") {
+		std::fprintf(stderr, "wayword decode: --decoder '%s': this revision has the junction decoder only\n", decoder->c_str());
+		return 2;
+	}
+	Expected<std::vector<std::string>> lexicon = textspot::readLexicon(*lexiconPath);
+	if (!lexicon) {
+		std::fprintf(stderr, "wayword decode: %s\n", lexicon.status().toString().c_str());
+		return 1;
+	}
+	textspot::JunctionDecoder decoder(*lexicon);
+	if (const auto list = line->value("learn")) {
+		Status learned = learnList(decoder, *list);
+		if (!learned) {
+			std::fprintf(stderr, "wayword decode: %s\n", learned.toString().c_str());
+			return 1;
+		}
+	}
+	int failures = 0;
+	for (const std::string &path : line->positional()) {
+		const cv::Mat crop = cv::imread(path, cv::IMREAD_GRAYSCALE);
+		if (crop.empty()) {
+			std::fprintf(stderr, "wayword decode: %s: cannot read the image\n", path.c_str());
+			++failures;
+			continue;
+		}
+		const textspot::Decoded d = decoder.decode(crop);
+		std::printf("%s %s %.3f\n", path.c_str(), d.word >= 0 ? (*lexicon)[static_cast<std::size_t>(d.word)].c_str() : "-",
+			    static_cast<double>(d.score));
+	}
+	return failures ? 1 : 0;
+}
+
+} /* namespace wayword::app */

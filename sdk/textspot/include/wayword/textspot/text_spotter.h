@@ -1,0 +1,73 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "wayword/core/stage_timer.h"
+#include "wayword/core/status.h"
+#include "wayword/textspot/junction_decoder.h"
+#include "wayword/textspot/junction_detector.h"
+#include "wayword/textspot/word_proposals.h"
+
+namespace wayword::textspot {
+
+/* An accepted word in a frame: what detections.txt records. */
+struct Detection {
+	int word = -1;
+	float score = 0.0f;
+	std::array<float, 8> quad{}; /* u0 v0 .. u3 v3: top-left, top-right, bottom-right, bottom-left */
+};
+
+struct SpotterConfig {
+	JunctionDetectorConfig junctions;
+	ProposalConfig proposals;
+	DecoderConfig decoder;
+	int max_detections = 32;
+};
+
+/*
+ * TextSpotter: one frame in, accepted lexicon words out, by the junction path of the
+ * first paper: junctions on the pyramid, word windows, the junction decoder on each
+ * window. Timing of each stage is kept (median, p99, max).
+ *
+ * Thread contract: thread-bound (the spotter thread). Ownership: owns its stages;
+ * detections() is valid until the next spot().
+ */
+class TextSpotter
+{
+public:
+	TextSpotter(const std::vector<std::string> &lexicon, const SpotterConfig &config = {});
+
+	/* An 8-bit grey frame; false when it exceeds the configured size. */
+	bool spot(const cv::Mat &gray);
+
+	std::span<const Detection> detections() const { return {detections_.data(), count_}; }
+	const std::vector<std::string> &lexicon() const { return decoder_.lexicon(); }
+	JunctionDecoder &decoder() { return decoder_; }
+	const JunctionDetector &junctions() const { return detector_; }
+	const WordProposer &proposer() const { return proposer_; }
+	const StageTimer &junctionTimer() const { return junctionTimer_; }
+	const StageTimer &proposalTimer() const { return proposalTimer_; }
+	const StageTimer &decodeTimer() const { return decodeTimer_; }
+	std::uint64_t dropped() const { return dropped_; } /* accepted words over max_detections */
+
+private:
+	SpotterConfig config_;
+	JunctionDetector detector_;
+	WordProposer proposer_;
+	JunctionDecoder decoder_;
+	std::vector<Detection> detections_;
+	std::size_t count_ = 0;
+	std::uint64_t dropped_ = 0;
+	StageTimer junctionTimer_{"junctions", 4096}, proposalTimer_{"proposals", 4096}, decodeTimer_{"decode", 4096};
+};
+
+/* Reads a lexicon file: one word or phrase a line, '#' comments; errors name the line. */
+Expected<std::vector<std::string>> readLexicon(const std::string &path);
+
+} /* namespace wayword::textspot */

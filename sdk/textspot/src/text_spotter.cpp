@@ -1,0 +1,102 @@
+#include "wayword/textspot/text_spotter.h"
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+
+namespace wayword::textspot {
+
+TextSpotter::TextSpotter(const std::vector<std::string> &lexicon, const SpotterConfig &config)
+	: config_(config), detector_(config.junctions),
+	  proposer_(config.proposals, lexicon, config.junctions.max_width, config.junctions.max_height, config.junctions.levels),
+	  decoder_(lexicon, config.decoder)
+{
+	detections_.resize(static_cast<std::size_t>(std::max(1, config.max_detections)));
+}
+
+bool TextSpotter::spot(const cv::Mat &gray)
+{
+	count_ = 0;
+	if (gray.empty() || gray.type() != CV_8UC1)
+		return false;
+	const GrayView view{gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
+	{
+		StageTimer::Scope timed(junctionTimer_);
+		if (!detector_.detect(view))
+			return false;
+	}
+	{
+		StageTimer::Scope timed(proposalTimer_);
+		proposer_.propose(detector_.junctions(), gray.cols, gray.rows);
+	}
+	StageTimer::Scope timed(decodeTimer_);
+	for (const Proposal &p : proposer_.proposals()) {
+		const cv::Rect box = cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
+				     cv::Rect(0, 0, gray.cols, gray.rows);
+		if (box.width < 4 || box.height < 4)
+			continue;
+		const Decoded d = decoder_.decode(gray(box));
+		if (d.word < 0)
+			continue;
+		/* One detection per word and place: a better-scored overlapping one replaces it. */
+		bool merged = false;
+		for (std::size_t k = 0; k < count_ && !merged; ++k) {
+			Detection &other = detections_[k];
+			const cv::Rect otherBox(static_cast<int>(other.quad[0]), static_cast<int>(other.quad[1]),
+						static_cast<int>(other.quad[2] - other.quad[0]), static_cast<int>(other.quad[7] - other.quad[1]));
+			if (other.word == d.word && (otherBox & box).area() > 0) {
+				merged = true;
+				if (d.score <= other.score)
+					continue;
+				other.score = d.score;
+				other.quad = {static_cast<float>(box.x), static_cast<float>(box.y), static_cast<float>(box.x + box.width),
+					      static_cast<float>(box.y), static_cast<float>(box.x + box.width), static_cast<float>(box.y + box.height),
+					      static_cast<float>(box.x), static_cast<float>(box.y + box.height)};
+			}
+		}
+		if (merged)
+			continue;
+		if (count_ == detections_.size()) {
+			++dropped_;
+			continue;
+		}
+		Detection &det = detections_[count_++];
+		det.word = d.word;
+		det.score = d.score;
+		det.quad = {static_cast<float>(box.x), static_cast<float>(box.y), static_cast<float>(box.x + box.width),
+			    static_cast<float>(box.y), static_cast<float>(box.x + box.width), static_cast<float>(box.y + box.height),
+			    static_cast<float>(box.x), static_cast<float>(box.y + box.height)};
+	}
+	return true;
+}
+
+Expected<std::vector<std::string>> readLexicon(const std::string &path)
+{
+	std::ifstream in(path);
+	if (!in)
+		return makeError(StatusCode::kNotFound, path, ": cannot open the lexicon");
+	std::vector<std::string> words;
+	int number = 0;
+	for (std::string line; std::getline(in, line);) {
+		++number;
+		while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back())))
+			line.pop_back();
+		std::size_t first = 0;
+		while (first < line.size() && std::isspace(static_cast<unsigned char>(line[first])))
+			++first;
+		line = line.substr(first);
+		if (line.empty() || line[0] == '#')
+			continue;
+		for (const char c : line)
+			if (!std::isprint(static_cast<unsigned char>(c)))
+				return makeError(StatusCode::kParseError, path, ":", number, ": a lexicon entry holds a non-printable character");
+		if (std::find(words.begin(), words.end(), line) != words.end())
+			return makeError(StatusCode::kParseError, path, ":", number, ": '", line, "' is listed twice");
+		words.push_back(line);
+	}
+	if (words.empty())
+		return makeError(StatusCode::kParseError, path, ": the lexicon holds no word");
+	return words;
+}
+
+} /* namespace wayword::textspot */
