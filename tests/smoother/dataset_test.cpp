@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <set>
 
+#include "shared_data.h"
 #include "temp_dir.h"
 #include "wayword/smoother/dataset.h"
 
@@ -11,12 +12,10 @@ namespace {
 
 std::string shared(const std::string &relative)
 {
-	return std::string(WAYWORD_SHARED_DATA_DIR) + "/slam/" + relative;
+	return test::sharedDataPath("slam/" + relative);
 }
 
-#define SKIP_WITHOUT(path)                                                                     \
-	if (!std::filesystem::exists(path))                                                    \
-	GTEST_SKIP() << path << " is absent: the shared SLAM datasets are not on this machine"
+#define SKIP_WITHOUT(path) WAYWORD_SKIP_WITHOUT(path)
 
 TEST(Dataset, ReadsManhattan)
 {

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "allocation_counter.h"
+#include "shared_data.h"
 #include "temp_dir.h"
 #include "wayword/smoother/dataset_solver.h"
 #include "wayword/smoother/incremental_smoother.h"
@@ -17,12 +18,10 @@ namespace {
 
 std::string shared(const std::string &relative)
 {
-	return std::string(WAYWORD_SHARED_DATA_DIR) + "/slam/" + relative;
+	return test::sharedDataPath("slam/" + relative);
 }
 
-#define SKIP_WITHOUT(path)                                                                     \
-	if (!std::filesystem::exists(path))                                                    \
-	GTEST_SKIP() << path << " is absent: the shared SLAM datasets are not on this machine"
+#define SKIP_WITHOUT(path) WAYWORD_SKIP_WITHOUT(path)
 
 /* Feeds a dataset pose by pose, as `wayword smooth` does. */
 double runIncremental(const Dataset &dataset, const SmootherOptions &options)

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "shared_data.h"
 #include "wayword/textspot/junction_decoder.h"
 
 namespace wayword::textspot {
@@ -51,9 +52,8 @@ TEST(JunctionDecoder, RejectsWhatIsNotAWord)
 
 TEST(JunctionDecoder, ReadsThePapersLabCropsAfterLearningItsTrainingCrops)
 {
-	const std::string root = std::string(WAYWORD_SHARED_DATA_DIR) + "/scenetext/hcw_lexicon_word_crops/lab_dataset";
-	if (!std::filesystem::exists(root + "/train"))
-		GTEST_SKIP() << root << " is absent: the shared scene-text crops are not on this machine";
+	const std::string root = test::sharedDataPath("scenetext/hcw_lexicon_word_crops/lab_dataset");
+	WAYWORD_SKIP_WITHOUT(root + "/train");
 	/* File names start with the class: 0 FOUR, 1 SCORE, 2 AND, 3 SEVEN (all_list.txt). */
 	JunctionDecoder decoder(kLexicon);
 	auto label = [](const std::filesystem::path &file) { return std::stoi(file.filename().string().substr(0, 1)); };

@@ -349,32 +349,26 @@ Status IncrementalSmoother::prepare(Layout &target, bool include_pending)
 		return s == FactorState::kActive || (include_pending && s == FactorState::kPending);
 	};
 
-	/* Variable adjacency (compact numbers), without duplicates or the diagonal. */
+	/* Variable adjacency (compact numbers), without duplicates or the diagonal: count, then fill. */
+	auto forEachPair = [&](auto &&visit) {
+		for (int id = 0; id < factorCount_; ++id) {
+			if (!inSet(id))
+				continue;
+			const Factor &f = factors_[static_cast<std::size_t>(id)];
+			const int arity = factorArity(f.kind);
+			for (int a = 0; a < arity; ++a)
+				for (int b = 0; b < arity; ++b)
+					if (a != b)
+						visit(compact_[static_cast<std::size_t>(f.variables[static_cast<std::size_t>(a)])],
+						      compact_[static_cast<std::size_t>(f.variables[static_cast<std::size_t>(b)])]);
+		}
+	};
 	std::fill_n(adjacencyStart_.begin(), n + 1, 0);
-	for (int id = 0; id < factorCount_; ++id) {
-		if (!inSet(id))
-			continue;
-		const Factor &f = factors_[static_cast<std::size_t>(id)];
-		const int arity = factorArity(f.kind);
-		for (int a = 0; a < arity; ++a)
-			adjacencyStart_[static_cast<std::size_t>(compact_[static_cast<std::size_t>(f.variables[static_cast<std::size_t>(a)])]) + 1] += arity - 1;
-	}
+	forEachPair([&](int ca, int) { ++adjacencyStart_[static_cast<std::size_t>(ca) + 1]; });
 	for (int c = 0; c < n; ++c)
 		adjacencyStart_[static_cast<std::size_t>(c) + 1] += adjacencyStart_[static_cast<std::size_t>(c)];
 	std::copy_n(adjacencyStart_.begin(), n, amdW_.begin()); /* fill cursors */
-	for (int id = 0; id < factorCount_; ++id) {
-		if (!inSet(id))
-			continue;
-		const Factor &f = factors_[static_cast<std::size_t>(id)];
-		const int arity = factorArity(f.kind);
-		for (int a = 0; a < arity; ++a)
-			for (int b = 0; b < arity; ++b)
-				if (a != b) {
-					const int ca = compact_[static_cast<std::size_t>(f.variables[static_cast<std::size_t>(a)])];
-					const int cb = compact_[static_cast<std::size_t>(f.variables[static_cast<std::size_t>(b)])];
-					adjacency_[static_cast<std::size_t>(amdW_[static_cast<std::size_t>(ca)]++)] = cb;
-				}
-	}
+	forEachPair([&](int ca, int cb) { adjacency_[static_cast<std::size_t>(amdW_[static_cast<std::size_t>(ca)]++)] = cb; });
 	/* Deduplicate each row in place (amdHead_ serves as a marker). */
 	std::fill_n(amdHead_.begin(), n, -1);
 	int written = 0;
