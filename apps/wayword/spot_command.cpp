@@ -29,13 +29,14 @@ const std::vector<OptionSpec> kSpotOptions = {
 	{"frames", "N", "replay mode: spot at most N frames (default: all)"},
 	{"every", "K", "replay mode: spot every K-th frame (default 1)"},
 	{"learn", "LIST", "add decoder models from labelled crops: lines 'CROP WORD', paths relative to LIST"},
+	{"decoder", "NAME", "junction (default) or tesseract (the paper's comparison; where libtesseract is)"},
 	{"debug-dir", "DIR", "write each frame with junctions, proposals and decoded words drawn on it"},
 	{"help", nullptr, "show this help"},
 };
 
 const std::vector<OptionSpec> kDecodeOptions = {
 	{"lexicon", "FILE", "the task lexicon (required)"},
-	{"decoder", "NAME", "junction (default; the only decoder of this revision)"},
+	{"decoder", "NAME", "junction (default) or tesseract (the paper's comparison; where libtesseract is)"},
 	{"learn", "LIST", "add models from labelled crops: lines 'CROP WORD', paths relative to LIST"},
 	{"help", nullptr, "show this help"},
 };
@@ -140,6 +141,19 @@ int spotCommand(const std::vector<std::string> &args)
 		return 1;
 	}
 	textspot::TextSpotter spotter(*lexicon);
+	if (const auto decoder = line->value("decoder"); decoder && *decoder != "junction") {
+#ifdef WAYWORD_HAVE_TESSERACT
+		Status loaded = *decoder == "tesseract" ? spotter.useTesseract()
+							: makeError(StatusCode::kInvalidArgument, "--decoder '", *decoder, "' is not junction or tesseract");
+		if (!loaded) {
+			std::fprintf(stderr, "wayword spot: %s\n", loaded.toString().c_str());
+			return loaded.code() == StatusCode::kInvalidArgument ? 2 : 1;
+		}
+#else
+		std::fprintf(stderr, "wayword spot: --decoder '%s': this build has the junction decoder only\n", decoder->c_str());
+		return 2;
+#endif
+	}
 	if (const auto list = line->value("learn")) {
 		Status learned = learnList(spotter.decoder(), *list);
 		if (!learned) {
@@ -232,7 +246,7 @@ int spotCommand(const std::vector<std::string> &args)
 
 int decodeCommand(const std::vector<std::string> &args)
 {
-	static const char *kUsage = "--lexicon FILE [--learn LIST] CROP...";
+	static const char *kUsage = "--lexicon FILE [--decoder junction|tesseract] [--learn LIST] CROP...";
 	static const char *kDescription =
 		"Reads word crops with the junction decoder: prints 'CROP WORD score' per crop, '-' for a\n"
 		"crop it rejects. Models are rendered from the lexicon in TrueType faces at start-up;\n"
@@ -246,10 +260,17 @@ int decodeCommand(const std::vector<std::string> &args)
 		std::fprintf(stderr, "wayword decode: expected --lexicon FILE and at least one CROP\n");
 		return 2;
 	}
-	if (const auto decoder = line->value("decoder"); decoder && *decoder != "junction") {
-		std::fprintf(stderr, "wayword decode: --decoder '%s': this revision has the junction decoder only\n", decoder->c_str());
+	const std::string decoderName = line->value("decoder").value_or("junction");
+	if (decoderName != "junction" && decoderName != "tesseract") {
+		std::fprintf(stderr, "wayword decode: --decoder '%s' is not junction or tesseract\n", decoderName.c_str());
 		return 2;
 	}
+#ifndef WAYWORD_HAVE_TESSERACT
+	if (decoderName == "tesseract") {
+		std::fprintf(stderr, "wayword decode: --decoder tesseract: this build has the junction decoder only\n");
+		return 2;
+	}
+#endif
 	Expected<std::vector<std::string>> lexicon = textspot::readLexicon(*lexiconPath);
 	if (!lexicon) {
 		std::fprintf(stderr, "wayword decode: %s\n", lexicon.status().toString().c_str());
@@ -263,6 +284,17 @@ int decodeCommand(const std::vector<std::string> &args)
 			return 1;
 		}
 	}
+#ifdef WAYWORD_HAVE_TESSERACT
+	std::unique_ptr<textspot::TesseractDecoder> tesseract;
+	if (decoderName == "tesseract") {
+		Expected<std::unique_ptr<textspot::TesseractDecoder>> created = textspot::TesseractDecoder::create(*lexicon);
+		if (!created) {
+			std::fprintf(stderr, "wayword decode: %s\n", created.status().toString().c_str());
+			return 1;
+		}
+		tesseract = std::move(*created);
+	}
+#endif
 	int failures = 0;
 	for (const std::string &path : line->positional()) {
 		const cv::Mat crop = cv::imread(path, cv::IMREAD_GRAYSCALE);
@@ -271,7 +303,11 @@ int decodeCommand(const std::vector<std::string> &args)
 			++failures;
 			continue;
 		}
+#ifdef WAYWORD_HAVE_TESSERACT
+		const textspot::Decoded d = tesseract ? tesseract->decode(crop) : decoder.decode(crop);
+#else
 		const textspot::Decoded d = decoder.decode(crop);
+#endif
 		std::printf("%s %s %.3f\n", path.c_str(), d.word >= 0 ? (*lexicon)[static_cast<std::size_t>(d.word)].c_str() : "-",
 			    static_cast<double>(d.score));
 	}

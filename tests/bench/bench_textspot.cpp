@@ -55,7 +55,7 @@ float iou(const Proposal &p, const Truth &t)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--decoder junction|tesseract]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -118,6 +118,18 @@ int main(int argc, char **argv)
 		else if (key == "--margin") config.decoder.accept_margin = std::strtof(argv[i + 1], nullptr);
 	}
 	TextSpotter spotter(lexicon, config);
+	for (int i = 2; i + 1 < argc; i += 2)
+		if (std::string(argv[i]) == "--decoder" && std::string(argv[i + 1]) == "tesseract") {
+#ifdef WAYWORD_HAVE_TESSERACT
+			if (!spotter.useTesseract()) {
+				std::fprintf(stderr, "bench_textspot: cannot load Tesseract\n");
+				return 1;
+			}
+#else
+			std::fprintf(stderr, "bench_textspot: built without Tesseract\n");
+			return 2;
+#endif
+		}
 	const JunctionDetector &detector = spotter.junctions();
 	const WordProposer &proposer = spotter.proposer();
 	int detections = 0, correctDetections = 0, wordTruths = 0, wordsFound = 0;
@@ -194,7 +206,7 @@ int main(int argc, char **argv)
 		    spotter.junctionTimer().summary().median_ms, median(nKeypoints), median(nJunctions));
 	std::printf("| word windows (C1, C2, C3, ring) + NMS | %.2f | %.0f windows, %.0f candidates, %.0f proposals |\n",
 		    spotter.proposalTimer().summary().median_ms, median(nWindows), median(nCandidates), median(nProposals));
-	std::printf("| junction decoder on every proposal | %.2f | %.1f accepted words per frame |\n",
+	std::printf("| decoder on every proposal | %.2f | %.1f accepted words per frame |\n",
 		    spotter.decodeTimer().summary().median_ms, processed ? static_cast<double>(detections) / processed : 0.0);
 	std::printf("end to end: precision %d / %d = %.3f, recall (words >= 24 px) %d / %d = %.3f\n", correctDetections, detections,
 		    detections ? static_cast<double>(correctDetections) / detections : 0.0, wordsFound, wordTruths,

@@ -35,7 +35,11 @@ bool TextSpotter::spot(const cv::Mat &gray)
 				     cv::Rect(0, 0, gray.cols, gray.rows);
 		if (box.width < 4 || box.height < 4)
 			continue;
+#ifdef WAYWORD_HAVE_TESSERACT
+		const Decoded d = tesseract_ ? tesseract_->decode(gray(box)) : decoder_.decode(gray(box));
+#else
 		const Decoded d = decoder_.decode(gray(box));
+#endif
 		if (d.word < 0)
 			continue;
 		/* One detection per word and place: a better-scored overlapping one replaces it. */
@@ -69,6 +73,17 @@ bool TextSpotter::spot(const cv::Mat &gray)
 	}
 	return true;
 }
+
+#ifdef WAYWORD_HAVE_TESSERACT
+Status TextSpotter::useTesseract(const TesseractConfig &config)
+{
+	Expected<std::unique_ptr<TesseractDecoder>> created = TesseractDecoder::create(lexicon(), config);
+	if (!created)
+		return created.status();
+	tesseract_ = std::move(*created);
+	return Status::ok();
+}
+#endif
 
 Expected<std::vector<std::string>> readLexicon(const std::string &path)
 {

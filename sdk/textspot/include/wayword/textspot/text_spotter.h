@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -12,6 +13,9 @@
 #include "wayword/core/status.h"
 #include "wayword/textspot/junction_decoder.h"
 #include "wayword/textspot/junction_detector.h"
+#ifdef WAYWORD_HAVE_TESSERACT
+#include "wayword/textspot/tesseract_decoder.h"
+#endif
 #include "wayword/textspot/word_proposals.h"
 
 namespace wayword::textspot {
@@ -49,6 +53,10 @@ public:
 	std::span<const Detection> detections() const { return {detections_.data(), count_}; }
 	const std::vector<std::string> &lexicon() const { return decoder_.lexicon(); }
 	JunctionDecoder &decoder() { return decoder_; }
+#ifdef WAYWORD_HAVE_TESSERACT
+	/* Decodes proposals with Tesseract instead of the junction decoder (loads the model now). */
+	Status useTesseract(const TesseractConfig &config = {});
+#endif
 	const JunctionDetector &junctions() const { return detector_; }
 	const WordProposer &proposer() const { return proposer_; }
 	const StageTimer &junctionTimer() const { return junctionTimer_; }
@@ -61,6 +69,9 @@ private:
 	JunctionDetector detector_;
 	WordProposer proposer_;
 	JunctionDecoder decoder_;
+#ifdef WAYWORD_HAVE_TESSERACT
+	std::unique_ptr<TesseractDecoder> tesseract_;
+#endif
 	std::vector<Detection> detections_;
 	std::size_t count_ = 0;
 	std::uint64_t dropped_ = 0;
