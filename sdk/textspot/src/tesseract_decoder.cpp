@@ -6,6 +6,9 @@
 #include <opencv2/imgproc.hpp>
 #include <tesseract/baseapi.h>
 
+/* OpenMP's runtime call, weak: present when libgomp is loaded (Tesseract brings it). */
+extern "C" void omp_set_max_active_levels(int) __attribute__((weak));
+
 namespace wayword::textspot {
 
 TesseractDecoder::TesseractDecoder(const std::vector<std::string> &lexicon, const TesseractConfig &config)
@@ -22,6 +25,13 @@ TesseractDecoder::~TesseractDecoder()
 Expected<std::unique_ptr<TesseractDecoder>> TesseractDecoder::create(const std::vector<std::string> &lexicon,
 									const TesseractConfig &config)
 {
+	/*
+	 * One thread, as the spotter's budget assumes: Tesseract's OpenMP teams would spin
+	 * on every core (4x slower here). The environment is read before main(), so the
+	 * runtime is told directly, when the process has one (libtesseract brings libgomp).
+	 */
+	if (omp_set_max_active_levels)
+		omp_set_max_active_levels(0);
 	std::unique_ptr<TesseractDecoder> decoder(new TesseractDecoder(lexicon, config));
 	const char *path = config.data_path.empty() ? nullptr : config.data_path.c_str();
 	if (decoder->api_->Init(path, config.language.c_str(), tesseract::OEM_LSTM_ONLY) != 0)
