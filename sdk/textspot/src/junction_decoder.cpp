@@ -105,6 +105,7 @@ float cosine(const std::vector<float> &a, const std::vector<float> &b)
 
 } /* namespace */
 
+#ifdef WAYWORD_HAVE_FREETYPE
 namespace {
 
 std::string fontFile(const std::string &face)
@@ -120,6 +121,7 @@ std::string fontFile(const std::string &face)
 }
 
 } /* namespace */
+#endif
 
 void JunctionDecoder::learnRendered(int word)
 {
