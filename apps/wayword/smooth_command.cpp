@@ -112,31 +112,28 @@ int smoothCommand(const std::vector<std::string> &args)
 			return 2;
 		}
 	}
+	/* Numeric options through CommandLine::number, which names the option in its error. */
+	const Expected<double> backgroundFlops = line->number("background-flops", 2e7);
+	const Expected<double> relinearizeEvery = line->number("relinearize-every", 100);
+	const Expected<double> nonzerosValue = line->number("nonzeros", 0);
+	for (const Expected<double> *parsed : {&backgroundFlops, &relinearizeEvery, &nonzerosValue})
+		if (!*parsed) {
+			std::fprintf(stderr, "wayword smooth: %s\n", parsed->status().message().c_str());
+			return 2;
+		}
+	if (!(*backgroundFlops >= 0.0)) {
+		std::fprintf(stderr, "wayword smooth: --background-flops must not be negative\n");
+		return 2;
+	}
+	for (const auto &[key, value] : {std::pair{"relinearize-every", *relinearizeEvery}, std::pair{"nonzeros", *nonzerosValue}})
+		if (value < 0.0 || value != std::floor(value)) {
+			std::fprintf(stderr, "wayword smooth: --%s %g is not a non-negative integer\n", key, value);
+			return 2;
+		}
 	smoother::SmootherOptions options;
-	std::size_t nonzeros = 0;
-	if (const auto text = line->value("background-flops")) {
-		char *end = nullptr;
-		options.background_flops_per_update = std::strtod(text->c_str(), &end);
-		if (end == text->c_str() || *end != '\0' || !(options.background_flops_per_update >= 0.0)) {
-			std::fprintf(stderr, "wayword smooth: --background-flops '%s' is not a non-negative number\n", text->c_str());
-			return 2;
-		}
-	}
-	for (const char *key : {"relinearize-every", "nonzeros"}) {
-		const auto text = line->value(key);
-		if (!text)
-			continue;
-		char *end = nullptr;
-		const long long value = std::strtoll(text->c_str(), &end, 10);
-		if (end == text->c_str() || *end != '\0' || value < 0) {
-			std::fprintf(stderr, "wayword smooth: --%s '%s' is not a non-negative integer\n", key, text->c_str());
-			return 2;
-		}
-		if (std::string(key) == "nonzeros")
-			nonzeros = static_cast<std::size_t>(value);
-		else
-			options.relinearize_every = static_cast<int>(value);
-	}
+	options.background_flops_per_update = *backgroundFlops;
+	options.relinearize_every = static_cast<int>(*relinearizeEvery);
+	const auto nonzeros = static_cast<std::size_t>(*nonzerosValue);
 	Expected<smoother::Dataset> dataset = smoother::readDataset(line->positional()[0], noise);
 	if (!dataset) {
 		std::fprintf(stderr, "wayword smooth: %s\n", dataset.status().toString().c_str());
@@ -158,9 +155,6 @@ int smoothCommand(const std::vector<std::string> &args)
 	double slowestFoldMs = 0.0, slowestRebuildMs = 0.0;
 	if (batch) {
 		StageTimer::Scope timed(stepTimer);
-		Status added = solver.addMeasurements(total);
-		if (!added)
-			return fail(added);
 		if (!dataset->three_d) {
 			/* 2D: the independent reference, Levenberg-Marquardt with sparse Cholesky. */
 			batch2D = smoother::initialEstimate2D(*dataset, total);
@@ -169,9 +163,11 @@ int smoothCommand(const std::vector<std::string> &args)
 				return fail(report.status());
 			iterations = report->iterations;
 		} else {
-			added = solveByRelinearizing(solver, iterations);
-			if (!added)
-				return fail(added);
+			Status solved = solver.addMeasurements(total);
+			if (solved)
+				solved = solveByRelinearizing(solver, iterations);
+			if (!solved)
+				return fail(solved);
 		}
 	} else {
 		const std::vector<std::size_t> steps = smoother::poseSteps(*dataset);
@@ -183,7 +179,7 @@ int smoothCommand(const std::vector<std::string> &args)
 			Status status = solver.addMeasurements(end);
 			if (status)
 				status = solver.smoother().update();
-			/* The last step ends with a full relinearisation, as iSAM's does. */
+			/* On request the last step ends with a full relinearisation, as iSAM's batch step. */
 			if (status && end == total && line->has("final-relinearize"))
 				status = solver.smoother().relinearize();
 			if (!status) {
