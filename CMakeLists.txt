@@ -37,6 +37,10 @@ find_package(Eigen3 3.3 NO_MODULE)
 
 add_subdirectory(sdk)
 add_subdirectory(hal)
+# The pipeline joins the SDK's components to the HAL's sources.
+if(TARGET wayword::mapping)
+  add_subdirectory(sdk/pipeline)
+endif()
 if(WAYWORD_BUILD_APPS)
   add_subdirectory(apps)
 endif()

@@ -13,5 +13,6 @@ int simCommand(const std::vector<std::string> &args);
 int smoothCommand(const std::vector<std::string> &args);
 int spotCommand(const std::vector<std::string> &args);
 int decodeCommand(const std::vector<std::string> &args);
+int runCommand(const std::vector<std::string> &args);
 
 } /* namespace wayword::app */

@@ -22,6 +22,9 @@ constexpr Subcommand kSubcommands[] = {
 #endif
 	{"spot", wayword::app::spotCommand, "spot lexicon words in a replay or in images (junction features)"},
 	{"decode", wayword::app::decodeCommand, "read word crops with the junction decoder"},
+#ifdef WAYWORD_HAVE_PIPELINE
+	{"run", wayword::app::runCommand, "text-SLAM end to end on a replay or the simulated device"},
+#endif
 #ifdef WAYWORD_HAVE_SMOOTHER
 	{"smooth", wayword::app::smoothCommand, "solve a SLAM dataset (iSAM or g2o format) incrementally or in batch"},
 #endif

@@ -199,7 +199,10 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop)
 	result.best = bestWord;
 	result.score = std::max(best, 0.0f);
 	result.margin = best - std::max(second, 0.0f);
-	if (bestWord >= 0 && best >= config_.accept_score && result.margin >= config_.accept_margin)
+	/* Short words carry few letter cells of evidence: textures pass as them far more often. */
+	const bool shortWord = bestWord >= 0 && static_cast<int>(lexicon_[static_cast<std::size_t>(bestWord)].size()) <= config_.short_word_letters;
+	const float needed = shortWord ? std::max(config_.accept_score, config_.short_word_score) : config_.accept_score;
+	if (bestWord >= 0 && best >= needed && result.margin >= config_.accept_margin)
 		result.word = bestWord;
 	return result;
 }

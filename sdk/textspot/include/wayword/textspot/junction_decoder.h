@@ -16,6 +16,12 @@ struct DecoderConfig {
 	int max_width = 480;      /* and at most this wide */
 	float accept_score = 0.80f;  /* cosine similarity a word must reach */
 	float accept_margin = 0.03f; /* over the second-best word */
+	/*
+	 * Words of at most short_word_letters letters must reach short_word_score: on the
+	 * simulated session 3-letter words were 90 % of the false positives at 0.80.
+	 */
+	int short_word_letters = 3;
+	float short_word_score = 0.80f;
 	JunctionParams jbp = {16, 3, 5, 128, 4, true}; /* on the binarised crop: any change is an edge */
 	/*
 	 * TrueType faces the word models are rendered in (file names under

@@ -1,0 +1,400 @@
+// wayword run: text-SLAM end to end on a replay or the simulated device, with the
+// result files of REPLAY_FORMAT.md, pictures and a report.
+
+#include <sys/resource.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "command_line.h"
+#include "commands.h"
+#include "run_evaluation.h"
+#include "svg_plot.h"
+#include "wayword/hal/open_source.h"
+#include "wayword/hal/replay_dataset.h"
+#include "wayword/pipeline/pipeline.h"
+#include "wayword/smoother/odometry_composer.h"
+#ifdef WAYWORD_HAVE_SIM
+#include "wayword/hal/sim/sim_source.h"
+#endif
+
+namespace wayword::app {
+
+namespace {
+
+const std::vector<OptionSpec> kRunOptions = {
+	{"out", "DIR", "write the results here (required)"},
+	{"config", "FILE", "pipeline configuration (YAML; docs/CONFIGURATION.md); omitted keys keep their defaults"},
+	{"write-config", "FILE", "write the configuration in effect (defaults and --config) and exit"},
+	{"paced", nullptr, "replay at real time (as a live device would deliver) instead of as fast as possible"},
+	{"decoder", "NAME", "junction (default) or tesseract: overrides spotter.decoder"},
+	{"quiet", nullptr, "no progress line"},
+	{"help", nullptr, "show this help"},
+};
+
+std::string seconds(Timestamp t)
+{
+	char text[32];
+	std::snprintf(text, sizeof(text), "%lld.%06lld", static_cast<long long>(t / 1000000000),
+		      static_cast<long long>((t % 1000000000) / 1000));
+	return text;
+}
+
+void writePose(std::FILE *out, Timestamp t, const Eigen::Isometry3d &T)
+{
+	const Eigen::Quaterniond q(T.rotation());
+	std::fprintf(out, "%s %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", seconds(t).c_str(), T.translation().x(), T.translation().y(),
+		     T.translation().z(), q.x(), q.y(), q.z(), q.w());
+}
+
+/* detections.txt, written on the publisher thread as words are accepted. */
+class DetectionWriter final : public pipeline::PipelineSink
+{
+public:
+	explicit DetectionWriter(std::FILE *out) : out_(out) {}
+	void onPose(Timestamp, const Eigen::Isometry3d &) override {}
+	void onDetection(const mapping::WordObservation &d) override
+	{
+		std::fprintf(out_, "%s %s %.3f", seconds(d.timestamp).c_str(), d.text.view().data(), static_cast<double>(d.score));
+		for (const float v : d.quad)
+			std::fprintf(out_, " %.1f", static_cast<double>(v));
+		std::fprintf(out_, "\n");
+	}
+	void onLandmark(const pipeline::LandmarkState &) override { ++landmarkUpdates_; }
+	void onMapComplete(Timestamp) override { ++maps_; }
+	std::uint64_t landmarkUpdates() const { return landmarkUpdates_; }
+	std::uint64_t maps() const { return maps_; }
+
+private:
+	std::FILE *out_;
+	std::uint64_t landmarkUpdates_ = 0, maps_ = 0;
+};
+
+struct Progress {
+	bool quiet = false;
+};
+
+void showProgress(void *context, double streamSeconds, std::uint64_t frames, std::uint64_t detections)
+{
+	if (static_cast<Progress *>(context)->quiet)
+		return;
+	std::fprintf(stderr, "\rrun: %.0f s of the session, %llu frames spotted, %llu words accepted   ", streamSeconds,
+		     static_cast<unsigned long long>(frames), static_cast<unsigned long long>(detections));
+}
+
+void timing(std::FILE *out, const StageTimer &timer, const char *suffix)
+{
+	const TimingSummary t = timer.summary();
+	std::fprintf(out, "    \"%s\": {\"count\": %llu, \"median_ms\": %.3f, \"p99_ms\": %.3f, \"max_ms\": %.3f}%s\n", timer.name().c_str(),
+		     static_cast<unsigned long long>(t.count), t.median_ms, t.p99_ms, t.max_ms, suffix);
+}
+
+/* The 3-sigma bound of the VIO alone: its noise model composed along the keyframes. */
+std::vector<double> vioSigmaBounds(const mapping::TextMapper &mapper)
+{
+	std::vector<double> bounds;
+	smoother::OdometryComposer composer(smoother::VariableType::kPose3);
+	const auto keyframes = mapper.keyframes();
+	for (std::size_t k = 0; k < keyframes.size(); ++k) {
+		if (k > 0) {
+			const Eigen::Isometry3d relative = keyframes[k - 1].vio.inverse() * keyframes[k].vio;
+			const Eigen::Quaterniond q(relative.rotation());
+			(void)composer.add(smoother::pose3Value(relative.translation(), q),
+					   mapping::vioRelativeCovariance(keyframes[k - 1].vio, keyframes[k].vio, mapper.config().vio, false));
+		}
+		bounds.push_back(k == 0 ? 0.0 : 3.0 * std::sqrt(composer.covariance().topLeftCorner<3, 3>().trace()));
+	}
+	return bounds;
+}
+
+} /* namespace */
+
+int runCommand(const std::vector<std::string> &args)
+{
+	static const char *kUsage = "SOURCE --out DIR [--config FILE] [--paced] [--decoder junction|tesseract]";
+	static const char *kDescription =
+		"Runs text-SLAM on SOURCE, a replay directory or the simulated device ('sim:' or\n"
+		"'sim:seed=3,laps=2'): the spotter, mapper and publisher threads of the pipeline, the\n"
+		"device VIO corrected by text landmarks in the incremental smoother. Writes into DIR:\n"
+		"trajectory.txt, odometry_used.txt, detections.txt, landmarks.txt, stats.json; where\n"
+		"ground truth exists also report.txt, trajectory.svg (from above, with the landmarks)\n"
+		"and error.svg (error over time with the smoother's 3-sigma bound).";
+	int exitCode = 0;
+	const std::optional<CommandLine> line = parseCommand({"run", kUsage, kDescription, kRunOptions}, args, exitCode);
+	if (!line)
+		return exitCode;
+	pipeline::PipelineConfig config;
+	if (const auto path = line->value("config")) {
+		Expected<pipeline::PipelineConfig> read = pipeline::readPipelineConfig(*path);
+		if (!read) {
+			std::fprintf(stderr, "wayword run: %s\n", read.status().toString().c_str());
+			return 1;
+		}
+		config = std::move(*read);
+	}
+	if (const auto decoder = line->value("decoder"))
+		config.decoder = *decoder;
+	if (Status valid = pipeline::validatePipelineConfig(config); !valid) {
+		std::fprintf(stderr, "wayword run: %s\n", valid.toString().c_str());
+		return 2;
+	}
+	if (const auto path = line->value("write-config")) {
+		Status written = pipeline::writePipelineConfig(*path, config);
+		if (!written) {
+			std::fprintf(stderr, "wayword run: %s\n", written.toString().c_str());
+			return 1;
+		}
+		std::printf("wrote %s\n", path->c_str());
+		return 0;
+	}
+	if (line->positional().size() != 1 || !line->value("out")) {
+		std::fprintf(stderr, "wayword run: expected one SOURCE and --out DIR (see --help)\n");
+		return 2;
+	}
+	std::string uri = line->positional()[0];
+	const bool directory = std::filesystem::is_directory(uri);
+	GroundTruth truth;
+	if (directory) {
+		Expected<hal::ReplayDataset> dataset = hal::ReplayDataset::open(uri);
+		if (!dataset) {
+			std::fprintf(stderr, "wayword run: %s\n", dataset.status().toString().c_str());
+			return 1;
+		}
+		truth.poses = dataset->groundTruth();
+		truth.landmarks = dataset->landmarksGt();
+		uri = "replay:" + uri;
+	}
+	if (line->has("paced"))
+		uri += uri.rfind("replay:", 0) == 0 ? "?speed=1" : "";
+	Expected<std::unique_ptr<hal::Source>> source = hal::openSource(uri);
+	if (!source) {
+		std::fprintf(stderr, "wayword run: %s\n", source.status().toString().c_str());
+		return 1;
+	}
+	Expected<std::unique_ptr<pipeline::Pipeline>> created = pipeline::Pipeline::create(**source, config);
+	if (!created) {
+		std::fprintf(stderr, "wayword run: %s\n", created.status().toString().c_str());
+		return 1;
+	}
+	pipeline::Pipeline &run = **created;
+	const std::string out = *line->value("out");
+	std::filesystem::create_directories(out);
+	std::FILE *detections = std::fopen((out + "/detections.txt").c_str(), "w");
+	if (!detections) {
+		std::fprintf(stderr, "wayword run: cannot write into %s\n", out.c_str());
+		return 1;
+	}
+	std::fprintf(detections, "# words accepted by the spotter\n# timestamp TEXT score u0 v0 u1 v1 u2 v2 u3 v3\n");
+	DetectionWriter writer(detections);
+	run.addSink(&writer);
+	Progress progress{line->has("quiet")};
+	const Status status = run.run(showProgress, &progress);
+	std::fclose(detections);
+	if (!progress.quiet)
+		std::fprintf(stderr, "\n");
+	if (!status) {
+		std::fprintf(stderr, "wayword run: %s\n", status.toString().c_str());
+		return 1;
+	}
+#ifdef WAYWORD_HAVE_SIM
+	if (auto *sim = dynamic_cast<hal::sim::SimSource *>(source->get())) {
+		truth.poses = sim->groundTruth();
+		truth.landmarks = sim->landmarks();
+	}
+#endif
+	const mapping::TextMapper &mapper = run.mapper();
+	const auto frames = mapper.frames();
+
+	std::FILE *trajectory = std::fopen((out + "/trajectory.txt").c_str(), "w");
+	std::FILE *odometry = std::fopen((out + "/odometry_used.txt").c_str(), "w");
+	std::FILE *landmarks = std::fopen((out + "/landmarks.txt").c_str(), "w");
+	if (!trajectory || !odometry || !landmarks) {
+		std::fprintf(stderr, "wayword run: cannot write into %s\n", out.c_str());
+		return 1;
+	}
+	std::fprintf(trajectory, "# text-SLAM estimate of T_world_camera at every RGB frame\n# timestamp tx ty tz qx qy qz qw\n");
+	std::fprintf(odometry, "# the VIO poses the run used, at the same times\n# timestamp tx ty tz qx qy qz qw\n");
+	for (std::size_t i = 0; i < frames.size(); ++i) {
+		writePose(trajectory, frames[i].timestamp, mapper.framePose(static_cast<int>(i)));
+		writePose(odometry, frames[i].timestamp, frames[i].vio);
+	}
+	std::fprintf(landmarks, "# text landmarks: world position (m) and marginal variances (m^2)\n# id TEXT x y z sxx syy szz\n");
+	for (const mapping::TextLandmark &l : mapper.landmarks()) {
+		Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(std::nan(""));
+		(void)mapper.landmarkCovariance(l.id, covariance);
+		const Eigen::Vector3d p = mapper.landmarkPosition(l.id);
+		std::fprintf(landmarks, "%d %s %.4f %.4f %.4f %.6g %.6g %.6g\n", l.id, l.text.view().data(), p.x(), p.y(), p.z(), covariance(0, 0),
+			     covariance(1, 1), covariance(2, 2));
+	}
+	std::fclose(trajectory);
+	std::fclose(odometry);
+	std::fclose(landmarks);
+
+	const pipeline::PipelineStats &s = run.stats();
+	const mapping::MapperStats &ms = mapper.stats();
+	const TrajectoryEvaluation te = evaluateTrajectory(mapper, truth);
+	const MapEvaluation me = evaluateMap(mapper, truth, (*source)->info().lexicon);
+	struct rusage usage {};
+	getrusage(RUSAGE_SELF, &usage);
+
+	std::FILE *stats = std::fopen((out + "/stats.json").c_str(), "w");
+	if (!stats) {
+		std::fprintf(stderr, "wayword run: cannot write into %s\n", out.c_str());
+		return 1;
+	}
+	std::fprintf(stats, "{\n  \"source\": \"%s\",\n  \"decoder\": \"%s\",\n  \"wall_seconds\": %.3f,\n  \"stream_seconds\": %.3f,\n",
+		     uri.c_str(), config.decoder.c_str(), s.wall_seconds, s.stream_seconds);
+	std::fprintf(stats, "  \"faster_than_real_time\": %.2f,\n  \"flow_control\": \"%s\",\n",
+		     s.wall_seconds > 0 ? s.stream_seconds / s.wall_seconds : 0.0, s.flow_blocking ? "block" : "drop");
+	std::fprintf(stats, "  \"stages\": {\n");
+	timing(stats, run.spotter().junctionTimer(), ",");
+	timing(stats, run.spotter().proposalTimer(), ",");
+	timing(stats, run.spotter().decodeTimer(), ",");
+	timing(stats, run.spotTimer(), ",");
+	timing(stats, run.depthTimer(), ",");
+	timing(stats, run.mapTimer(), ",");
+	timing(stats, mapper.updateTimer(), ",");
+	timing(stats, run.latencyTimer(), "");
+	std::fprintf(stats, "  },\n  \"counts\": {\n");
+	const std::pair<const char *, std::uint64_t> counts[] = {
+		{"rgb_frames", s.rgb_frames}, {"depth_frames", s.depth_frames}, {"vio_poses", s.vio_poses},
+		{"spotted_frames", s.spotted_frames}, {"detections", s.detections},
+		{"frames_without_depth", s.frames_without_depth}, {"frames_without_vio", s.frames_without_vio},
+		{"frames_dropped_spotter", s.frames_dropped_spotter}, {"words_dropped", s.words_dropped},
+		{"events_dropped", s.events_dropped}, {"updates_dropped", s.updates_dropped}, {"source_pool_drops", s.source_pool_drops},
+		{"spot_failures", s.spot_failures}, {"words_no_depth", s.words_no_depth}, {"words_depth_edge", s.words_depth_edge},
+		{"words_bad_quad", s.words_bad_quad}, {"mapper_errors", s.mapper_errors}, {"published_updates", s.published_updates},
+		{"proposals_dropped_detections", run.spotter().dropped()},
+		{"keyframes", ms.keyframes}, {"observations", ms.observations}, {"observations_without_point", ms.observations_without_point},
+		{"observations_unknown_frame", ms.observations_unknown_frame}, {"measurements", ms.measurements},
+		{"loop_closures", ms.loop_closures}, {"rejected_associations", ms.rejected_associations},
+		{"duplicate_in_frame", ms.duplicate_in_frame}, {"candidates_created", ms.candidates_created},
+		{"candidates_promoted", ms.candidates_promoted}, {"candidates_expired", ms.candidates_expired},
+		{"candidates_evicted", ms.candidates_evicted}, {"landmarks", mapper.landmarks().size()}, {"vio_jumps", ms.vio_jumps},
+		{"frames_over_capacity", ms.frames_over_capacity}, {"landmarks_over_capacity", ms.landmarks_over_capacity},
+		{"log_over_capacity", ms.log_over_capacity}, {"smoother_errors", ms.smoother_errors},
+		{"smoother_rejected_factors", mapper.smoother().stats().rejected_factors},
+	};
+	for (std::size_t i = 0; i < std::size(counts); ++i)
+		std::fprintf(stats, "    \"%s\": %llu%s\n", counts[i].first, static_cast<unsigned long long>(counts[i].second),
+			     i + 1 < std::size(counts) ? "," : "");
+	std::fprintf(stats, "  },\n");
+	if (!truth.empty())
+		std::fprintf(stats,
+			     "  \"evaluation\": {\"ate_slam_m\": %.4f, \"ate_vio_m\": %.4f, \"ate_ratio\": %.3f, \"relative_error_slam\": %.4f, "
+			     "\"relative_error_vio\": %.4f, \"signs\": %d, \"mapped_signs\": %d, \"duplicates\": %d, \"spurious\": %d, "
+			     "\"median_landmark_error_m\": %.4f, \"wrong_loop_closures\": %d},\n",
+			     te.ate_slam, te.ate_vio, te.ate_vio > 0 ? te.ate_slam / te.ate_vio : 0.0, te.relative_slam, te.relative_vio, me.signs,
+			     me.mapped_signs, me.duplicates, me.spurious, me.median_error, me.wrong_loop_closures);
+	std::fprintf(stats, "  \"peak_rss_kib\": %ld\n}\n", usage.ru_maxrss);
+	std::fclose(stats);
+
+	std::printf("run: %llu frames in %.1f s (%.1fx real time), %llu words accepted, %zu landmarks, %llu loop closures, "
+		    "%llu associations rejected by the gate\n",
+		    static_cast<unsigned long long>(s.spotted_frames), s.wall_seconds, s.wall_seconds > 0 ? s.stream_seconds / s.wall_seconds : 0.0,
+		    static_cast<unsigned long long>(s.detections), mapper.landmarks().size(), static_cast<unsigned long long>(ms.loop_closures),
+		    static_cast<unsigned long long>(ms.rejected_associations));
+	if (truth.empty()) {
+		std::printf("run: results in %s (no ground truth: no report or plots)\n", out.c_str());
+		return 0;
+	}
+
+	/* Pictures: the run from above (the paper's Fig. 8) and the error over time (Fig. 9). */
+	SvgPlot top("Trajectories from above: VIO alone, text-SLAM, ground truth", "x (m)", "y (m)", true);
+	SvgPlot::Points gt, vio, slam;
+	for (const hal::VioPose &p : truth.poses)
+		gt.emplace_back(p.T_world_camera.translation[0], p.T_world_camera.translation[1]);
+	for (std::size_t i = 0; i < frames.size(); ++i) {
+		vio.emplace_back(frames[i].vio.translation().x(), frames[i].vio.translation().y());
+		const Eigen::Vector3d p = mapper.framePose(static_cast<int>(i)).translation();
+		slam.emplace_back(p.x(), p.y());
+	}
+	top.addLine(gt, "#222222", 1.0, "ground truth");
+	top.addLine(vio, "#3b7dd8", 1.0, "VIO alone");
+	top.addLine(slam, "#e4572e", 1.2, "text-SLAM");
+	SvgPlot::Points signs, mapped;
+	for (const hal::LandmarkTruth &l : truth.landmarks)
+		signs.emplace_back(l.position[0], l.position[1]);
+	top.addMarkers(signs, "#222222", 5, "true signs", true);
+	for (const mapping::TextLandmark &l : mapper.landmarks()) {
+		const Eigen::Vector3d p = mapper.landmarkPosition(l.id);
+		mapped.emplace_back(p.x(), p.y());
+		top.addLabel(p.x(), p.y(), std::string(l.text.view()), "#a02c10");
+	}
+	top.addMarkers(mapped, "#e4572e", 3, "text landmarks");
+	Status wroteTop = top.write(out + "/trajectory.svg");
+
+	SvgPlot error("Position error over time, with 3-sigma bounds", "time (s)", "error (m)", false, 960, 420);
+	SvgPlot::Points slamError, vioError, slamUpper, vioUpper, zeroSlam, zeroVio;
+	const std::vector<double> vioBounds = vioSigmaBounds(mapper);
+	const auto keyframes = mapper.keyframes();
+	for (std::size_t k = 0; k < keyframes.size(); k += std::max<std::size_t>(1, keyframes.size() / 600)) {
+		const double t = toSeconds(keyframes[k].timestamp - frames.front().timestamp);
+		Eigen::Matrix3d covariance;
+		if (mapper.keyframePositionCovariance(static_cast<int>(k), covariance)) {
+			zeroSlam.emplace_back(t, 0.0);
+			slamUpper.emplace_back(t, 3.0 * std::sqrt(covariance.trace()));
+		}
+		zeroVio.emplace_back(t, 0.0);
+		vioUpper.emplace_back(t, vioBounds[k]);
+	}
+	for (const FrameError &f : te.frames)
+		slamError.emplace_back(f.t, f.slam), vioError.emplace_back(f.t, f.vio);
+	error.addBand(zeroVio, vioUpper, "#3b7dd8", 0.15, "VIO 3-sigma");
+	error.addBand(zeroSlam, slamUpper, "#e4572e", 0.25, "text-SLAM 3-sigma");
+	error.addLine(vioError, "#3b7dd8", 1.2, "VIO alone");
+	error.addLine(slamError, "#e4572e", 1.2, "text-SLAM");
+	Status wroteError = error.write(out + "/error.svg");
+
+	std::FILE *report = std::fopen((out + "/report.txt").c_str(), "w");
+	if (!report || !wroteTop || !wroteError) {
+		std::fprintf(stderr, "wayword run: cannot write into %s\n", out.c_str());
+		return 1;
+	}
+	const TimingSummary latency = run.latencyTimer().summary(), spot = run.spotTimer().summary(), map = run.mapTimer().summary();
+	std::fprintf(report,
+		     "Wayword run report\n==================\nsource            %s\ndecoder           %s\n"
+		     "session           %.1f s, %llu RGB frames, run in %.1f s (%.1fx real time)\n\n"
+		     "Trajectory (position error against ground truth, m)\n"
+		     "                  ATE (RMS)   last third   max      relative error (eq. 1)\n"
+		     "  VIO alone       %8.3f   %8.3f   %8.3f   %10.4f\n"
+		     "  text-SLAM       %8.3f   %8.3f   %8.3f   %10.4f\n"
+		     "  ratio           %8.3f\n\n"
+		     "Map\n  signs of the lexicon   %d, mapped %d, duplicate landmarks %d, spurious landmarks %d\n"
+		     "  landmark error         median %.3f m, max %.3f m\n"
+		     "  loop closures          %d (wrong: %d), associations rejected by the gate: %llu\n"
+		     "  candidates             %llu started, %llu mapped, %llu expired unconfirmed\n\n"
+		     "Spotter\n  words accepted         %llu in %llu frames; %llu without depth, %llu on depth edges\n\n"
+		     "Timing (ms: median / p99 / max)\n"
+		     "  spot a frame           %.2f / %.2f / %.2f\n"
+		     "  map a frame or words   %.2f / %.2f / %.2f\n"
+		     "  frame to map published %.2f / %.2f / %.2f\n\n"
+		     "Drops: frames %llu, words %llu, events %llu, updates %llu, pool %llu\n"
+		     "Peak resident memory: %.1f MiB\n",
+		     uri.c_str(), config.decoder.c_str(), s.stream_seconds, static_cast<unsigned long long>(s.rgb_frames), s.wall_seconds,
+		     s.wall_seconds > 0 ? s.stream_seconds / s.wall_seconds : 0.0, te.ate_vio, te.late_vio, te.max_vio, te.relative_vio,
+		     te.ate_slam, te.late_slam, te.max_slam, te.relative_slam, te.ate_vio > 0 ? te.ate_slam / te.ate_vio : 0.0, me.signs,
+		     me.mapped_signs, me.duplicates, me.spurious, me.median_error, me.max_error, me.loop_closures, me.wrong_loop_closures,
+		     static_cast<unsigned long long>(ms.rejected_associations), static_cast<unsigned long long>(ms.candidates_created),
+		     static_cast<unsigned long long>(ms.candidates_promoted), static_cast<unsigned long long>(ms.candidates_expired),
+		     static_cast<unsigned long long>(s.detections), static_cast<unsigned long long>(s.spotted_frames),
+		     static_cast<unsigned long long>(s.words_no_depth), static_cast<unsigned long long>(s.words_depth_edge), spot.median_ms,
+		     spot.p99_ms, spot.max_ms, map.median_ms, map.p99_ms, map.max_ms, latency.median_ms, latency.p99_ms, latency.max_ms,
+		     static_cast<unsigned long long>(s.frames_dropped_spotter), static_cast<unsigned long long>(s.words_dropped),
+		     static_cast<unsigned long long>(s.events_dropped), static_cast<unsigned long long>(s.updates_dropped),
+		     static_cast<unsigned long long>(s.source_pool_drops), static_cast<double>(usage.ru_maxrss) / 1024.0);
+	std::fclose(report);
+	std::printf("run: ATE text-SLAM %.3f m, VIO alone %.3f m (ratio %.2f); %d of %d signs mapped, %d duplicates, %d spurious, "
+		    "median landmark error %.3f m, %d wrong loop closures\n",
+		    te.ate_slam, te.ate_vio, te.ate_vio > 0 ? te.ate_slam / te.ate_vio : 0.0, me.mapped_signs, me.signs, me.duplicates, me.spurious,
+		    me.median_error, me.wrong_loop_closures);
+	std::printf("run: results, report.txt, trajectory.svg and error.svg in %s\n", out.c_str());
+	return 0;
+}
+
+} /* namespace wayword::app */

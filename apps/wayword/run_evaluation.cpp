@@ -1,0 +1,152 @@
+#include "run_evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace wayword::app {
+
+namespace {
+
+Eigen::Isometry3d isometryOf(const hal::Pose &pose)
+{
+	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+	T.linear() = Eigen::Quaterniond(pose.rotation[3], pose.rotation[0], pose.rotation[1], pose.rotation[2]).normalized().toRotationMatrix();
+	T.translation() = Eigen::Vector3d(pose.translation[0], pose.translation[1], pose.translation[2]);
+	return T;
+}
+
+/* Squared size of a relative-pose difference: metres squared plus radians squared. */
+double squaredDifference(const Eigen::Isometry3d &a, const Eigen::Isometry3d &b)
+{
+	const Eigen::Isometry3d d = b.inverse() * a;
+	const double angle = Eigen::AngleAxisd(d.rotation()).angle();
+	return d.translation().squaredNorm() + angle * angle;
+}
+
+} /* namespace */
+
+bool truePose(const GroundTruth &truth, Timestamp t, Eigen::Isometry3d &out)
+{
+	const auto &poses = truth.poses;
+	if (poses.empty() || t < poses.front().timestamp || t > poses.back().timestamp)
+		return false;
+	const auto it = std::lower_bound(poses.begin(), poses.end(), t, [](const hal::VioPose &p, Timestamp x) { return p.timestamp < x; });
+	if (it->timestamp == t || it == poses.begin()) {
+		out = isometryOf(it->T_world_camera);
+		return true;
+	}
+	const hal::VioPose &b = *it, &a = *(it - 1);
+	const double s = static_cast<double>(t - a.timestamp) / static_cast<double>(b.timestamp - a.timestamp);
+	const Eigen::Isometry3d A = isometryOf(a.T_world_camera), B = isometryOf(b.T_world_camera);
+	out = Eigen::Isometry3d::Identity();
+	out.linear() = Eigen::Quaterniond(A.rotation()).slerp(s, Eigen::Quaterniond(B.rotation())).toRotationMatrix();
+	out.translation() = (1 - s) * A.translation() + s * B.translation();
+	return true;
+}
+
+TrajectoryEvaluation evaluateTrajectory(const mapping::TextMapper &mapper, const GroundTruth &truth)
+{
+	TrajectoryEvaluation e;
+	const auto frames = mapper.frames();
+	if (frames.empty() || truth.empty())
+		return e;
+	double sumSlam = 0, sumVio = 0;
+	bool havePrevious = false;
+	Eigen::Isometry3d prevSlam, prevVio, prevTrue;
+	for (std::size_t i = 0; i < frames.size(); ++i) {
+		Eigen::Isometry3d T_true;
+		if (!truePose(truth, frames[i].timestamp, T_true))
+			continue;
+		const Eigen::Isometry3d T_slam = mapper.framePose(static_cast<int>(i));
+		const Eigen::Isometry3d &T_vio = frames[i].vio;
+		FrameError f;
+		f.t = toSeconds(frames[i].timestamp - frames.front().timestamp);
+		f.slam = (T_slam.translation() - T_true.translation()).norm();
+		f.vio = (T_vio.translation() - T_true.translation()).norm();
+		e.frames.push_back(f);
+		sumSlam += f.slam * f.slam, sumVio += f.vio * f.vio;
+		e.max_slam = std::max(e.max_slam, f.slam), e.max_vio = std::max(e.max_vio, f.vio);
+		if (havePrevious) {
+			const Eigen::Isometry3d truthStep = prevTrue.inverse() * T_true;
+			e.relative_slam += squaredDifference(prevSlam.inverse() * T_slam, truthStep);
+			e.relative_vio += squaredDifference(prevVio.inverse() * T_vio, truthStep);
+		}
+		prevSlam = T_slam, prevVio = T_vio, prevTrue = T_true, havePrevious = true;
+	}
+	if (e.frames.empty())
+		return e;
+	const double n = static_cast<double>(e.frames.size());
+	e.ate_slam = std::sqrt(sumSlam / n), e.ate_vio = std::sqrt(sumVio / n);
+	double lateSlam = 0, lateVio = 0;
+	const std::size_t from = e.frames.size() * 2 / 3;
+	for (std::size_t i = from; i < e.frames.size(); ++i)
+		lateSlam += e.frames[i].slam * e.frames[i].slam, lateVio += e.frames[i].vio * e.frames[i].vio;
+	const double m = static_cast<double>(e.frames.size() - from);
+	e.late_slam = std::sqrt(lateSlam / m), e.late_vio = std::sqrt(lateVio / m);
+	return e;
+}
+
+MapEvaluation evaluateMap(const mapping::TextMapper &mapper, const GroundTruth &truth, const std::vector<std::string> &lexicon)
+{
+	MapEvaluation e;
+	constexpr double kSameSign = 1.0; /* m: a landmark this close to a sign of its text is on it */
+	std::vector<int> perSign(truth.landmarks.size(), 0);
+	for (std::size_t s = 0; s < truth.landmarks.size(); ++s)
+		if (std::find(lexicon.begin(), lexicon.end(), truth.landmarks[s].text) != lexicon.end())
+			++e.signs;
+	auto nearestSign = [&](const std::string_view text, const Eigen::Vector3d &p, double &distance) {
+		int best = -1;
+		distance = std::numeric_limits<double>::infinity();
+		for (std::size_t s = 0; s < truth.landmarks.size(); ++s) {
+			const hal::LandmarkTruth &sign = truth.landmarks[s];
+			if (sign.text != text)
+				continue;
+			const double d = (Eigen::Vector3d(sign.position[0], sign.position[1], sign.position[2]) - p).norm();
+			if (d < distance)
+				distance = d, best = static_cast<int>(s);
+		}
+		return distance <= kSameSign ? best : -1;
+	};
+	std::vector<double> errors;
+	for (const mapping::TextLandmark &l : mapper.landmarks()) {
+		LandmarkMatch match;
+		match.landmark = l.id;
+		double distance = 0;
+		match.truth = nearestSign(l.text.view(), mapper.landmarkPosition(l.id), distance);
+		match.error = distance;
+		if (match.truth < 0) {
+			++e.spurious;
+		} else {
+			if (perSign[static_cast<std::size_t>(match.truth)]++ > 0)
+				++e.duplicates;
+			errors.push_back(distance);
+		}
+		e.matches.push_back(match);
+	}
+	for (const int count : perSign)
+		e.mapped_signs += count > 0;
+	if (!errors.empty()) {
+		std::sort(errors.begin(), errors.end());
+		e.median_error = errors[errors.size() / 2];
+		e.max_error = errors.back();
+	}
+	/* A closure is wrong when the reading, placed with the true pose, lies on another sign than its landmark. */
+	for (const mapping::AssociationRecord &r : mapper.associations()) {
+		if (r.outcome != mapping::AssociationOutcome::kLoopClosure)
+			continue;
+		++e.loop_closures;
+		Eigen::Isometry3d T_true;
+		if (!truePose(truth, r.timestamp, T_true))
+			continue;
+		const mapping::TextLandmark &l = mapper.landmarks()[static_cast<std::size_t>(r.landmark)];
+		double distance = 0;
+		const int seen = nearestSign(l.text.view(), T_true * r.point_camera.cast<double>(), distance);
+		const int mapped = e.matches[static_cast<std::size_t>(r.landmark)].truth;
+		if (seen != mapped)
+			++e.wrong_loop_closures;
+	}
+	return e;
+}
+
+} /* namespace wayword::app */

@@ -1,0 +1,63 @@
+#pragma once
+
+// How good a run was, where ground truth exists (a simulated session, or a replay
+// with groundtruth.txt and landmarks_gt.txt): absolute trajectory error of
+// text-SLAM and of the VIO alone, the first paper's relative error (eq. 1), and the
+// map against the true signs. The pipeline never sees any of this.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "wayword/hal/replay_dataset.h"
+#include "wayword/mapping/text_mapper.h"
+
+namespace wayword::app {
+
+struct GroundTruth {
+	std::vector<hal::VioPose> poses;
+	std::vector<hal::LandmarkTruth> landmarks;
+	bool empty() const { return poses.empty(); }
+};
+
+/* The true T_world_camera at t (interpolated); false outside the recorded span. */
+bool truePose(const GroundTruth &truth, Timestamp t, Eigen::Isometry3d &out);
+
+struct FrameError {
+	double t = 0.0;          /* s since the first frame */
+	double slam = 0.0;       /* m, position error of text-SLAM */
+	double vio = 0.0;        /* m, of the VIO alone */
+};
+
+struct TrajectoryEvaluation {
+	std::vector<FrameError> frames;
+	double ate_slam = 0.0, ate_vio = 0.0;           /* RMS position error, m */
+	double max_slam = 0.0, max_vio = 0.0;
+	double relative_slam = 0.0, relative_vio = 0.0; /* eq. 1: sum of squared (delta ominus delta*) */
+	double late_slam = 0.0, late_vio = 0.0;         /* RMS over the last third: bounded or growing */
+};
+
+struct LandmarkMatch {
+	int landmark = -1;
+	int truth = -1;         /* index into GroundTruth::landmarks; -1: no sign of that text near it */
+	double error = 0.0;     /* m */
+};
+
+struct MapEvaluation {
+	std::vector<LandmarkMatch> matches;
+	int signs = 0;            /* true signs whose text is in the lexicon */
+	int mapped_signs = 0;     /* of those, mapped at least once */
+	int duplicates = 0;       /* landmarks beyond the first on one sign */
+	int spurious = 0;         /* landmarks on no sign of their text */
+	double median_error = 0.0;
+	double max_error = 0.0;
+	int loop_closures = 0;
+	int wrong_loop_closures = 0; /* a closure whose reading was of another sign */
+};
+
+TrajectoryEvaluation evaluateTrajectory(const mapping::TextMapper &mapper, const GroundTruth &truth);
+MapEvaluation evaluateMap(const mapping::TextMapper &mapper, const GroundTruth &truth, const std::vector<std::string> &lexicon);
+
+} /* namespace wayword::app */

@@ -1,0 +1,214 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "wayword/core/clock.h"
+#include "wayword/core/fixed_vector.h"
+#include "wayword/core/stage_timer.h"
+#include "wayword/core/status.h"
+#include "wayword/mapping/vio_noise.h"
+#include "wayword/mapping/word_observation.h"
+#include "wayword/smoother/incremental_smoother.h"
+
+namespace wayword::mapping {
+
+struct MapperConfig {
+	/* Capacities (everything is allocated from these at construction). */
+	int max_frames = 36000;     /* RGB frames whose poses the run keeps (2 hours at 5 Hz) */
+	int max_keyframes = 12000;
+	int max_landmarks = 512;
+	int max_candidates = 128;   /* words seen too few times to be mapped yet */
+	int max_factors = 120000;
+	std::size_t smoother_nonzeros = std::size_t{1} << 22;
+	int max_association_log = 65536;
+
+	/* Keyframes: a new one after this much motion or time. */
+	double keyframe_distance = 0.3; /* m */
+	double keyframe_angle = 0.15;   /* rad */
+	double keyframe_interval = 1.0; /* s */
+	VioNoiseModel vio;
+
+	/* Data association. */
+	double gate_chi2 = 11.34;          /* Mahalanobis gate: chi2 with 3 dof at 99 % */
+	double max_association_distance = 5.0; /* m: candidates further away are not even tested */
+	double candidate_radius = 0.5;     /* m: a repeated reading of a new word within this joins it */
+	double candidate_timeout = 10.0;   /* s: a candidate not seen again for this long is dropped */
+	int confirm_observations = 3;      /* readings (in distinct frames) before a word is mapped */
+	double loop_closure_gap = 20.0;    /* s: re-reading a landmark unseen this long closes a loop */
+	double text_match_coverage = 0.6;  /* free OCR strings: LCS coverage (the second paper) */
+	double observation_huber = 2.0;    /* sigmas: robust kernel on landmark measurements */
+	double frame_offset_sigma = 0.005; /* m: VIO between a frame and its keyframe */
+
+	smoother::SmootherOptions smoother;
+};
+
+/* A mapped text landmark. */
+struct TextLandmark {
+	int id = -1;
+	int word = -1;
+	WordText text;
+	int variable = -1;            /* the Point3 in the smoother */
+	int observations = 0;
+	Timestamp first_seen = 0;
+	Timestamp last_seen = 0;
+	int loop_closures = 0;
+};
+
+/* One RGB frame the mapper has seen: its keyframe and the VIO from there. */
+struct FrameRecord {
+	Timestamp timestamp = 0;
+	int keyframe = -1;
+	Eigen::Isometry3d vio = Eigen::Isometry3d::Identity();        /* T_world_camera from the VIO */
+	Eigen::Isometry3d T_keyframe_frame = Eigen::Isometry3d::Identity();
+};
+
+struct KeyframeRecord {
+	Timestamp timestamp = 0;
+	int variable = -1;
+	int frame = -1;
+	Eigen::Isometry3d vio = Eigen::Isometry3d::Identity();
+};
+
+enum class AssociationOutcome : std::uint8_t {
+	kMapped,          /* a measurement of an existing landmark */
+	kLoopClosure,     /* the same, after the landmark was not seen for loop_closure_gap */
+	kPromoted,        /* a candidate reached confirm_observations and became a landmark */
+};
+
+/* A measurement that went into the map, for evaluation and the map's history. */
+struct AssociationRecord {
+	Timestamp timestamp = 0;
+	int landmark = -1;
+	AssociationOutcome outcome = AssociationOutcome::kMapped;
+	float mahalanobis2 = 0.0f;
+	Eigen::Vector3f point_camera = Eigen::Vector3f::Zero();
+};
+
+struct MapperStats {
+	std::uint64_t frames = 0;
+	std::uint64_t keyframes = 0;
+	std::uint64_t observations = 0;          /* every observation handed in */
+	std::uint64_t observations_without_point = 0; /* no depth: counted, not mapped */
+	std::uint64_t observations_unknown_frame = 0; /* for a frame never announced (or out of capacity) */
+	std::uint64_t measurements = 0;          /* landmark factors added */
+	std::uint64_t loop_closures = 0;
+	std::uint64_t rejected_associations = 0; /* same text nearby, but outside the gate */
+	std::uint64_t duplicate_in_frame = 0;    /* a second reading of one landmark in one frame */
+	std::uint64_t candidates_created = 0;
+	std::uint64_t candidates_promoted = 0;
+	std::uint64_t candidates_expired = 0;    /* never confirmed: false positives, mostly */
+	std::uint64_t candidates_evicted = 0;    /* pushed out by a full candidate pool */
+	std::uint64_t vio_jumps = 0;             /* steps or gaps beyond the noise model's limits */
+	std::uint64_t frames_over_capacity = 0;
+	std::uint64_t landmarks_over_capacity = 0;
+	std::uint64_t log_over_capacity = 0;
+	std::uint64_t smoother_errors = 0;
+};
+
+/*
+ * TextMapper: text-SLAM on top of the device VIO (the first paper's section IV.C,
+ * with the second paper's association rules).
+ *
+ * Every RGB frame is announced in time order with its VIO pose (addFrame). After
+ * enough motion a frame becomes a keyframe, a Pose3 in the smoother tied to the
+ * previous one by the VIO's relative pose; other frames keep their VIO offset from
+ * their keyframe, so that a session of hours keeps a bounded graph. Word
+ * observations of any announced frame may come later and in any order
+ * (addObservations). Each one is associated with a landmark of the same text
+ * (lexicon index, or the second paper's OCR rule for free text) only if the
+ * Mahalanobis distance of the measurement, under the smoother's joint marginal of
+ * the keyframe and the landmark, passes the gate; the best passing landmark wins. A
+ * word that matches no landmark starts a candidate, which is mapped only after
+ * confirm_observations consistent readings, so isolated false positives never enter
+ * the graph. Two signs with the same text stay two landmarks: only the gate decides.
+ *
+ * Thread contract: thread-bound (the mapper thread). Ownership: owns the smoother
+ * and every buffer, all allocated in the constructor; addFrame and addObservations
+ * do not allocate (tests count).
+ */
+class TextMapper
+{
+public:
+	explicit TextMapper(const MapperConfig &config = {});
+	~TextMapper();
+	TextMapper(const TextMapper &) = delete;
+	TextMapper &operator=(const TextMapper &) = delete;
+
+	/* The next RGB frame, in time order, with the VIO's T_world_camera at its time. */
+	Status addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio_T_world_camera);
+	/* Words of an announced frame; other frames' words may have come in between. */
+	Status addObservations(std::span<const WordObservation> observations);
+	/* Folds what was added into the estimate (one smoother update). */
+	Status update();
+	/* A final re-linearisation of everything (end of a run). */
+	Status finish();
+
+	/* The latest estimate of frame i's T_world_camera. */
+	Eigen::Isometry3d framePose(int frame) const;
+	Eigen::Isometry3d keyframePose(int keyframe) const;
+	/* Marginal covariance of a keyframe's position (world frame, m^2). */
+	Status keyframePositionCovariance(int keyframe, Eigen::Matrix3d &out) const;
+	Eigen::Vector3d landmarkPosition(int landmark) const;
+	Status landmarkCovariance(int landmark, Eigen::Matrix3d &out) const;
+
+	std::span<const FrameRecord> frames() const { return {frames_.data(), frames_.size()}; }
+	std::span<const KeyframeRecord> keyframes() const { return {keyframes_.data(), keyframes_.size()}; }
+	std::span<const TextLandmark> landmarks() const { return {landmarks_.data(), landmarks_.size()}; }
+	std::span<const AssociationRecord> associations() const { return {log_.data(), log_.size()}; }
+	const MapperStats &stats() const { return stats_; }
+	const smoother::IncrementalSmoother &smoother() const { return *smoother_; }
+	const StageTimer &updateTimer() const { return updateTimer_; }
+	const MapperConfig &config() const { return config_; }
+	/* Landmarks changed since the last call (ids), for publishers; clears the list. */
+	std::span<const int> takeChangedLandmarks();
+
+private:
+	struct Measurement {
+		int keyframe = -1;
+		Eigen::Vector3d point_keyframe = Eigen::Vector3d::Zero();
+		Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+		Timestamp timestamp = 0;
+		Eigen::Vector3f point_camera = Eigen::Vector3f::Zero();
+	};
+	static constexpr int kMaxPending = 8;
+	struct Candidate {
+		bool live = false;
+		int word = -1;
+		WordText text;
+		Eigen::Vector3d sum_world = Eigen::Vector3d::Zero();
+		int count = 0;
+		Timestamp last_seen = 0;
+		Timestamp last_frame = -1;
+		Measurement pending[kMaxPending];
+	};
+
+	int findFrame(Timestamp timestamp) const;
+	bool sameText(int word_a, std::string_view text_a, int word_b, std::string_view text_b) const;
+	Status observe(const WordObservation &observation);
+	Status addMeasurement(int landmark, const Measurement &measurement);
+	bool gate(int landmark, const Measurement &measurement, double &mahalanobis2) const;
+	Status promote(Candidate &candidate);
+	void log(const Measurement &measurement, int landmark, AssociationOutcome outcome, double mahalanobis2);
+	void markChanged(int landmark);
+
+	MapperConfig config_;
+	std::unique_ptr<smoother::IncrementalSmoother> smoother_;
+	FixedVector<FrameRecord> frames_;
+	FixedVector<KeyframeRecord> keyframes_;
+	FixedVector<TextLandmark> landmarks_;
+	FixedVector<Timestamp> landmarkLastFrame_;
+	FixedVector<Candidate> candidates_;
+	FixedVector<AssociationRecord> log_;
+	FixedVector<int> changed_, changedOut_;
+	FixedVector<char> changedFlag_;
+	MapperStats stats_;
+	StageTimer updateTimer_{"mapper_update", 4096};
+	bool dirty_ = false;
+};
+
+} /* namespace wayword::mapping */

@@ -1,0 +1,69 @@
+#pragma once
+
+#include <string>
+
+#include "wayword/core/status.h"
+#include "wayword/geometry/word_point.h"
+#include "wayword/mapping/text_mapper.h"
+#include "wayword/textspot/text_spotter.h"
+
+namespace wayword::pipeline {
+
+/* Where each stage runs and how much its queues hold. */
+struct StageConfig {
+	int source_core = -1;    /* -1: let the scheduler choose */
+	int spotter_core = -1;
+	int mapper_core = -1;
+	int publisher_core = -1;
+	int frame_queue = 4;     /* frames waiting for the spotter (the source's pool has 8) */
+	int word_queue = 64;     /* frames of words waiting for the mapper */
+	int event_queue = 4096;  /* VIO poses and frame times waiting for the mapper */
+	int publish_queue = 256; /* map updates waiting for the publishers */
+};
+
+/*
+ * Everything a run is configured by, with the defaults documented in
+ * docs/CONFIGURATION.md and written out by `wayword run --write-config FILE`.
+ */
+struct PipelineConfig {
+	StageConfig stages;
+	std::string decoder = "junction";    /* junction or tesseract */
+	/*
+	 * Stricter acceptance than the spotter's own defaults: a false word costs a
+	 * spurious landmark, a missed one only a later reading (measured in
+	 * docs/RESULTS.md: at 0.80, 3-letter words were 90 % false on the default session).
+	 */
+	textspot::SpotterConfig spotter = [] {
+		textspot::SpotterConfig c;
+		c.decoder.accept_score = 0.84f;
+		c.decoder.short_word_score = 0.92f;
+		return c;
+	}();
+	geometry::WordPointConfig depth;
+	mapping::MapperConfig mapper = [] {
+		mapping::MapperConfig c;
+		c.confirm_observations = 2; /* with the stricter spotter: 15 of 25 signs mapped, not 7 (docs/RESULTS.md) */
+		return c;
+	}();
+	/*
+	 * Replays (not live devices) may hold the source back when the spotter is busy
+	 * instead of dropping frames: results then do not depend on machine load.
+	 * "auto": on for replays delivered as fast as possible, off when paced or live.
+	 */
+	std::string flow_control = "auto";   /* auto, block or drop */
+};
+
+/*
+ * Reads a YAML (or JSON) configuration through OpenCV's FileStorage. Keys it omits
+ * keep their defaults; an unknown key, a value of the wrong type or out of range is
+ * an error naming the file and the key ("run.yaml: mapper.gate_chi2: must be > 0").
+ */
+Expected<PipelineConfig> readPipelineConfig(const std::string &path);
+
+/* Writes every key with its current value (the documented defaults for {}). */
+Status writePipelineConfig(const std::string &path, const PipelineConfig &config);
+
+/* Range checks of a configuration built in code. */
+Status validatePipelineConfig(const PipelineConfig &config);
+
+} /* namespace wayword::pipeline */

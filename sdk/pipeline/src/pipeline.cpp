@@ -1,0 +1,496 @@
+#include "wayword/pipeline/pipeline.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <variant>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "wayword/core/clock.h"
+#include "wayword/core/fixed_vector.h"
+#include "wayword/core/spsc_queue.h"
+#include "wayword/core/thread.h"
+#include "wayword/geometry/word_point.h"
+
+namespace wayword::pipeline {
+
+namespace {
+
+constexpr int kMaxWordsPerFrame = 64;
+constexpr int kMaxPendingTicks = 32;
+constexpr Duration kDepthPairing = 100'000'000; /* a depth frame up to 100 ms after its RGB frame */
+
+/* Source -> mapper: an RGB frame's time and its VIO pose, or the end of the stream. */
+struct SourceEvent {
+	enum class Kind : std::uint8_t { kFrame, kEnd } kind = Kind::kFrame;
+	Timestamp timestamp = 0;
+	Eigen::Isometry3d vio = Eigen::Isometry3d::Identity();
+};
+
+/* Source -> spotter: a frame with its depth frame (when one came). */
+struct FrameJob {
+	hal::RgbFrame rgb;
+	hal::DepthFrame depth;
+	bool has_depth = false;
+	Timestamp entered = 0; /* wall clock when the source delivered it */
+};
+
+/* Spotter -> mapper: the accepted words of one frame. */
+struct FrameWords {
+	Timestamp timestamp = 0;
+	Timestamp entered = 0;
+	int count = 0;
+	std::array<mapping::WordObservation, kMaxWordsPerFrame> words;
+};
+
+/* Mapper -> publisher. */
+struct PublishMessage {
+	enum class Kind : std::uint8_t { kPose, kDetection, kLandmark, kMapComplete } kind = Kind::kPose;
+	Timestamp timestamp = 0;
+	Timestamp entered = 0;
+	Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+	mapping::WordObservation detection;
+	LandmarkState landmark;
+};
+
+Eigen::Isometry3d isometryOf(const hal::Pose &pose)
+{
+	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+	T.linear() = Eigen::Quaterniond(pose.rotation[3], pose.rotation[0], pose.rotation[1], pose.rotation[2]).normalized().toRotationMatrix();
+	T.translation() = Eigen::Vector3d(pose.translation[0], pose.translation[1], pose.translation[2]);
+	return T;
+}
+
+Eigen::Isometry3d interpolate(Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b, Timestamp t)
+{
+	if (tb <= ta)
+		return b;
+	const double s = std::clamp(static_cast<double>(t - ta) / static_cast<double>(tb - ta), 0.0, 1.0);
+	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+	T.linear() = Eigen::Quaterniond(a.rotation()).slerp(s, Eigen::Quaterniond(b.rotation())).toRotationMatrix();
+	T.translation() = (1.0 - s) * a.translation() + s * b.translation();
+	return T;
+}
+
+geometry::PinholeCamera cameraOf(const hal::CameraIntrinsics &in)
+{
+	geometry::PinholeCamera camera;
+	camera.width = in.width, camera.height = in.height;
+	camera.fx = in.fx, camera.fy = in.fy, camera.cx = in.cx, camera.cy = in.cy;
+	camera.distortion = in.distortion;
+	return camera;
+}
+
+Eigen::Isometry3d transformOf(const hal::Transform4 &m)
+{
+	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+	for (int r = 0; r < 3; ++r)
+		for (int c = 0; c < 4; ++c)
+			T.matrix()(r, c) = m[static_cast<std::size_t>(4 * r + c)];
+	return T;
+}
+
+/* One writer, any readers: a counter bumped by its stage thread. */
+void bump(std::uint64_t &counter) { __atomic_store_n(&counter, __atomic_load_n(&counter, __ATOMIC_RELAXED) + 1, __ATOMIC_RELAXED); }
+
+} /* namespace */
+
+struct Pipeline::Impl {
+	hal::Source &source;
+	textspot::TextSpotter spotter;
+	geometry::WordPointEstimator points;
+	mapping::TextMapper mapper;
+	std::unique_ptr<SpscQueue<FrameJob>> frames;
+	std::unique_ptr<SpscQueue<FrameWords>> words;
+	std::unique_ptr<SpscQueue<SourceEvent>> events;
+	std::unique_ptr<SpscQueue<PublishMessage>> updates;
+	std::vector<PipelineSink *> sinks;
+	FixedVector<Eigen::Matrix3d> covariances;
+	cv::Mat gray;
+	bool block = false;
+	Status sourceError;
+
+	Impl(hal::Source &s, const PipelineConfig &config)
+		: source(s), spotter(s.info().lexicon, config.spotter),
+		  points(cameraOf(s.info().calibration.rgb), cameraOf(s.info().calibration.depth),
+			 transformOf(s.info().calibration.T_rgb_depth), config.depth),
+		  mapper(config.mapper), covariances(static_cast<std::size_t>(config.mapper.max_landmarks)),
+		  gray(config.spotter.junctions.max_height, config.spotter.junctions.max_width, CV_8UC1)
+	{
+		for (int i = 0; i < config.mapper.max_landmarks; ++i)
+			(void)covariances.push_back(Eigen::Matrix3d::Zero());
+	}
+};
+
+Expected<std::unique_ptr<Pipeline>> Pipeline::create(hal::Source &source, const PipelineConfig &config)
+{
+	WAYWORD_RETURN_IF_ERROR(validatePipelineConfig(config));
+	const hal::SourceInfo &info = source.info();
+	if (!info.has_odometry)
+		return makeError(StatusCode::kFailedPrecondition, info.uri, ": the source has no VIO (odometry.txt): text-SLAM needs it");
+	if (info.lexicon.empty())
+		return makeError(StatusCode::kFailedPrecondition, info.uri, ": the source has no lexicon (lexicon.txt): nothing to spot");
+	if (info.calibration.rgb.width > config.spotter.junctions.max_width || info.calibration.rgb.height > config.spotter.junctions.max_height)
+		return makeError(StatusCode::kInvalidArgument, info.uri, ": RGB frames of ", info.calibration.rgb.width, "x",
+				 info.calibration.rgb.height, " exceed the spotter's ", config.spotter.junctions.max_width, "x",
+				 config.spotter.junctions.max_height);
+	if (config.spotter.max_detections > kMaxWordsPerFrame)
+		return makeError(StatusCode::kOutOfRange, "spotter.max_detections: at most ", kMaxWordsPerFrame);
+	auto impl = std::make_unique<Impl>(source, config);
+	if (config.decoder == "tesseract") {
+#ifdef WAYWORD_HAVE_TESSERACT
+		WAYWORD_RETURN_IF_ERROR(impl->spotter.useTesseract());
+#else
+		return makeError(StatusCode::kUnavailable, "spotter.decoder: tesseract: this build has the junction decoder only");
+#endif
+	}
+	const OverflowPolicy drop = OverflowPolicy::kDropOldest;
+	Expected<std::unique_ptr<SpscQueue<FrameJob>>> frames = SpscQueue<FrameJob>::create(static_cast<std::size_t>(config.stages.frame_queue), drop);
+	Expected<std::unique_ptr<SpscQueue<FrameWords>>> words = SpscQueue<FrameWords>::create(static_cast<std::size_t>(config.stages.word_queue), drop);
+	Expected<std::unique_ptr<SpscQueue<SourceEvent>>> events = SpscQueue<SourceEvent>::create(static_cast<std::size_t>(config.stages.event_queue), drop);
+	Expected<std::unique_ptr<SpscQueue<PublishMessage>>> updates =
+		SpscQueue<PublishMessage>::create(static_cast<std::size_t>(config.stages.publish_queue), drop);
+	if (!frames || !words || !events || !updates)
+		return makeError(StatusCode::kInvalidArgument, "stages: a queue capacity is out of range");
+	impl->frames = std::move(*frames);
+	impl->words = std::move(*words);
+	impl->events = std::move(*events);
+	impl->updates = std::move(*updates);
+	const bool paced = info.uri.find("speed=") != std::string::npos && info.uri.find("speed=0") == std::string::npos;
+	const bool replay = info.uri.rfind("replay:", 0) == 0 || info.uri.rfind("sim:", 0) == 0;
+	impl->block = config.flow_control == "block" || (config.flow_control == "auto" && replay && !paced);
+	return std::unique_ptr<Pipeline>(new Pipeline(std::move(impl), config));
+}
+
+Pipeline::Pipeline(std::unique_ptr<Impl> impl, const PipelineConfig &config) : impl_(std::move(impl)), config_(config)
+{
+	stats_.flow_blocking = impl_->block;
+}
+
+Pipeline::~Pipeline() = default;
+
+void Pipeline::addSink(PipelineSink *sink) { impl_->sinks.push_back(sink); }
+
+const mapping::TextMapper &Pipeline::mapper() const { return impl_->mapper; }
+const textspot::TextSpotter &Pipeline::spotter() const { return impl_->spotter; }
+
+Status Pipeline::run(Progress progress, void *context)
+{
+	Impl &m = *impl_;
+	const Timestamp wallStart = MonotonicClock::now();
+
+	/* Pushes with the configured flow control: a replay may wait, a device never does. */
+	auto push = [this, &m](auto &queue, auto &&value, std::uint64_t &dropped) {
+		if (m.block)
+			while (queue.sizeApprox() >= queue.capacity() && !stop_.load(std::memory_order_relaxed))
+				sleepUntil(MonotonicClock::now() + 200'000);
+		if (queue.push(std::move(value)) == PushResult::kPushedDroppedOldest)
+			bump(dropped);
+	};
+
+	auto sourceBody = [&] {
+		std::optional<FrameJob> pending;
+		std::array<Timestamp, kMaxPendingTicks> ticks{};
+		int tickCount = 0;
+		bool haveVio = false, havePrevious = false;
+		Timestamp vioTime = 0, previousTime = 0, firstTime = -1, lastTime = 0;
+		Eigen::Isometry3d vio = Eigen::Isometry3d::Identity(), previous = Eigen::Isometry3d::Identity();
+		Timestamp nextProgress = MonotonicClock::now() + kNanosecondsPerSecond;
+
+		auto emitTick = [&](Timestamp t, bool fallback) {
+			SourceEvent event;
+			event.timestamp = t;
+			if (!haveVio) {
+				bump(stats_.frames_without_vio);
+				return; /* nothing to place it with: the frame cannot be mapped */
+			}
+			if (fallback) {
+				bump(stats_.frames_without_vio);
+				event.vio = vio;
+			} else {
+				event.vio = havePrevious ? interpolate(previousTime, previous, vioTime, vio, t) : vio;
+			}
+			push(*m.events, std::move(event), stats_.events_dropped);
+		};
+		auto flushTicks = [&](Timestamp now, bool all) {
+			int kept = 0;
+			for (int i = 0; i < tickCount; ++i) {
+				const Timestamp t = ticks[static_cast<std::size_t>(i)];
+				if (haveVio && vioTime >= t)
+					emitTick(t, false);
+				else if (all || now - t > static_cast<Duration>(config_.mapper.vio.max_gap * 1e9) || kept == kMaxPendingTicks - 1)
+					emitTick(t, true);
+				else
+					ticks[static_cast<std::size_t>(kept++)] = t;
+			}
+			tickCount = kept;
+		};
+		auto flushJob = [&] {
+			if (!pending)
+				return;
+			if (!pending->has_depth)
+				bump(stats_.frames_without_depth);
+			push(*m.frames, std::move(*pending), stats_.frames_dropped_spotter);
+			pending.reset();
+		};
+
+		hal::Sample sample;
+		while (!stop_.load(std::memory_order_relaxed)) {
+			Status status = m.source.next(sample);
+			if (status.code() == StatusCode::kEndOfStream)
+				break;
+			if (!status) {
+				m.sourceError = std::move(status);
+				break;
+			}
+			const Timestamp t = hal::sampleTimestamp(sample);
+			if (firstTime < 0)
+				firstTime = t;
+			lastTime = std::max(lastTime, t);
+			if (auto *pose = std::get_if<hal::VioPose>(&sample)) {
+				bump(stats_.vio_poses);
+				previous = vio, previousTime = vioTime, havePrevious = haveVio;
+				vio = isometryOf(pose->T_world_camera), vioTime = pose->timestamp, haveVio = true;
+				flushTicks(t, false);
+			} else if (auto *rgb = std::get_if<hal::RgbFrame>(&sample)) {
+				bump(stats_.rgb_frames);
+				flushJob();
+				flushTicks(t, false);
+				if (tickCount < kMaxPendingTicks)
+					ticks[static_cast<std::size_t>(tickCount++)] = rgb->timestamp;
+				FrameJob job;
+				job.rgb = std::move(*rgb);
+				job.entered = MonotonicClock::now();
+				pending = std::move(job);
+			} else if (auto *depth = std::get_if<hal::DepthFrame>(&sample)) {
+				bump(stats_.depth_frames);
+				if (pending && !pending->has_depth && depth->timestamp >= pending->rgb.timestamp &&
+				    depth->timestamp - pending->rgb.timestamp <= kDepthPairing) {
+					pending->depth = std::move(*depth);
+					pending->has_depth = true;
+					flushJob();
+				}
+			}
+			if (progress && MonotonicClock::now() >= nextProgress) {
+				nextProgress = MonotonicClock::now() + kNanosecondsPerSecond;
+				progress(context, toSeconds(lastTime - firstTime), __atomic_load_n(&stats_.spotted_frames, __ATOMIC_RELAXED),
+					 __atomic_load_n(&stats_.detections, __ATOMIC_RELAXED));
+			}
+		}
+		flushJob();
+		flushTicks(lastTime, true);
+		stats_.source_pool_drops = m.source.stats().frames_dropped_pool_empty;
+		stats_.stream_seconds = firstTime >= 0 ? toSeconds(lastTime - firstTime) : 0.0;
+		SourceEvent end;
+		end.kind = SourceEvent::Kind::kEnd;
+		push(*m.events, std::move(end), stats_.events_dropped);
+		m.events->close();
+		m.frames->close();
+	};
+
+	auto spotterBody = [&] {
+		FrameJob job;
+		FrameWords out;
+		for (;;) {
+			const PopResult r = m.frames->popWait(job, 50'000'000);
+			if (r == PopResult::kClosed)
+				break;
+			if (r == PopResult::kTimeout)
+				continue;
+			const hal::RgbFrame &rgb = job.rgb;
+			out.timestamp = rgb.timestamp;
+			out.entered = job.entered;
+			out.count = 0;
+			bool ok = rgb.width <= m.gray.cols && rgb.height <= m.gray.rows && rgb.buffer &&
+				  (rgb.format == hal::PixelFormat::kBgr8 || rgb.format == hal::PixelFormat::kGray8);
+			if (ok) {
+				cv::Mat view = m.gray(cv::Rect(0, 0, rgb.width, rgb.height));
+				if (rgb.format == hal::PixelFormat::kBgr8)
+					cv::cvtColor(cv::Mat(rgb.height, rgb.width, CV_8UC3, rgb.buffer.data(), rgb.strideBytes()), view, cv::COLOR_BGR2GRAY);
+				else
+					cv::Mat(rgb.height, rgb.width, CV_8UC1, rgb.buffer.data(), rgb.strideBytes()).copyTo(view);
+				StageTimer::Scope timed(spotTimer_);
+				ok = m.spotter.spot(view);
+			}
+			if (!ok) {
+				bump(stats_.spot_failures);
+				job = FrameJob{};
+				continue;
+			}
+			bump(stats_.spotted_frames);
+			const geometry::DepthImageView depth{job.has_depth ? job.depth.pixels() : nullptr, job.depth.width, job.depth.height,
+							     job.depth.scale};
+			StageTimer::Scope timed(depthTimer_);
+			for (const textspot::Detection &d : m.spotter.detections()) {
+				if (out.count == kMaxWordsPerFrame)
+					break;
+				mapping::WordObservation &word = out.words[static_cast<std::size_t>(out.count++)];
+				word = mapping::WordObservation{};
+				word.timestamp = rgb.timestamp;
+				word.word = d.word;
+				word.text.assign(m.spotter.lexicon()[static_cast<std::size_t>(d.word)]);
+				word.score = d.score;
+				word.quad = d.quad;
+				geometry::WordPoint point;
+				switch (m.points.estimate(d.quad.data(), depth, point)) {
+				case geometry::WordPointOutcome::kOk:
+					word.has_point = true;
+					word.point_camera = point.point_camera;
+					word.covariance = point.covariance;
+					break;
+				case geometry::WordPointOutcome::kNoDepth: bump(stats_.words_no_depth); break;
+				case geometry::WordPointOutcome::kDepthEdge: bump(stats_.words_depth_edge); break;
+				case geometry::WordPointOutcome::kBadQuad: bump(stats_.words_bad_quad); break;
+				}
+				bump(stats_.detections);
+			}
+			job = FrameJob{}; /* the frame buffers go back to the source's pools now */
+			push(*m.words, std::move(out), stats_.words_dropped);
+		}
+		m.words->close();
+	};
+
+	auto publish = [&](PublishMessage &&message) { push(*m.updates, std::move(message), stats_.updates_dropped); };
+
+	auto mapperBody = [&] {
+		FrameWords words;
+		SourceEvent event;
+		bool haveWords = false, sourceEnded = false, wordsEnded = false;
+		Timestamp lastFrame = -1;
+		auto handleEvent = [&](const SourceEvent &e) {
+			if (e.kind == SourceEvent::Kind::kEnd) {
+				sourceEnded = true;
+				return;
+			}
+			StageTimer::Scope timed(mapTimer_);
+			if (!m.mapper.addFrame(e.timestamp, e.vio) || !m.mapper.update())
+				bump(stats_.mapper_errors);
+			lastFrame = e.timestamp;
+			if (!m.mapper.frames().empty() && m.mapper.frames().back().timestamp == e.timestamp) {
+				PublishMessage pose;
+				pose.kind = PublishMessage::Kind::kPose;
+				pose.timestamp = e.timestamp;
+				pose.pose = m.mapper.framePose(static_cast<int>(m.mapper.frames().size()) - 1);
+				publish(std::move(pose));
+			}
+		};
+		auto handleWords = [&](const FrameWords &w) {
+			StageTimer::Scope timed(mapTimer_);
+			for (int i = 0; i < w.count; ++i) {
+				PublishMessage detection;
+				detection.kind = PublishMessage::Kind::kDetection;
+				detection.timestamp = w.timestamp;
+				detection.detection = w.words[static_cast<std::size_t>(i)];
+				publish(std::move(detection));
+			}
+			if (!m.mapper.addObservations({w.words.data(), static_cast<std::size_t>(w.count)}) || !m.mapper.update())
+				bump(stats_.mapper_errors);
+			const std::span<const int> changed = m.mapper.takeChangedLandmarks();
+			if (changed.empty())
+				return;
+			for (const int id : changed)
+				if (!m.mapper.landmarkCovariance(id, m.covariances[static_cast<std::size_t>(id)]))
+					bump(stats_.mapper_errors);
+			/* The whole map: a loop closure moves landmarks that were not measured now. */
+			for (const mapping::TextLandmark &l : m.mapper.landmarks()) {
+				PublishMessage message;
+				message.kind = PublishMessage::Kind::kLandmark;
+				message.timestamp = w.timestamp;
+				LandmarkState &s = message.landmark;
+				s.id = l.id, s.word = l.word, s.text = l.text, s.observations = l.observations, s.last_seen = l.last_seen;
+				s.position = m.mapper.landmarkPosition(l.id);
+				s.covariance = m.covariances[static_cast<std::size_t>(l.id)];
+				publish(std::move(message));
+			}
+			PublishMessage complete;
+			complete.kind = PublishMessage::Kind::kMapComplete;
+			complete.timestamp = w.timestamp;
+			complete.entered = w.entered;
+			publish(std::move(complete));
+		};
+		for (;;) {
+			if (!haveWords && !wordsEnded) {
+				const PopResult r = m.words->popWait(words, sourceEnded ? 50'000'000 : 0);
+				if (r == PopResult::kPopped)
+					haveWords = true;
+				else if (r == PopResult::kClosed)
+					wordsEnded = true;
+			}
+			if (haveWords && (lastFrame >= words.timestamp || sourceEnded)) {
+				handleWords(words);
+				haveWords = false;
+				continue;
+			}
+			if (!sourceEnded) {
+				const PopResult r = m.events->popWait(event, 2'000'000);
+				if (r == PopResult::kPopped)
+					handleEvent(event);
+				else if (r == PopResult::kClosed)
+					sourceEnded = true;
+				continue;
+			}
+			if (wordsEnded && !haveWords)
+				break;
+		}
+		m.updates->close();
+	};
+
+	auto publisherBody = [&] {
+		PublishMessage message;
+		for (;;) {
+			const PopResult r = m.updates->popWait(message, 50'000'000);
+			if (r == PopResult::kClosed)
+				break;
+			if (r == PopResult::kTimeout)
+				continue;
+			bump(stats_.published_updates);
+			for (PipelineSink *sink : m.sinks) {
+				switch (message.kind) {
+				case PublishMessage::Kind::kPose: sink->onPose(message.timestamp, message.pose); break;
+				case PublishMessage::Kind::kDetection: sink->onDetection(message.detection); break;
+				case PublishMessage::Kind::kLandmark: sink->onLandmark(message.landmark); break;
+				case PublishMessage::Kind::kMapComplete: sink->onMapComplete(message.timestamp); break;
+				}
+			}
+			if (message.kind == PublishMessage::Kind::kMapComplete)
+				latencyTimer_.record(MonotonicClock::now() - message.entered);
+		}
+	};
+
+	const StageConfig &s = config_.stages;
+	Expected<PinnedThread> publisher = PinnedThread::start({"ww-publish", s.publisher_core}, publisherBody);
+	if (!publisher)
+		return publisher.status();
+	Expected<PinnedThread> mapperThread = PinnedThread::start({"ww-mapper", s.mapper_core}, mapperBody);
+	if (!mapperThread) {
+		m.updates->close();
+		return mapperThread.status();
+	}
+	Expected<PinnedThread> spotterThread = PinnedThread::start({"ww-spotter", s.spotter_core}, spotterBody);
+	if (!spotterThread) {
+		m.words->close();
+		m.events->close();
+		return spotterThread.status();
+	}
+	Expected<PinnedThread> sourceThread = PinnedThread::start({"ww-source", s.source_core}, sourceBody);
+	if (!sourceThread) {
+		m.frames->close();
+		m.events->close();
+		return sourceThread.status();
+	}
+	sourceThread->join();
+	spotterThread->join();
+	mapperThread->join();
+	publisher->join();
+	Status finished = m.mapper.finish();
+	stats_.wall_seconds = toSeconds(MonotonicClock::now() - wallStart);
+	if (!m.sourceError)
+		return m.sourceError;
+	return finished;
+}
+
+} /* namespace wayword::pipeline */

@@ -1,0 +1,199 @@
+#include "wayword/pipeline/pipeline_config.h"
+
+#include <cmath>
+#include <limits>
+#include <variant>
+#include <vector>
+
+#include <opencv2/core/persistence.hpp>
+
+namespace wayword::pipeline {
+
+namespace {
+
+/* One configuration key: where it lives in the struct and what it may hold. */
+struct Key {
+	const char *section;
+	const char *name;
+	std::variant<int *, double *, std::size_t *, float *, std::string *> target;
+	double min = -std::numeric_limits<double>::infinity();
+	double max = std::numeric_limits<double>::infinity();
+	const char *help = "";
+};
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::vector<Key> keysOf(PipelineConfig &c)
+{
+	StageConfig &s = c.stages;
+	mapping::MapperConfig &m = c.mapper;
+	mapping::VioNoiseModel &v = c.mapper.vio;
+	geometry::WordPointConfig &d = c.depth;
+	textspot::SpotterConfig &t = c.spotter;
+	return {
+		{"stages", "source_core", &s.source_core, -1, 1023, "CPU of the source thread (-1: any)"},
+		{"stages", "spotter_core", &s.spotter_core, -1, 1023, "CPU of the spotter thread"},
+		{"stages", "mapper_core", &s.mapper_core, -1, 1023, "CPU of the mapper thread"},
+		{"stages", "publisher_core", &s.publisher_core, -1, 1023, "CPU of the publisher thread"},
+		{"stages", "frame_queue", &s.frame_queue, 1, 6, "frames waiting for the spotter (at most the source pool - 2)"},
+		{"stages", "word_queue", &s.word_queue, 1, 1 << 16, "frames of words waiting for the mapper"},
+		{"stages", "event_queue", &s.event_queue, 16, 1 << 20, "VIO poses and frame times waiting for the mapper"},
+		{"stages", "publish_queue", &s.publish_queue, 1, 1 << 16, "map updates waiting for the publishers"},
+		{"stages", "flow_control", &c.flow_control, 0, 0, "auto, block (replays wait for the spotter) or drop (oldest frame, counted)"},
+		{"spotter", "decoder", &c.decoder, 0, 0, "junction or tesseract"},
+		{"spotter", "max_detections", &t.max_detections, 1, 1024, "accepted words per frame at most"},
+		{"spotter", "max_proposals", &t.proposals.max_proposals, 1, 4096, "word windows decoded per frame at most"},
+		{"spotter", "accept_score", &t.decoder.accept_score, 0, 1, "junction decoder: cosine similarity a word must reach"},
+		{"spotter", "accept_margin", &t.decoder.accept_margin, 0, 1, "junction decoder: margin over the second-best word"},
+		{"spotter", "short_word_letters", &t.decoder.short_word_letters, 0, 64, "junction decoder: words this short need short_word_score"},
+		{"spotter", "short_word_score", &t.decoder.short_word_score, 0, 1, "junction decoder: score short words must reach"},
+		{"spotter", "fast_threshold", &t.junctions.fast_threshold, 1, 255, "FAST-9 threshold of the junction keypoints"},
+		{"depth", "min_samples", &d.min_samples, 1, 1e6, "depth readings inside a word needed for its 3D point"},
+		{"depth", "inner_fraction", &d.inner_fraction, 0.05, 1, "central part of the quad that is sampled"},
+		{"depth", "max_relative_spread", &d.max_relative_spread, 0, 10, "depth spread (MAD / median) above which a word straddles an edge"},
+		{"depth", "pixel_sigma", &d.pixel_sigma, 1e-3, 1e3, "px: noise of a word's centre"},
+		{"depth", "depth_sigma", &d.depth_sigma, 0, 10, "m: constant depth noise"},
+		{"depth", "depth_sigma_per_m2", &d.depth_sigma_per_m2, 0, 10, "m per m^2: depth noise growing with z^2"},
+		{"mapper", "max_frames", &m.max_frames, 1, 1e8, "RGB frames kept for the trajectory"},
+		{"mapper", "max_keyframes", &m.max_keyframes, 1, 1e7, "keyframe poses in the smoother"},
+		{"mapper", "max_landmarks", &m.max_landmarks, 1, 1e6, "mapped text landmarks"},
+		{"mapper", "max_candidates", &m.max_candidates, 1, 1e5, "words seen too few times to be mapped yet"},
+		{"mapper", "max_factors", &m.max_factors, 16, 1e8, "smoother factors"},
+		{"mapper", "smoother_nonzeros", &m.smoother_nonzeros, 1024, 1e10, "doubles of the square-root factor"},
+		{"mapper", "max_association_log", &m.max_association_log, 1, 1e8, "landmark measurements remembered for the report"},
+		{"mapper", "keyframe_distance", &m.keyframe_distance, 0, kInf, "m of motion between keyframes"},
+		{"mapper", "keyframe_angle", &m.keyframe_angle, 0, kInf, "rad of rotation between keyframes"},
+		{"mapper", "keyframe_interval", &m.keyframe_interval, 0, kInf, "s between keyframes at most"},
+		{"mapper", "gate_chi2", &m.gate_chi2, 1e-6, kInf, "Mahalanobis gate of an association (chi2, 3 dof)"},
+		{"mapper", "max_association_distance", &m.max_association_distance, 0, kInf, "m: landmarks further away are not tested"},
+		{"mapper", "candidate_radius", &m.candidate_radius, 0, kInf, "m: repeated readings of a new word within this join it"},
+		{"mapper", "candidate_timeout", &m.candidate_timeout, 0, kInf, "s: an unconfirmed word not seen again is dropped"},
+		{"mapper", "confirm_observations", &m.confirm_observations, 1, 8, "readings before a word becomes a landmark"},
+		{"mapper", "loop_closure_gap", &m.loop_closure_gap, 0, kInf, "s unseen after which a re-reading counts as a loop closure"},
+		{"mapper", "text_match_coverage", &m.text_match_coverage, 0, 1, "free OCR text: LCS share of the longer string"},
+		{"mapper", "observation_huber", &m.observation_huber, 1e-3, kInf, "sigmas: Huber kernel of landmark measurements"},
+		{"mapper", "relinearize_every", &m.smoother.relinearize_every, 0, 1e9, "smoother updates between re-linearisations"},
+		{"vio", "horizontal_sigma_per_sqrt_m", &v.horizontal_sigma_per_sqrt_m, 0, kInf, "m per sqrt(m walked)"},
+		{"vio", "vertical_sigma_per_sqrt_m", &v.vertical_sigma_per_sqrt_m, 0, kInf, "m per sqrt(m walked)"},
+		{"vio", "translation_sigma_floor", &v.translation_sigma_floor, 1e-9, kInf, "m per keyframe step"},
+		{"vio", "yaw_sigma_per_sqrt_m", &v.yaw_sigma_per_sqrt_m, 0, kInf, "rad per sqrt(m walked)"},
+		{"vio", "yaw_sigma_floor", &v.yaw_sigma_floor, 1e-9, kInf, "rad per keyframe step"},
+		{"vio", "tilt_sigma", &v.tilt_sigma, 1e-9, kInf, "rad per keyframe step, roll and pitch"},
+		{"vio", "max_step", &v.max_step, 0, kInf, "m between frames beyond which the VIO jumped"},
+		{"vio", "max_gap", &v.max_gap, 0, kInf, "s between frames beyond which the VIO had a gap"},
+		{"vio", "jump_sigma", &v.jump_sigma, 1e-6, kInf, "m and rad: how far a jump is trusted"},
+	};
+}
+
+double numberOf(const Key &key)
+{
+	return std::visit(
+		[](auto *p) -> double {
+			if constexpr (std::is_same_v<decltype(p), std::string *>)
+				return 0.0;
+			else
+				return static_cast<double>(*p);
+		},
+		key.target);
+}
+
+} /* namespace */
+
+Status validatePipelineConfig(const PipelineConfig &config)
+{
+	PipelineConfig copy = config;
+	for (const Key &key : keysOf(copy)) {
+		if (std::holds_alternative<std::string *>(key.target))
+			continue;
+		const double value = numberOf(key);
+		if (!(value >= key.min && value <= key.max))
+			return makeError(StatusCode::kOutOfRange, key.section, ".", key.name, ": ", value, " is outside ", key.min, "..",
+					 key.max);
+	}
+	if (config.decoder != "junction" && config.decoder != "tesseract")
+		return makeError(StatusCode::kInvalidArgument, "spotter.decoder: '", config.decoder, "' is not junction or tesseract");
+	if (config.flow_control != "auto" && config.flow_control != "block" && config.flow_control != "drop")
+		return makeError(StatusCode::kInvalidArgument, "stages.flow_control: '", config.flow_control, "' is not auto, block or drop");
+	return Status::ok();
+}
+
+Expected<PipelineConfig> readPipelineConfig(const std::string &path)
+{
+	PipelineConfig config;
+	cv::FileStorage fs;
+	try {
+		if (!fs.open(path, cv::FileStorage::READ))
+			return makeError(StatusCode::kNotFound, path, ": cannot open the configuration");
+	} catch (const cv::Exception &e) {
+		return makeError(StatusCode::kParseError, path, ": not a YAML or JSON file OpenCV can read (", e.msg, ")");
+	}
+	std::vector<Key> keys = keysOf(config);
+	const cv::FileNode root = fs.root();
+	for (const std::string &section : root.keys()) {
+		bool knownSection = false;
+		for (const Key &key : keys)
+			knownSection = knownSection || section == key.section;
+		if (!knownSection)
+			return makeError(StatusCode::kParseError, path, ": unknown section '", section, "'");
+		const cv::FileNode node = root[section];
+		if (!node.isMap())
+			return makeError(StatusCode::kParseError, path, ": ", section, ": expected a map of keys");
+		for (const std::string &name : node.keys()) {
+			Key *match = nullptr;
+			for (Key &key : keys)
+				if (section == key.section && name == key.name)
+					match = &key;
+			if (!match)
+				return makeError(StatusCode::kParseError, path, ": unknown key '", section, ".", name, "'");
+			const cv::FileNode value = node[name];
+			if (auto *text = std::get_if<std::string *>(&match->target)) {
+				if (!value.isString())
+					return makeError(StatusCode::kParseError, path, ": ", section, ".", name, ": expected a string");
+				**text = static_cast<std::string>(value);
+				continue;
+			}
+			if (!value.isInt() && !value.isReal())
+				return makeError(StatusCode::kParseError, path, ": ", section, ".", name, ": expected a number");
+			const double number = value.real();
+			const bool integral = !std::holds_alternative<double *>(match->target) && !std::holds_alternative<float *>(match->target);
+			if (!std::isfinite(number) || number < match->min || number > match->max || (integral && number != std::floor(number)))
+				return makeError(StatusCode::kOutOfRange, path, ": ", section, ".", name, ": ", number, " must be ",
+						 integral ? "a whole number " : "", "in ", match->min, "..", match->max);
+			std::visit(
+				[number](auto *p) {
+					if constexpr (!std::is_same_v<decltype(p), std::string *>)
+						*p = static_cast<std::remove_pointer_t<decltype(p)>>(number);
+				},
+				match->target);
+		}
+	}
+	Status valid = validatePipelineConfig(config);
+	if (!valid)
+		return valid.prepend(path + ": ");
+	return config;
+}
+
+Status writePipelineConfig(const std::string &path, const PipelineConfig &config)
+{
+	PipelineConfig copy = config;
+	const std::vector<Key> keys = keysOf(copy);
+	std::FILE *out = std::fopen(path.c_str(), "w");
+	if (!out)
+		return makeError(StatusCode::kIoError, path, ": cannot write");
+	std::fprintf(out, "%%YAML:1.0\n---\n# Wayword pipeline configuration (docs/CONFIGURATION.md); omitted keys keep these defaults.\n");
+	const char *section = "";
+	for (const Key &key : keys) {
+		if (std::string(section) != key.section) {
+			section = key.section;
+			std::fprintf(out, "%s:\n", section);
+		}
+		if (const auto *text = std::get_if<std::string *>(&key.target))
+			std::fprintf(out, "   %s: \"%s\"   # %s\n", key.name, (*text)->c_str(), key.help);
+		else
+			std::fprintf(out, "   %s: %.10g   # %s\n", key.name, numberOf(key), key.help);
+	}
+	const bool ok = std::fclose(out) == 0;
+	return ok ? Status::ok() : makeError(StatusCode::kIoError, path, ": cannot write");
+}
+
+} /* namespace wayword::pipeline */
