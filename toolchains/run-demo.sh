@@ -3,8 +3,8 @@
 # the default preset into build/, and runs Wayword's main job on its embedded
 # default: the simulated office walk (9 traverses of a 20 m x 12 m corridor loop with
 # the 25 lexicon signs). The session is rendered once into build/sessions/ and
-# reused by later runs; until the text-SLAM pipeline lands, the job then validates
-# and summarises the session with `wayword inspect`.
+# reused by later runs; the job then runs text-SLAM on it (`wayword run`) and shows
+# where the report and the pictures are.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,5 +25,9 @@ else
   echo "$fingerprint" > "$stamp"
 fi
 echo
-echo "+ build/bin/wayword inspect $session"
-build/bin/wayword inspect "$session"
+echo "+ build/bin/wayword run $session --out build/run-default     (about 2 minutes)"
+build/bin/wayword run "$session" --out build/run-default
+echo
+cat build/run-default/report.txt
+echo
+echo "pictures: build/run-default/trajectory.svg (from above) and build/run-default/error.svg (error over time)"

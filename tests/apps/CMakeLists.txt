@@ -73,3 +73,18 @@ add_test(NAME wayword.decode.missing_lexicon COMMAND wayword decode --lexicon /n
 set_tests_properties(wayword.decode.missing_lexicon PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(wayword.spot.help wayword.spot.no_arguments wayword.spot.tiny_replay wayword.spot.replay_without_out
   wayword.decode.help wayword.decode.missing_lexicon PROPERTIES LABELS "apps")
+
+if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
+  add_test(NAME wayword.run.help COMMAND wayword run --help)
+  set_tests_properties(wayword.run.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: wayword run")
+  # Twelve seconds of the simulated walk through all four stages; every result file written.
+  add_test(NAME wayword.run.sim
+    COMMAND ${CMAKE_COMMAND} -DWAYWORD=$<TARGET_FILE:wayword> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/run_sim
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sim.cmake)
+  add_test(NAME wayword.run.bad_config COMMAND wayword run sim:duration=1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad
+           --config ${CMAKE_CURRENT_SOURCE_DIR}/../data/bad_pipeline.yaml)
+  set_tests_properties(wayword.run.bad_config PROPERTIES PASS_REGULAR_EXPRESSION "bad_pipeline.yaml: unknown key 'mapper.gate'")
+  add_test(NAME wayword.run.no_source COMMAND wayword run /nonexistent/replay --out ${CMAKE_CURRENT_BINARY_DIR}/run_none)
+  set_tests_properties(wayword.run.no_source PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(wayword.run.help wayword.run.sim wayword.run.bad_config wayword.run.no_source PROPERTIES LABELS "apps")
+endif()

@@ -118,7 +118,7 @@ WordPointOutcome WordPointEstimator::estimate(const float *quad, const DepthImag
 		return WordPointOutcome::kDepthEdge;
 
 	/* A plane through the readings near the median (moments, then the smallest eigenvector). */
-	const double keep = 3.0 * spread + 0.02;
+	const double keep = 3.0 * spread + 0.02 + 0.01 * median;
 	Eigen::Vector3d sum = Eigen::Vector3d::Zero();
 	Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
 	int inliers = 0;
@@ -131,6 +131,9 @@ WordPointOutcome WordPointEstimator::estimate(const float *quad, const DepthImag
 		outer += q * q.transpose();
 		++inliers;
 	}
+	/* Most readings must agree: a word half on a wall, half on what is behind it has no one depth. */
+	if (inliers < config_.min_inlier_fraction * count)
+		return WordPointOutcome::kDepthEdge;
 	const Eigen::Vector2d n = rgb_.undistortPixel(centre);
 	const Eigen::Vector3d ray(n.x(), n.y(), 1.0);
 	double z = median;

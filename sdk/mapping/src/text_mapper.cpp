@@ -152,7 +152,8 @@ bool TextMapper::sameText(int word_a, std::string_view text_a, int word_b, std::
 
 Status TextMapper::addObservations(std::span<const WordObservation> observations)
 {
-	Status first = Status::ok();
+	/* Keyframes announced since the last update must be in the estimate to gate against. */
+	Status first = observations.empty() ? Status::ok() : update();
 	for (const WordObservation &observation : observations) {
 		Status status = observe(observation);
 		if (!status && first)
@@ -267,6 +268,8 @@ bool TextMapper::gate(int landmarkId, const Measurement &measurement, double &ma
 {
 	const TextLandmark &landmark = landmarks_[static_cast<std::size_t>(landmarkId)];
 	const int poseVariable = keyframes_[static_cast<std::size_t>(measurement.keyframe)].variable;
+	if (!smoother_->isPlaced(poseVariable) || !smoother_->isPlaced(landmark.variable))
+		return false;
 	Eigen::Matrix<double, 12, 12> joint;
 	if (!smoother_->jointMarginalCovariance(poseVariable, landmark.variable, joint))
 		return false;

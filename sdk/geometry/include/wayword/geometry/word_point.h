@@ -32,6 +32,7 @@ struct WordPointConfig {
 	double min_depth = 0.3;        /* m: readings outside are ignored */
 	double max_depth = 8.0;        /* m */
 	double max_relative_spread = 0.08; /* median absolute deviation over depth: more is a depth edge */
+	double min_inlier_fraction = 0.75; /* readings near the median: fewer is a depth edge */
 	double pixel_sigma = 3.0;      /* px: uncertainty of the word centre in the image */
 	double depth_sigma = 0.01;     /* m: constant part of the depth noise */
 	double depth_sigma_per_m2 = 0.006; /* m per m^2: the z^2 part (structured light, calibration) */

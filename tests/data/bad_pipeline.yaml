@@ -1,0 +1,5 @@
+%YAML:1.0
+---
+# a misspelt key: wayword run must name it
+mapper:
+   gate: 3

@@ -1,0 +1,271 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "allocation_counter.h"
+#include "wayword/mapping/text_mapper.h"
+
+using namespace wayword;
+using namespace wayword::mapping;
+
+namespace {
+
+constexpr Duration kFrame = 200'000'000; /* 5 Hz */
+
+struct Sign {
+	std::string text;
+	int word;
+	Eigen::Vector3d position;
+};
+
+/* T_world_camera looking along heading psi, level, at height 1.4 m. */
+Eigen::Isometry3d cameraAt(const Eigen::Vector2d &xy, double psi)
+{
+	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+	const Eigen::Vector3d forward(std::cos(psi), std::sin(psi), 0.0), down(0, 0, -1), right = down.cross(forward);
+	T.linear().col(0) = right;
+	T.linear().col(1) = down;
+	T.linear().col(2) = forward;
+	T.translation() = Eigen::Vector3d(xy.x(), xy.y(), 1.4);
+	return T;
+}
+
+/*
+ * A walker circling a 12 m x 8 m rectangle counter-clockwise, turning its head to
+ * the outer wall; signs 1.2 m outside the path. The VIO drifts by a yaw bias.
+ */
+class LoopWalk
+{
+public:
+	explicit LoopWalk(unsigned seed) : rng_(seed)
+	{
+		/* Two EXIT signs at opposite corners: the same text, two landmarks. */
+		signs_ = {{"EXIT", 0, {2.0, -1.2, 1.5}},  {"FOUR", 1, {6.0, -1.2, 1.6}},  {"SCORE", 2, {13.2, 3.0, 1.5}},
+			  {"EXIT", 0, {10.0, 9.2, 1.5}},  {"SEVEN", 3, {4.0, 9.2, 1.4}},  {"AND", 4, {-1.2, 5.0, 1.5}}};
+	}
+	/* The true pose at step k (0.2 m per step along the rectangle). */
+	Eigen::Isometry3d truth(int k) const
+	{
+		const double perimeter = 2 * (12.0 + 8.0);
+		double s = std::fmod(0.2 * k, perimeter);
+		Eigen::Vector2d p;
+		double psi;
+		if (s < 12) p = {s, 0}, psi = 0;
+		else if ((s -= 12) < 8) p = {12, s}, psi = M_PI / 2;
+		else if ((s -= 8) < 12) p = {12 - s, 8}, psi = M_PI;
+		else s -= 12, p = {0, 8 - s}, psi = -M_PI / 2;
+		/* Look 40 degrees towards the outer wall (to the right). */
+		return cameraAt(p, psi - 0.7);
+	}
+	/* VIO: the true steps with a yaw error growing by 0.0008 rad per metre (2.5 times the simulator's). */
+	Eigen::Isometry3d vio(int k)
+	{
+		if (k == 0) {
+			vio_ = truth(0);
+			return vio_;
+		}
+		Eigen::Isometry3d step = truth(k - 1).inverse() * truth(k);
+		const Eigen::Matrix3d yaw = Eigen::AngleAxisd(0.0008 * 0.2, Eigen::Vector3d(0, -1, 0)).toRotationMatrix(); /* camera -y is up */
+		step.linear() = yaw * step.linear();
+		vio_ = vio_ * step;
+		return vio_;
+	}
+	/* Readings of every sign in view: point in the camera frame with 2 cm noise. */
+	std::vector<WordObservation> observe(int k, Timestamp t)
+	{
+		std::vector<WordObservation> out;
+		std::normal_distribution<double> noise(0.0, 0.02);
+		for (const Sign &sign : signs_) {
+			const Eigen::Vector3d p = truth(k).inverse() * sign.position;
+			if (p.z() < 0.5 || p.z() > 5.0 || std::abs(p.x() / p.z()) > 0.6)
+				continue;
+			WordObservation o;
+			o.timestamp = t;
+			o.word = sign.word;
+			o.text.assign(sign.text);
+			o.score = 0.9f;
+			o.has_point = true;
+			o.point_camera = p + Eigen::Vector3d(noise(rng_), noise(rng_), noise(rng_));
+			o.covariance = Eigen::Matrix3d::Identity() * 0.02 * 0.02;
+			out.push_back(o);
+		}
+		return out;
+	}
+	const std::vector<Sign> &signs() const { return signs_; }
+
+private:
+	std::mt19937 rng_;
+	std::vector<Sign> signs_;
+	Eigen::Isometry3d vio_ = Eigen::Isometry3d::Identity();
+};
+
+Timestamp timeOf(int k) { return 1'000 * kNanosecondsPerSecond + k * kFrame; }
+
+MapperConfig smallConfig()
+{
+	MapperConfig config;
+	config.max_frames = 4000;
+	config.max_keyframes = 2000;
+	config.max_landmarks = 32;
+	config.max_factors = 20000;
+	config.smoother_nonzeros = std::size_t{1} << 20;
+	config.max_association_log = 8000;
+	config.vio.yaw_sigma_per_sqrt_m = 0.004;
+	return config;
+}
+
+} /* namespace */
+
+TEST(TextMapper, ClosesLoopsAndKeepsRepeatedWordsApart)
+{
+	LoopWalk walk(7);
+	TextMapper mapper(smallConfig());
+	const int steps = 3 * 200; /* three laps of 40 m */
+	for (int k = 0; k < steps; ++k) {
+		const Status added = mapper.addFrame(timeOf(k), walk.vio(k));
+		ASSERT_TRUE(added) << added.toString();
+		const std::vector<WordObservation> words = walk.observe(k, timeOf(k));
+		const Status observed = mapper.addObservations(words);
+		ASSERT_TRUE(observed) << observed.toString();
+		const Status updated = mapper.update();
+		ASSERT_TRUE(updated) << updated.toString();
+	}
+	ASSERT_TRUE(mapper.finish());
+	/* Every sign once, the two EXITs apart. */
+	ASSERT_EQ(mapper.landmarks().size(), walk.signs().size());
+	int exits = 0;
+	for (const TextLandmark &l : mapper.landmarks()) {
+		double nearest = 1e9;
+		for (const Sign &s : walk.signs())
+			if (s.word == l.word)
+				nearest = std::min(nearest, (s.position - mapper.landmarkPosition(l.id)).norm());
+		EXPECT_LT(nearest, 0.25) << l.text.view();
+		exits += l.text.view() == "EXIT";
+	}
+	EXPECT_EQ(exits, 2);
+	EXPECT_GT(mapper.stats().loop_closures, 4u);
+	/* The trajectory: text-SLAM well under the VIO's error at the end of the walk. */
+	double slam = 0, vio = 0;
+	for (int k = steps - 100; k < steps; ++k) {
+		slam += (mapper.framePose(k).translation() - walk.truth(k).translation()).squaredNorm();
+		vio += (mapper.frames()[static_cast<std::size_t>(k)].vio.translation() - walk.truth(k).translation()).squaredNorm();
+	}
+	EXPECT_LT(std::sqrt(slam), 0.35 * std::sqrt(vio)) << "slam " << std::sqrt(slam / 100) << " vio " << std::sqrt(vio / 100);
+	Eigen::Matrix3d covariance;
+	ASSERT_TRUE(mapper.landmarkCovariance(0, covariance));
+	EXPECT_GT(covariance.trace(), 0.0);
+	EXPECT_LT(covariance.trace(), 0.1);
+}
+
+TEST(TextMapper, WrongPlaceIsRejectedNotMerged)
+{
+	LoopWalk walk(3);
+	TextMapper mapper(smallConfig());
+	int k = 0;
+	for (; k < 60; ++k) {
+		ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+		ASSERT_TRUE(mapper.addObservations(walk.observe(k, timeOf(k))));
+		ASSERT_TRUE(mapper.update());
+	}
+	const std::size_t before = mapper.landmarks().size();
+	ASSERT_GE(before, 1u);
+	/* A reading of FOUR three metres from the mapped FOUR: outside the gate, a new candidate. */
+	ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+	WordObservation o;
+	o.timestamp = timeOf(k);
+	o.word = 1;
+	o.text.assign("FOUR");
+	o.has_point = true;
+	o.point_camera = walk.truth(k).inverse() * Eigen::Vector3d(6.0, -4.2, 1.6);
+	o.covariance = Eigen::Matrix3d::Identity() * 0.02 * 0.02;
+	const std::uint64_t rejected = mapper.stats().rejected_associations;
+	ASSERT_TRUE(mapper.addObservations({&o, 1}));
+	EXPECT_EQ(mapper.stats().rejected_associations, rejected + 1);
+	EXPECT_EQ(mapper.landmarks().size(), before);
+}
+
+TEST(TextMapper, LateAndUnknownObservations)
+{
+	LoopWalk walk(5);
+	TextMapper mapper(smallConfig());
+	std::vector<std::vector<WordObservation>> held;
+	for (int k = 0; k < 80; ++k) {
+		ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+		held.push_back(walk.observe(k, timeOf(k)));
+	}
+	/* Words of old frames, newest first: accepted out of time order. */
+	for (auto it = held.rbegin(); it != held.rend(); ++it)
+		ASSERT_TRUE(mapper.addObservations(*it));
+	ASSERT_TRUE(mapper.update());
+	EXPECT_GE(mapper.landmarks().size(), 2u);
+	EXPECT_EQ(mapper.stats().observations_unknown_frame, 0u);
+	/* A frame never announced, and a word without depth: counted, not mapped. */
+	WordObservation o = held[10].empty() ? WordObservation{} : held[10][0];
+	o.timestamp = timeOf(10) + 1;
+	ASSERT_TRUE(mapper.addObservations({&o, 1}));
+	EXPECT_EQ(mapper.stats().observations_unknown_frame, 1u);
+	o.timestamp = timeOf(10);
+	o.has_point = false;
+	ASSERT_TRUE(mapper.addObservations({&o, 1}));
+	EXPECT_EQ(mapper.stats().observations_without_point, 1u);
+	/* Frames must come in time order. */
+	EXPECT_FALSE(mapper.addFrame(timeOf(5), walk.vio(5)));
+}
+
+TEST(TextMapper, VioJumpIsCountedAndSurvived)
+{
+	LoopWalk walk(9);
+	TextMapper mapper(smallConfig());
+	for (int k = 0; k < 100; ++k) {
+		Eigen::Isometry3d vio = walk.vio(k);
+		if (k >= 50)
+			vio.translation() += Eigen::Vector3d(3.0, 0.0, 0.0); /* the VIO reset by 3 m */
+		ASSERT_TRUE(mapper.addFrame(timeOf(k), vio));
+		ASSERT_TRUE(mapper.addObservations(walk.observe(k, timeOf(k))));
+		ASSERT_TRUE(mapper.update());
+	}
+	EXPECT_EQ(mapper.stats().vio_jumps, 1u);
+	for (int k = 0; k < 100; ++k)
+		EXPECT_TRUE(mapper.framePose(k).translation().allFinite());
+}
+
+TEST(TextMapper, CapacityIsAnErrorNotACrash)
+{
+	LoopWalk walk(1);
+	MapperConfig config = smallConfig();
+	config.max_frames = 10;
+	TextMapper mapper(config);
+	for (int k = 0; k < 10; ++k)
+		ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+	const Status full = mapper.addFrame(timeOf(10), walk.vio(10));
+	EXPECT_EQ(full.code(), StatusCode::kResourceExhausted);
+	EXPECT_NE(full.message().find("max_frames"), std::string::npos);
+	EXPECT_EQ(mapper.stats().frames_over_capacity, 1u);
+}
+
+TEST(TextMapper, NoAllocationsPerFrame)
+{
+	LoopWalk walk(11);
+	TextMapper mapper(smallConfig());
+	std::vector<std::vector<WordObservation>> words;
+	const int steps = 400;
+	for (int k = 0; k < steps; ++k)
+		words.push_back(walk.observe(k, timeOf(k)));
+	std::uint64_t allocations = 0;
+	for (int k = 0; k < steps; ++k) {
+		const Eigen::Isometry3d vio = walk.vio(k);
+		/* The first lap maps the signs (their first readings); the second is steady state. */
+		test::AllocationScope scope;
+		ASSERT_TRUE(mapper.addFrame(timeOf(k), vio));
+		ASSERT_TRUE(mapper.addObservations(words[static_cast<std::size_t>(k)]));
+		ASSERT_TRUE(mapper.update());
+		(void)mapper.takeChangedLandmarks();
+		if (k >= steps / 2)
+			allocations += scope.allocations();
+	}
+	EXPECT_GT(mapper.stats().loop_closures, 0u);
+	EXPECT_EQ(allocations, 0u);
+}

@@ -1,0 +1,3 @@
+wayword_add_gtest(pipeline_test LABEL pipeline
+  SOURCES pipeline_config_test.cpp
+  LIBRARIES wayword::pipeline)

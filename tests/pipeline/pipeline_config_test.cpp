@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "temp_dir.h"
+#include "wayword/pipeline/pipeline_config.h"
+
+using namespace wayword;
+using namespace wayword::pipeline;
+
+namespace {
+
+std::string writeFile(const test::TempDir &dir, const std::string &name, const std::string &text)
+{
+	const std::string path = dir.path() + "/" + name;
+	std::ofstream(path) << text;
+	return path;
+}
+
+} /* namespace */
+
+TEST(PipelineConfig, DefaultsAreValidAndRoundTrip)
+{
+	PipelineConfig defaults;
+	ASSERT_TRUE(validatePipelineConfig(defaults));
+	test::TempDir dir;
+	defaults.mapper.gate_chi2 = 9.5;
+	defaults.decoder = "tesseract";
+	ASSERT_TRUE(writePipelineConfig(dir.path() + "/all.yaml", defaults));
+	Expected<PipelineConfig> read = readPipelineConfig(dir.path() + "/all.yaml");
+	ASSERT_TRUE(read) << read.status().toString();
+	EXPECT_EQ(read->mapper.gate_chi2, 9.5);
+	EXPECT_EQ(read->decoder, "tesseract");
+	EXPECT_EQ(read->mapper.max_landmarks, defaults.mapper.max_landmarks);
+	EXPECT_FLOAT_EQ(read->spotter.decoder.accept_score, defaults.spotter.decoder.accept_score);
+}
+
+TEST(PipelineConfig, PartialFileKeepsDefaults)
+{
+	test::TempDir dir;
+	const std::string path = writeFile(dir, "part.yaml", "%YAML:1.0\n---\nmapper:\n   confirm_observations: 3\n");
+	Expected<PipelineConfig> read = readPipelineConfig(path);
+	ASSERT_TRUE(read) << read.status().toString();
+	EXPECT_EQ(read->mapper.confirm_observations, 3);
+	EXPECT_EQ(read->stages.frame_queue, PipelineConfig{}.stages.frame_queue);
+}
+
+TEST(PipelineConfig, BadInputNamesTheKey)
+{
+	test::TempDir dir;
+	struct Case {
+		const char *text;
+		const char *expected;
+	} cases[] = {
+		{"%YAML:1.0\n---\nmapper:\n   gate_chi: 3\n", "mapper.gate_chi"},
+		{"%YAML:1.0\n---\nmapperz:\n   gate_chi2: 3\n", "mapperz"},
+		{"%YAML:1.0\n---\nmapper:\n   gate_chi2: -1\n", "mapper.gate_chi2"},
+		{"%YAML:1.0\n---\nmapper:\n   max_landmarks: 2.5\n", "whole number"},
+		{"%YAML:1.0\n---\nmapper:\n   gate_chi2: many\n", "expected a number"},
+		{"%YAML:1.0\n---\nspotter:\n   decoder: deep\n", "spotter.decoder"},
+		{"%YAML:1.0\n---\nstages:\n   flow_control: maybe\n", "flow_control"},
+		{"%YAML:1.0\n---\nstages: 3\n", "expected a map"},
+	};
+	for (const Case &c : cases) {
+		const std::string path = writeFile(dir, "bad.yaml", c.text);
+		Expected<PipelineConfig> read = readPipelineConfig(path);
+		ASSERT_FALSE(read) << c.text;
+		EXPECT_NE(read.status().message().find(c.expected), std::string::npos) << read.status().toString();
+		EXPECT_NE(read.status().message().find("bad.yaml"), std::string::npos) << read.status().toString();
+	}
+	EXPECT_EQ(readPipelineConfig(dir.path() + "/missing.yaml").status().code(), StatusCode::kNotFound);
+	const std::string garbage = writeFile(dir, "garbage.yaml", "{{{ not yaml");
+	EXPECT_FALSE(readPipelineConfig(garbage));
+}
