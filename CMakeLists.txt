@@ -37,6 +37,7 @@ find_package(Eigen3 3.3 NO_MODULE)
 
 add_subdirectory(sdk)
 add_subdirectory(hal)
+add_subdirectory(sdk/pubsub)
 # The pipeline joins the SDK's components to the HAL's sources.
 if(TARGET wayword::mapping)
   add_subdirectory(sdk/pipeline)

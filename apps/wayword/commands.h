@@ -14,5 +14,6 @@ int smoothCommand(const std::vector<std::string> &args);
 int spotCommand(const std::vector<std::string> &args);
 int decodeCommand(const std::vector<std::string> &args);
 int runCommand(const std::vector<std::string> &args);
+int companionCommand(const std::vector<std::string> &args);
 
 } /* namespace wayword::app */

@@ -25,6 +25,9 @@ constexpr Subcommand kSubcommands[] = {
 #ifdef WAYWORD_HAVE_PIPELINE
 	{"run", wayword::app::runCommand, "text-SLAM end to end on a replay or the simulated device"},
 #endif
+#ifdef WAYWORD_HAVE_PUBSUB
+	{"companion", wayword::app::companionCommand, "subscribe to a run's DDS topics: live map, changes, map on exit"},
+#endif
 #ifdef WAYWORD_HAVE_SMOOTHER
 	{"smooth", wayword::app::smoothCommand, "solve a SLAM dataset (iSAM or g2o format) incrementally or in batch"},
 #endif

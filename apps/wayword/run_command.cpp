@@ -22,6 +22,9 @@
 #ifdef WAYWORD_HAVE_SIM
 #include "wayword/hal/sim/sim_source.h"
 #endif
+#ifdef WAYWORD_HAVE_PUBSUB
+#include "dds_sink.h"
+#endif
 
 namespace wayword::app {
 
@@ -33,6 +36,8 @@ const std::vector<OptionSpec> kRunOptions = {
 	{"write-config", "FILE", "write the configuration in effect (defaults and --config) and exit"},
 	{"paced", nullptr, "replay at real time (as a live device would deliver) instead of as fast as possible"},
 	{"decoder", "NAME", "junction (default) or tesseract: overrides spotter.decoder"},
+	{"no-publish", nullptr, "do not publish over DDS (default: pose, detections and map on rt/wayword/...)"},
+	{"prefix", "PREFIX", "DDS topic prefix (default rt/wayword)"},
 	{"quiet", nullptr, "no progress line"},
 	{"help", nullptr, "show this help"},
 };
@@ -190,9 +195,33 @@ int runCommand(const std::vector<std::string> &args)
 		return 1;
 	}
 	std::fprintf(detections, "# words accepted by the spotter\n# timestamp TEXT score u0 v0 u1 v1 u2 v2 u3 v3\n");
+	Progress progress{line->has("quiet")};
 	DetectionWriter writer(detections);
 	run.addSink(&writer);
-	Progress progress{line->has("quiet")};
+	/* DDS is optional for a run: without it the results are still written, and stats.json says why. */
+	std::string ddsStatus = "off (--no-publish)";
+#ifdef WAYWORD_HAVE_PUBSUB
+	std::unique_ptr<DdsSink> dds;
+	if (!line->has("no-publish")) {
+		pubsub::PubsubConfig pubsubConfig;
+		pubsubConfig.topic_prefix = line->value("prefix").value_or(pubsubConfig.topic_prefix);
+		pubsubConfig.max_landmarks = config.mapper.max_landmarks;
+		Expected<std::unique_ptr<pubsub::MapPublisher>> publisher = pubsub::MapPublisher::create(pubsubConfig);
+		if (publisher) {
+			dds = std::make_unique<DdsSink>(std::move(*publisher), config.mapper.max_landmarks);
+			run.addSink(dds.get());
+			ddsStatus = "publishing on domain " + std::to_string(dds->domain()) + ", " + pubsubConfig.topic_prefix + "/...";
+		} else {
+			ddsStatus = "unavailable: " + publisher.status().toString();
+			std::fprintf(stderr, "wayword run: not publishing: %s (the results are still written)\n", publisher.status().toString().c_str());
+		}
+	}
+#else
+	if (!line->has("no-publish"))
+		ddsStatus = "unavailable: this build has no Cyclone DDS";
+#endif
+	if (!progress.quiet)
+		std::fprintf(stderr, "run: DDS %s\n", ddsStatus.c_str());
 	const Status status = run.run(showProgress, &progress);
 	std::fclose(detections);
 	if (!progress.quiet)
@@ -291,7 +320,15 @@ int runCommand(const std::vector<std::string> &args)
 			     "\"median_landmark_error_m\": %.4f, \"wrong_loop_closures\": %d},\n",
 			     te.ate_slam, te.ate_vio, te.ate_vio > 0 ? te.ate_slam / te.ate_vio : 0.0, te.relative_slam, te.relative_vio, me.signs,
 			     me.mapped_signs, me.duplicates, me.spurious, me.median_error, me.wrong_loop_closures);
-	std::fprintf(stats, "  \"peak_rss_kib\": %ld\n}\n", usage.ru_maxrss);
+	std::fprintf(stats, "  \"dds\": {\"status\": \"%s\"", ddsStatus.c_str());
+#ifdef WAYWORD_HAVE_PUBSUB
+	if (dds)
+		std::fprintf(stats, ", \"poses\": %llu, \"detections\": %llu, \"maps\": %llu, \"write_errors\": %llu, \"landmarks_truncated\": %llu",
+			     static_cast<unsigned long long>(dds->stats().poses), static_cast<unsigned long long>(dds->stats().detections),
+			     static_cast<unsigned long long>(dds->stats().maps), static_cast<unsigned long long>(dds->stats().write_errors),
+			     static_cast<unsigned long long>(dds->stats().landmarks_truncated));
+#endif
+	std::fprintf(stats, "},\n  \"peak_rss_kib\": %ld\n}\n", usage.ru_maxrss);
 	std::fclose(stats);
 
 	std::printf("run: %llu frames in %.1f s (%.1fx real time), %llu words accepted, %zu landmarks, %llu loop closures, "

@@ -88,3 +88,12 @@ if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
   set_tests_properties(wayword.run.no_source PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(wayword.run.help wayword.run.sim wayword.run.bad_config wayword.run.no_source PROPERTIES LABELS "apps")
 endif()
+
+if(TARGET wayword::pipeline AND TARGET wayword::pubsub AND WAYWORD_HAVE_SIM)
+  add_test(NAME wayword.companion.help COMMAND wayword companion --help)
+  set_tests_properties(wayword.companion.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: wayword companion")
+  add_test(NAME wayword.run.with_companion
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_with_companion.sh $<TARGET_FILE:wayword> ${CMAKE_CURRENT_SOURCE_DIR}/../data
+            ${CMAKE_CURRENT_BINARY_DIR}/run_with_companion)
+  set_tests_properties(wayword.companion.help wayword.run.with_companion PROPERTIES LABELS "apps" TIMEOUT 300)
+endif()

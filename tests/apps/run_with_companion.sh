@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# wayword run publishing over DDS with `wayword companion` in a second process, on
+# loopback only (tests/data/cyclonedds_loopback.xml) and a domain of this test's own:
+# the companion must receive every map the run published (reliable) and end with
+# the run's landmarks.
+set -euo pipefail
+wayword=$1 data=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+export CYCLONEDDS_URI="file://$data/cyclonedds_loopback.xml"
+export ROS_DOMAIN_ID=$(( 20 + $$ % 60 ))
+prefix="rt/wayword_test_$$"
+"$wayword" companion --duration 120 --prefix "$prefix" --map-out "$work/received.txt" >"$work/companion.out" 2>"$work/companion.err" &
+companion=$!
+trap 'kill $companion 2>/dev/null || true' EXIT
+sleep 1
+"$wayword" run sim:duration=30 --out "$work/run" --prefix "$prefix" --quiet >"$work/run.out" 2>&1
+sleep 2
+kill -TERM $companion
+wait $companion
+trap - EXIT
+maps=$(sed -n 's/.*"maps": \([0-9]*\).*/\1/p' "$work/run/stats.json")
+received=$(sed -n 's/^companion: \([0-9]*\) maps.*/\1/p' "$work/companion.err")
+sent_landmarks=$(grep -c '^[0-9]' "$work/run/landmarks.txt" || true)
+got_landmarks=$(grep -c '^[0-9]' "$work/received.txt" || true)
+echo "run published $maps maps with $sent_landmarks landmarks; the companion received $received maps, $got_landmarks landmarks"
+[[ -n $maps && $maps -gt 0 ]] || { echo "the run published no map"; cat "$work/run.out"; exit 1; }
+[[ $received == "$maps" ]] || { echo "maps lost"; cat "$work/companion.err"; exit 1; }
+[[ $got_landmarks == "$sent_landmarks" ]] || { echo "landmarks differ"; exit 1; }
