@@ -291,7 +291,7 @@ int runCommand(const std::vector<std::string> &args)
 	timing(stats, run.latencyTimer(), "");
 	std::fprintf(stats, "  },\n  \"counts\": {\n");
 	const std::pair<const char *, std::uint64_t> counts[] = {
-		{"rgb_frames", s.rgb_frames}, {"depth_frames", s.depth_frames}, {"vio_poses", s.vio_poses},
+		{"rgb_frames", s.rgb_frames}, {"depth_frames", s.depth_frames}, {"vio_poses", s.vio_poses}, {"vio_gaps", s.vio_gaps},
 		{"spotted_frames", s.spotted_frames}, {"detections", s.detections},
 		{"frames_without_depth", s.frames_without_depth}, {"frames_without_vio", s.frames_without_vio},
 		{"frames_dropped_spotter", s.frames_dropped_spotter}, {"words_dropped", s.words_dropped},

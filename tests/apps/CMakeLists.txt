@@ -80,13 +80,17 @@ if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
   # Twelve seconds of the simulated walk through all four stages; every result file written.
   add_test(NAME wayword.run.sim
     COMMAND ${CMAKE_COMMAND} -DWAYWORD=$<TARGET_FILE:wayword> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/run_sim
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sim.cmake)
+            -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sim.cmake)
+  add_test(NAME wayword.run.dds_unavailable
+    COMMAND ${CMAKE_COMMAND} -DWAYWORD=$<TARGET_FILE:wayword> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/run_no_dds
+            -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data -DDDS_BROKEN=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sim.cmake)
   add_test(NAME wayword.run.bad_config COMMAND wayword run sim:duration=1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad
            --config ${CMAKE_CURRENT_SOURCE_DIR}/../data/bad_pipeline.yaml)
   set_tests_properties(wayword.run.bad_config PROPERTIES PASS_REGULAR_EXPRESSION "bad_pipeline.yaml: unknown key 'mapper.gate'")
   add_test(NAME wayword.run.no_source COMMAND wayword run /nonexistent/replay --out ${CMAKE_CURRENT_BINARY_DIR}/run_none)
   set_tests_properties(wayword.run.no_source PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(wayword.run.help wayword.run.sim wayword.run.bad_config wayword.run.no_source PROPERTIES LABELS "apps")
+  set_tests_properties(wayword.run.dds_unavailable PROPERTIES LABELS "apps")
 endif()
 
 if(TARGET wayword::pipeline AND TARGET wayword::pubsub AND WAYWORD_HAVE_SIM)

@@ -1,7 +1,16 @@
 # wayword run on twelve seconds of the simulated device: exit 0, every result file
 # of REPLAY_FORMAT.md plus the report and pictures, one pose line per RGB frame.
+# DDS on loopback only, in a domain of its own; with DDS_BROKEN a configuration
+# Cyclone cannot use: the run must still complete and say why it did not publish.
 file(REMOVE_RECURSE ${WORK})
-execute_process(COMMAND ${WAYWORD} run sim:duration=12 --out ${WORK} --quiet
+if(DDS_BROKEN)
+  set(ENV{CYCLONEDDS_URI} "<CycloneDDS><Domain><General><Interfaces><NetworkInterface name=\"no-such-if0\"/></Interfaces></General></Domain></CycloneDDS>")
+else()
+  set(ENV{CYCLONEDDS_URI} "file://${DATA}/cyclonedds_loopback.xml")
+endif()
+string(RANDOM LENGTH 2 ALPHABET 0123456789 domain)
+set(ENV{ROS_DOMAIN_ID} "1${domain}")
+execute_process(COMMAND ${WAYWORD} run sim:duration=12 --out ${WORK} --quiet --prefix rt/wayword_run_sim
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "wayword run failed (${rc}): ${out} ${err}")
@@ -22,6 +31,13 @@ if(frames LESS 60 OR NOT n EQUAL frames)
 endif()
 if(NOT dropped EQUAL 0 OR NOT spotted EQUAL frames)
   message(FATAL_ERROR "a replay as fast as possible must not drop frames: ${dropped} dropped, ${spotted} spotted")
+endif()
+string(JSON dds GET ${stats} dds status)
+if(DDS_BROKEN AND NOT dds MATCHES "^unavailable: .*DDS")
+  message(FATAL_ERROR "with DDS broken, stats.json should say why: ${dds}")
+endif()
+if(NOT DDS_BROKEN AND NOT dds MATCHES "^(publishing|unavailable: this build)")
+  message(FATAL_ERROR "DDS status: ${dds}")
 endif()
 string(FIND "${out}" "ATE text-SLAM" found)
 if(found LESS 0)

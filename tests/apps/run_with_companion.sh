@@ -12,8 +12,15 @@ prefix="rt/wayword_test_$$"
 "$wayword" companion --duration 120 --prefix "$prefix" --map-out "$work/received.txt" >"$work/companion.out" 2>"$work/companion.err" &
 companion=$!
 trap 'kill $companion 2>/dev/null || true' EXIT
+# A second companion that dies mid-run (SIGKILL): the run must not notice.
+"$wayword" companion --duration 120 --prefix "$prefix" >/dev/null 2>&1 &
+victim=$!
 sleep 1
-"$wayword" run sim:duration=30 --out "$work/run" --prefix "$prefix" --quiet >"$work/run.out" 2>&1
+"$wayword" run sim:duration=30 --out "$work/run" --prefix "$prefix" --quiet >"$work/run.out" 2>&1 &
+run=$!
+sleep 2
+kill -KILL $victim 2>/dev/null || true
+wait $run
 sleep 2
 kill -TERM $companion
 wait $companion

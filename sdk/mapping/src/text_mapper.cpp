@@ -58,7 +58,7 @@ TextMapper::TextMapper(const MapperConfig &config)
 
 TextMapper::~TextMapper() = default;
 
-Status TextMapper::addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio)
+Status TextMapper::addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio, bool vio_gap)
 {
 	if (!frames_.empty() && timestamp <= frames_.back().timestamp)
 		return makeError(StatusCode::kInvalidArgument, "frame at ", seconds(timestamp), " s is not after the previous one");
@@ -76,7 +76,7 @@ Status TextMapper::addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio)
 		const double angle = Eigen::AngleAxisd(step.rotation()).angle();
 		const double gap = seconds(timestamp - frames_.back().timestamp);
 		const Eigen::Isometry3d &previous = frames_.back().vio;
-		jump = (previous.inverse() * vio).translation().norm() > config_.vio.max_step || gap > config_.vio.max_gap;
+		jump = vio_gap || (previous.inverse() * vio).translation().norm() > config_.vio.max_step || gap > config_.vio.max_gap;
 		newKeyframe = jump || distance >= config_.keyframe_distance || angle >= config_.keyframe_angle ||
 			      seconds(timestamp - last.timestamp) >= config_.keyframe_interval;
 	}

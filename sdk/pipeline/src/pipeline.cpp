@@ -29,6 +29,7 @@ struct SourceEvent {
 	enum class Kind : std::uint8_t { kFrame, kEnd } kind = Kind::kFrame;
 	Timestamp timestamp = 0;
 	Eigen::Isometry3d vio = Eigen::Isometry3d::Identity();
+	bool vio_gap = false; /* interpolated across a gap longer than vio.max_gap */
 };
 
 /* Source -> spotter: a frame with its depth frame (when one came). */
@@ -213,6 +214,8 @@ Status Pipeline::run(Progress progress, void *context)
 				event.vio = vio;
 			} else {
 				event.vio = havePrevious ? interpolate(previousTime, previous, vioTime, vio, t) : vio;
+				event.vio_gap = havePrevious && t > previousTime &&
+						toSeconds(vioTime - previousTime) > config_.mapper.vio.max_gap;
 			}
 			push(*m.events, std::move(event), stats_.events_dropped);
 		};
@@ -253,6 +256,8 @@ Status Pipeline::run(Progress progress, void *context)
 			lastTime = std::max(lastTime, t);
 			if (auto *pose = std::get_if<hal::VioPose>(&sample)) {
 				bump(stats_.vio_poses);
+				if (haveVio && toSeconds(pose->timestamp - vioTime) > config_.mapper.vio.max_gap)
+					bump(stats_.vio_gaps);
 				previous = vio, previousTime = vioTime, havePrevious = haveVio;
 				vio = isometryOf(pose->T_world_camera), vioTime = pose->timestamp, haveVio = true;
 				flushTicks(t, false);
@@ -367,7 +372,7 @@ Status Pipeline::run(Progress progress, void *context)
 				return;
 			}
 			StageTimer::Scope timed(mapTimer_);
-			if (!m.mapper.addFrame(e.timestamp, e.vio) || !m.mapper.update())
+			if (!m.mapper.addFrame(e.timestamp, e.vio, e.vio_gap) || !m.mapper.update())
 				bump(stats_.mapper_errors);
 			lastFrame = e.timestamp;
 			if (!m.mapper.frames().empty() && m.mapper.frames().back().timestamp == e.timestamp) {

@@ -139,8 +139,11 @@ public:
 	TextMapper(const TextMapper &) = delete;
 	TextMapper &operator=(const TextMapper &) = delete;
 
-	/* The next RGB frame, in time order, with the VIO's T_world_camera at its time. */
-	Status addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio_T_world_camera);
+	/*
+	 * The next RGB frame, in time order, with the VIO's T_world_camera at its time.
+	 * vio_gap: the pose was bridged over a VIO outage, so the step is trusted like a jump.
+	 */
+	Status addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio_T_world_camera, bool vio_gap = false);
 	/* Words of an announced frame; other frames' words may have come in between. */
 	Status addObservations(std::span<const WordObservation> observations);
 	/* Folds what was added into the estimate (one smoother update). */

@@ -52,6 +52,7 @@ struct PipelineStats {
 	std::uint64_t rgb_frames = 0;
 	std::uint64_t depth_frames = 0;
 	std::uint64_t vio_poses = 0;
+	std::uint64_t vio_gaps = 0;               /* VIO silent for longer than vio.max_gap */
 	std::uint64_t frames_without_depth = 0;   /* spotted, but no word gets a 3D point */
 	std::uint64_t frames_without_vio = 0;     /* mapped with the last VIO pose (a VIO gap) */
 	std::uint64_t frames_dropped_spotter = 0; /* frame queue full: oldest dropped */

@@ -1,0 +1,162 @@
+// The pipeline's four threads on a real replay source (tests/data/tiny_replay) and
+// faulty variants of it: missing depth, a VIO gap, a stalled publisher.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "temp_dir.h"
+#include "wayword/hal/open_source.h"
+#include "wayword/pipeline/pipeline.h"
+
+using namespace wayword;
+using namespace wayword::pipeline;
+
+namespace {
+
+const std::string kTiny = std::string(WAYWORD_TEST_DATA_DIR) + "/tiny_replay";
+
+/* A copy of the tiny replay whose `file` keeps only the lines `keep` accepts. */
+std::string variant(const test::TempDir &dir, const std::string &file, bool (*keep)(int line, const std::string &text))
+{
+	const std::string copy = dir.path() + "/replay";
+	std::filesystem::copy(kTiny, copy, std::filesystem::copy_options::recursive);
+	std::ifstream in(kTiny + "/" + file);
+	std::ostringstream kept;
+	int n = 0;
+	for (std::string line; std::getline(in, line);)
+		if (line.empty() || line[0] == '#' || keep(n++, line))
+			kept << line << '\n';
+	std::ofstream(copy + "/" + file) << kept.str();
+	return copy;
+}
+
+/* Counts what the publisher stage hands out; optionally slow, to stall its stage. */
+class CountingSink final : public PipelineSink
+{
+public:
+	explicit CountingSink(int delay_ms = 0) : delay_(delay_ms) {}
+	void onPose(Timestamp, const Eigen::Isometry3d &) override { ++poses; wait(); }
+	void onDetection(const mapping::WordObservation &) override { ++detections; }
+	void onLandmark(const LandmarkState &) override { ++landmarks; }
+	void onMapComplete(Timestamp) override { ++maps; }
+	int poses = 0, detections = 0, landmarks = 0, maps = 0;
+
+private:
+	void wait() const
+	{
+		if (delay_)
+			std::this_thread::sleep_for(std::chrono::milliseconds(delay_));
+	}
+	int delay_;
+};
+
+struct PipelineRun {
+	std::unique_ptr<hal::Source> source;
+	std::unique_ptr<Pipeline> pipeline;
+};
+
+PipelineRun runOn(const std::string &uri, const PipelineConfig &config, PipelineSink *sink)
+{
+	PipelineRun run;
+	Expected<std::unique_ptr<hal::Source>> source = hal::openSource(uri);
+	EXPECT_TRUE(source) << source.status().toString();
+	if (!source)
+		return run;
+	run.source = std::move(*source);
+	Expected<std::unique_ptr<Pipeline>> pipeline = Pipeline::create(*run.source, config);
+	EXPECT_TRUE(pipeline) << pipeline.status().toString();
+	if (!pipeline)
+		return run;
+	run.pipeline = std::move(*pipeline);
+	if (sink)
+		run.pipeline->addSink(sink);
+	const Status status = run.pipeline->run();
+	EXPECT_TRUE(status) << status.toString();
+	return run;
+}
+
+} /* namespace */
+
+TEST(Pipeline, EveryFrameThroughAllStages)
+{
+	CountingSink sink;
+	const PipelineRun run = runOn("replay:" + kTiny, PipelineConfig{}, &sink);
+	ASSERT_TRUE(run.pipeline);
+	const PipelineStats &s = run.pipeline->stats();
+	EXPECT_TRUE(s.flow_blocking); /* a replay as fast as possible waits for the spotter */
+	EXPECT_EQ(s.rgb_frames, 10u);
+	EXPECT_EQ(s.spotted_frames, 10u);
+	EXPECT_EQ(s.frames_dropped_spotter + s.words_dropped + s.events_dropped + s.updates_dropped, 0u);
+	EXPECT_EQ(run.pipeline->mapper().frames().size(), 10u);
+	EXPECT_EQ(sink.poses, 10);
+	EXPECT_EQ(sink.detections, static_cast<int>(s.detections));
+	EXPECT_EQ(s.frames_without_depth, 0u);
+	EXPECT_EQ(run.pipeline->spotTimer().summary().count, 10u);
+}
+
+TEST(Pipeline, MissingDepthIsCountedNotFatal)
+{
+	test::TempDir dir;
+	const std::string replay = variant(dir, "depth.txt", [](int line, const std::string &) { return line % 2 == 0; });
+	const PipelineRun run = runOn("replay:" + replay, PipelineConfig{}, nullptr);
+	ASSERT_TRUE(run.pipeline);
+	EXPECT_EQ(run.pipeline->stats().frames_without_depth, 5u);
+	EXPECT_EQ(run.pipeline->stats().spotted_frames, 10u);
+	EXPECT_EQ(run.pipeline->mapper().frames().size(), 10u);
+}
+
+TEST(Pipeline, VioGapIsBridgedAndCounted)
+{
+	test::TempDir dir;
+	/* No VIO for the middle second: frames there are placed with the last pose, then a jump. */
+	const std::string replay = variant(dir, "odometry.txt", [](int line, const std::string &) { return line < 20 || line > 50; });
+	const PipelineRun run = runOn("replay:" + replay, PipelineConfig{}, nullptr);
+	ASSERT_TRUE(run.pipeline);
+	const mapping::TextMapper &mapper = run.pipeline->mapper();
+	EXPECT_EQ(mapper.frames().size(), 10u);
+	EXPECT_EQ(run.pipeline->stats().vio_gaps, 1u);
+	EXPECT_GE(mapper.stats().vio_jumps, 1u); /* the steps bridged across the gap are trusted like jumps */
+	for (int i = 0; i < static_cast<int>(mapper.frames().size()); ++i)
+		EXPECT_TRUE(mapper.framePose(i).translation().allFinite());
+}
+
+TEST(Pipeline, StalledPublisherDropsOldestUpdatesCounted)
+{
+	PipelineConfig config;
+	config.flow_control = "drop";
+	config.stages.publish_queue = 1;
+	CountingSink slow(30);
+	const PipelineRun run = runOn("replay:" + kTiny, config, &slow);
+	ASSERT_TRUE(run.pipeline);
+	const PipelineStats &s = run.pipeline->stats();
+	EXPECT_FALSE(s.flow_blocking);
+	/* Ten poses into a queue of one behind a 30 ms sink: most are dropped, every drop counted. */
+	EXPECT_GT(s.updates_dropped, 0u);
+	EXPECT_EQ(static_cast<std::uint64_t>(slow.poses + slow.detections + slow.landmarks + slow.maps) + s.updates_dropped,
+		  s.published_updates + s.updates_dropped);
+	EXPECT_EQ(run.pipeline->mapper().frames().size(), 10u); /* the map is complete regardless */
+}
+
+TEST(Pipeline, RefusesSourcesItCannotMap)
+{
+	test::TempDir dir;
+	const std::string replay = dir.path() + "/replay";
+	std::filesystem::copy(kTiny, replay, std::filesystem::copy_options::recursive);
+	std::filesystem::remove(replay + "/odometry.txt");
+	Expected<std::unique_ptr<hal::Source>> source = hal::openSource("replay:" + replay);
+	ASSERT_TRUE(source);
+	Expected<std::unique_ptr<Pipeline>> pipeline = Pipeline::create(**source, PipelineConfig{});
+	ASSERT_FALSE(pipeline);
+	EXPECT_NE(pipeline.status().message().find("no VIO"), std::string::npos);
+	PipelineConfig bad;
+	bad.stages.frame_queue = 0;
+	Expected<std::unique_ptr<hal::Source>> again = hal::openSource("replay:" + kTiny);
+	ASSERT_TRUE(again);
+	EXPECT_FALSE(Pipeline::create(**again, bad));
+}
