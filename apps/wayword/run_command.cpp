@@ -308,6 +308,7 @@ int runCommand(const std::vector<std::string> &args)
 		{"frames_over_capacity", ms.frames_over_capacity}, {"landmarks_over_capacity", ms.landmarks_over_capacity},
 		{"log_over_capacity", ms.log_over_capacity}, {"smoother_errors", ms.smoother_errors},
 		{"smoother_rejected_factors", mapper.smoother().stats().rejected_factors},
+		{"smoother_peak_scalars", mapper.smoother().stats().peak_scalars}, {"smoother_relinearizations", mapper.smoother().stats().relinearizations},
 	};
 	for (std::size_t i = 0; i < std::size(counts); ++i)
 		std::fprintf(stats, "    \"%s\": %llu%s\n", counts[i].first, static_cast<unsigned long long>(counts[i].second),

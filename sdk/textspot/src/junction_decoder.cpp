@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <opencv2/imgproc.hpp>
 #ifdef WAYWORD_HAVE_FREETYPE
@@ -13,6 +14,49 @@
 
 namespace wayword::textspot {
 
+namespace {
+
+/*
+ * One output sample of a 1-D resampling: the mean over the source interval it
+ * covers when shrinking (OpenCV's INTER_AREA), linear interpolation when growing.
+ * Written here because cv::resize allocates its tables on every call.
+ */
+template<typename Get>
+float resample(Get get, int n, double scale, int i)
+{
+	if (scale >= 1.0) {
+		const double a = i * scale, b = std::min<double>((i + 1) * scale, n);
+		double sum = 0.0;
+		for (int k = static_cast<int>(a); k < b; ++k)
+			sum += get(k) * (std::min<double>(k + 1, b) - std::max<double>(k, a));
+		return static_cast<float>(sum / (b - a));
+	}
+	const double x = std::clamp((i + 0.5) * scale - 0.5, 0.0, static_cast<double>(n - 1));
+	const int k = static_cast<int>(x);
+	const double f = x - k;
+	return static_cast<float>(get(k) * (1.0 - f) + get(std::min(k + 1, n - 1)) * f);
+}
+
+} /* namespace */
+
+void JunctionDecoder::resizeInto(const cv::Mat &src, cv::Mat &dst)
+{
+	const double sx = static_cast<double>(src.cols) / dst.cols, sy = static_cast<double>(src.rows) / dst.rows;
+	for (int y = 0; y < src.rows; ++y) {
+		const std::uint8_t *row = src.ptr<std::uint8_t>(y);
+		float *out = &rows_[static_cast<std::size_t>(y) * static_cast<std::size_t>(config_.max_width)];
+		for (int x = 0; x < dst.cols; ++x)
+			out[x] = resample([row](int k) { return static_cast<double>(row[k]); }, src.cols, sx, x);
+	}
+	for (int x = 0; x < dst.cols; ++x)
+		for (int y = 0; y < dst.rows; ++y) {
+			const float v = resample(
+				[this, x](int k) { return static_cast<double>(rows_[static_cast<std::size_t>(k) * static_cast<std::size_t>(config_.max_width) + static_cast<std::size_t>(x)]); },
+				src.rows, sy, y);
+			dst.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+		}
+}
+
 JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const DecoderConfig &config)
 	: lexicon_(lexicon), config_(config), encoder_(config.jbp), models_(lexicon.size())
 {
@@ -21,6 +65,11 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 	binary_.create(config_.height, config_.max_width, CV_8UC1);
 	padded_.create(config_.height + 2 * margin, config_.max_width + 2 * margin, CV_8UC1);
 	codes_.resize(static_cast<std::size_t>(config_.height) * static_cast<std::size_t>(config_.max_width));
+	std::size_t longest = 1;
+	for (const std::string &word : lexicon_)
+		longest = std::max(longest, word.size());
+	scratch_.resize(longest * kCellFeatures);
+	rows_.resize(static_cast<std::size_t>(kMaxCropHeight) * static_cast<std::size_t>(config_.max_width));
 	for (std::size_t w = 0; w < lexicon_.size(); ++w)
 		learnRendered(static_cast<int>(w));
 }
@@ -32,17 +81,21 @@ bool JunctionDecoder::prepare(const cv::Mat &input)
 	cv::Mat gray = input;
 	if (input.channels() == 3)
 		cv::cvtColor(input, gray, cv::COLOR_BGR2GRAY);
+	if (input.rows > kMaxCropHeight)
+		return false;
 	const double scale = static_cast<double>(config_.height) / input.rows;
 	width_ = std::clamp(static_cast<int>(std::lround(input.cols * scale)), 8, config_.max_width);
 	cv::Mat normalized = normalized_(cv::Rect(0, 0, width_, config_.height));
-	cv::resize(gray, normalized, normalized.size(), 0, 0, cv::INTER_AREA);
+	resizeInto(gray, normalized);
 	cv::Mat binary = binary_(cv::Rect(0, 0, width_, config_.height));
 	cv::threshold(normalized, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
 	/* Text is the minority: make it the foreground (255). */
 	if (static_cast<std::size_t>(cv::countNonZero(binary)) > binary.total() / 2)
 		cv::bitwise_not(binary, binary);
 	const int margin = encoder_.margin() + 1;
-	padded_.setTo(0);
+	/* Not setTo(): OpenCV allocates a scalar buffer there on every call. */
+	for (int y = 0; y < padded_.rows; ++y)
+		std::memset(padded_.ptr(y), 0, static_cast<std::size_t>(padded_.cols));
 	binary.copyTo(padded_(cv::Rect(margin, margin, width_, config_.height)));
 	encoder_.setStride(static_cast<int>(padded_.step));
 	for (int y = 0; y < config_.height; ++y)
@@ -58,9 +111,16 @@ bool JunctionDecoder::prepare(const cv::Mat &input)
 
 JunctionDecoder::Descriptor JunctionDecoder::describe(int word) const
 {
+	Descriptor d(static_cast<std::size_t>(std::max<std::size_t>(1, lexicon_[static_cast<std::size_t>(word)].size()) * kCellFeatures));
+	describeInto(word, d.data());
+	return d;
+}
+
+void JunctionDecoder::describeInto(int word, float *d) const
+{
 	const std::string &text = lexicon_[static_cast<std::size_t>(word)];
 	const int n = std::max<int>(1, static_cast<int>(text.size()));
-	Descriptor d(static_cast<std::size_t>(n * kCellFeatures), 0.0f);
+	std::fill(d, d + n * kCellFeatures, 0.0f);
 	/* Letter cells by the word's letter widths. */
 	const float total = wordAspect(text);
 	float start = 0.0f;
@@ -87,15 +147,14 @@ JunctionDecoder::Descriptor JunctionDecoder::describe(int word) const
 			for (int i = 0; i < kCellFeatures; ++i)
 				cell[i] /= std::sqrt(norm);
 	}
-	return d;
 }
 
 namespace {
 
-float cosine(const std::vector<float> &a, const std::vector<float> &b)
+float cosine(const float *a, std::size_t n, const std::vector<float> &b)
 {
 	float ab = 0.0f, aa = 0.0f, bb = 0.0f;
-	for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+	for (std::size_t i = 0; i < n && i < b.size(); ++i) {
 		ab += a[i] * b[i];
 		aa += a[i] * a[i];
 		bb += b[i] * b[i];
@@ -184,10 +243,12 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop)
 	for (std::size_t w = 0; w < lexicon_.size(); ++w) {
 		if (models_[w].empty())
 			continue;
-		const Descriptor d = describe(static_cast<int>(w));
+		/* Into scratch: decoding allocates nothing. */
+		describeInto(static_cast<int>(w), scratch_.data());
+		const std::size_t n = std::max<std::size_t>(1, lexicon_[w].size()) * kCellFeatures;
 		float score = 0.0f;
 		for (const Descriptor &model : models_[w])
-			score = std::max(score, cosine(d, model));
+			score = std::max(score, cosine(scratch_.data(), n, model));
 		if (score > best) {
 			second = best;
 			best = score;

@@ -19,12 +19,16 @@ namespace wayword::mapping {
 
 struct MapperConfig {
 	/* Capacities (everything is allocated from these at construction). */
-	int max_frames = 36000;     /* RGB frames whose poses the run keeps (2 hours at 5 Hz) */
-	int max_keyframes = 12000;
+	/*
+	 * Sized for an hour of walking: the default 10-minute session peaks at 1600
+	 * keyframes and 0.36 M scalars of the square-root factor (docs/RESULTS.md).
+	 */
+	int max_frames = 18000;     /* RGB frames whose poses the run keeps (an hour at 5 Hz) */
+	int max_keyframes = 6000;
 	int max_landmarks = 512;
 	int max_candidates = 128;   /* words seen too few times to be mapped yet */
-	int max_factors = 120000;
-	std::size_t smoother_nonzeros = std::size_t{1} << 22;
+	int max_factors = 48000;
+	std::size_t smoother_nonzeros = std::size_t{1} << 21;
 	int max_association_log = 65536;
 
 	/* Keyframes: a new one after this much motion or time. */

@@ -75,6 +75,9 @@ private:
 	/* Binarised, height-normalised crop with its per-pixel junction classes. */
 	bool prepare(const cv::Mat &crop);
 	Descriptor describe(int word) const;
+	void describeInto(int word, float *out) const;
+	void resizeInto(const cv::Mat &src, cv::Mat &dst);
+	static constexpr int kMaxCropHeight = 1080; /* taller crops are refused */
 	void learnRendered(int word);
 
 	std::vector<std::string> lexicon_;
@@ -84,6 +87,8 @@ private:
 	cv::Mat normalized_, binary_, padded_;
 	std::vector<JunctionCode> codes_;  /* per pixel of the crop (segments 0: none) */
 	std::vector<std::string> faces_;
+	std::vector<float> scratch_; /* one descriptor of the longest word */
+	std::vector<float> rows_;    /* the crop resampled horizontally, before the vertical pass */
 	int width_ = 0;
 };
 
