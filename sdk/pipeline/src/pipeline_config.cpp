@@ -190,7 +190,8 @@ Status writePipelineConfig(const std::string &path, const PipelineConfig &config
 		if (const auto *text = std::get_if<std::string *>(&key.target))
 			std::fprintf(out, "   %s: \"%s\"   # %s\n", key.name, (*text)->c_str(), key.help);
 		else
-			std::fprintf(out, "   %s: %.10g   # %s\n", key.name, numberOf(key), key.help);
+			std::fprintf(out, std::holds_alternative<float *>(key.target) ? "   %s: %.6g   # %s\n" : "   %s: %.10g   # %s\n", key.name,
+				     numberOf(key), key.help);
 	}
 	const bool ok = std::fclose(out) == 0;
 	return ok ? Status::ok() : makeError(StatusCode::kIoError, path, ": cannot write");
