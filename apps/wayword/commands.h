@@ -13,6 +13,7 @@ int simCommand(const std::vector<std::string> &args);
 int smoothCommand(const std::vector<std::string> &args);
 int spotCommand(const std::vector<std::string> &args);
 int decodeCommand(const std::vector<std::string> &args);
+int trainCommand(const std::vector<std::string> &args);
 int runCommand(const std::vector<std::string> &args);
 int companionCommand(const std::vector<std::string> &args);
 

@@ -22,6 +22,7 @@ constexpr Subcommand kSubcommands[] = {
 #endif
 	{"spot", wayword::app::spotCommand, "spot lexicon words in a replay or in images (junction features)"},
 	{"decode", wayword::app::decodeCommand, "read word crops with the junction decoder"},
+	{"train", wayword::app::trainCommand, "learn junction-decoder models from a session with ground truth"},
 #ifdef WAYWORD_HAVE_PIPELINE
 	{"run", wayword::app::runCommand, "text-SLAM end to end on a replay or the simulated device"},
 #endif

@@ -36,6 +36,7 @@ const std::vector<OptionSpec> kRunOptions = {
 	{"write-config", "FILE", "write the configuration in effect (defaults and --config) and exit"},
 	{"paced", nullptr, "replay at real time (as a live device would deliver) instead of as fast as possible"},
 	{"decoder", "NAME", "junction (default) or tesseract: overrides spotter.decoder"},
+	{"models", "FILE", "junction-decoder models from `wayword train`: overrides spotter.models"},
 	{"no-publish", nullptr, "do not publish over DDS (default: pose, detections and map on rt/wayword/...)"},
 	{"prefix", "PREFIX", "DDS topic prefix (default rt/wayword)"},
 	{"quiet", nullptr, "no progress line"},
@@ -144,6 +145,8 @@ int runCommand(const std::vector<std::string> &args)
 	}
 	if (const auto decoder = line->value("decoder"))
 		config.decoder = *decoder;
+	if (const auto models = line->value("models"))
+		config.models = *models;
 	if (Status valid = pipeline::validatePipelineConfig(config); !valid) {
 		std::fprintf(stderr, "wayword run: %s\n", valid.toString().c_str());
 		return 2;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -30,6 +31,7 @@ const std::vector<OptionSpec> kSpotOptions = {
 	{"every", "K", "replay mode: spot every K-th frame (default 1)"},
 	{"learn", "LIST", "add decoder models from labelled crops: lines 'CROP WORD', paths relative to LIST"},
 	{"decoder", "NAME", "junction (default) or tesseract (the paper's comparison; where libtesseract is)"},
+	{"models", "FILE", "add junction-decoder models from a file `wayword train` wrote"},
 	{"debug-dir", "DIR", "write each frame with junctions, proposals and decoded words drawn on it"},
 	{"help", nullptr, "show this help"},
 };
@@ -158,6 +160,13 @@ int spotCommand(const std::vector<std::string> &args)
 		Status learned = learnList(spotter.decoder(), *list);
 		if (!learned) {
 			std::fprintf(stderr, "wayword spot: %s\n", learned.toString().c_str());
+			return 1;
+		}
+	}
+	if (const auto models = line->value("models")) {
+		Status loaded = spotter.decoder().loadModels(*models);
+		if (!loaded) {
+			std::fprintf(stderr, "wayword spot: %s\n", loaded.toString().c_str());
 			return 1;
 		}
 	}
@@ -312,6 +321,118 @@ int decodeCommand(const std::vector<std::string> &args)
 			    static_cast<double>(d.score));
 	}
 	return failures ? 1 : 0;
+}
+
+} /* namespace wayword::app */
+
+namespace wayword::app {
+
+namespace {
+
+const std::vector<OptionSpec> kTrainOptions = {
+	{"out", "FILE", "write the decoder models here (required; load them with --models or spotter.models)"},
+	{"every", "K", "train on every K-th frame (default 2)"},
+	{"frames", "N", "at most N frames (default: all)"},
+	{"per-word", "N", "models learned per lexicon word at most (default 48)"},
+	{"no-rendered", nullptr, "leave out the models rendered from TrueType faces"},
+	{"help", nullptr, "show this help"},
+};
+
+float overlap(const textspot::Proposal &p, const std::array<double, 8> &q)
+{
+	const double x0 = std::min({q[0], q[2], q[4], q[6]}), x1 = std::max({q[0], q[2], q[4], q[6]});
+	const double y0 = std::min({q[1], q[3], q[5], q[7]}), y1 = std::max({q[1], q[3], q[5], q[7]});
+	const double px = p.x, py = p.y, pw = p.width, ph = p.height;
+	const double ix = std::min(x1, px + pw) - std::max(x0, px);
+	const double iy = std::min(y1, py + ph) - std::max(y0, py);
+	if (ix <= 0 || iy <= 0)
+		return 0.0f;
+	const double inter = ix * iy;
+	return static_cast<float>(inter / ((x1 - x0) * (y1 - y0) + pw * ph - inter));
+}
+
+} /* namespace */
+
+int trainCommand(const std::vector<std::string> &args)
+{
+	static const char *kUsage = "SESSION_DIR --out MODELS [--every K] [--frames N] [--per-word N]";
+	static const char *kDescription =
+		"Learns junction-decoder models from a session with ground truth (words.txt), e.g. a\n"
+		"simulated walk: every word window the spotter proposes over a true word (overlap at\n"
+		"least a half) becomes a model of that word, so the decoder knows words as its own\n"
+		"proposals cut them, loose edges, blur and perspective included. Train on another\n"
+		"session than the one you evaluate on.";
+	int exitCode = 0;
+	const std::optional<CommandLine> line = parseCommand({"train", kUsage, kDescription, kTrainOptions}, args, exitCode);
+	if (!line)
+		return exitCode;
+	const Expected<double> every = line->number("every", 2), limit = line->number("frames", 1e12), perWord = line->number("per-word", 48);
+	if (line->positional().size() != 1 || !line->value("out") || !every || !limit || !perWord || *every < 1 || *limit < 1 ||
+	    *perWord < 1) {
+		std::fprintf(stderr, "wayword train: expected SESSION_DIR --out MODELS and positive numbers (see --help)\n");
+		return 2;
+	}
+	Expected<hal::ReplayDataset> dataset = hal::ReplayDataset::open(line->positional()[0]);
+	if (!dataset) {
+		std::fprintf(stderr, "wayword train: %s\n", dataset.status().toString().c_str());
+		return 1;
+	}
+	if (!dataset->hasWords() || !dataset->hasLexicon()) {
+		std::fprintf(stderr, "wayword train: %s has no words.txt or lexicon.txt: nothing to learn from\n", dataset->directory().c_str());
+		return 1;
+	}
+	const std::vector<std::string> &lexicon = dataset->lexicon();
+	textspot::TextSpotter spotter(lexicon);
+	textspot::DecoderConfig config;
+	config.max_models_per_word = 1 << 20;
+	textspot::JunctionDecoder trained(lexicon, config);
+	if (line->has("no-rendered"))
+		trained.clearModels();
+	std::vector<int> learned(lexicon.size(), 0);
+	const auto &words = dataset->words();
+	std::size_t nextWord = 0;
+	long frames = 0;
+	const long maxFrames = static_cast<long>(*limit);
+	const int cap = static_cast<int>(*perWord);
+	const auto &rgb = dataset->rgb();
+	for (std::size_t i = 0; i < rgb.size() && frames < maxFrames; i += static_cast<std::size_t>(*every)) {
+		const cv::Mat gray = cv::imread(dataset->imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
+		if (gray.empty() || !spotter.spot(gray)) {
+			std::fprintf(stderr, "\nwayword train: %s: cannot read, or larger than 1280x720\n", dataset->imagePath(rgb[i]).c_str());
+			return 1;
+		}
+		++frames;
+		while (nextWord < words.size() && words[nextWord].timestamp < rgb[i].timestamp)
+			++nextWord;
+		for (std::size_t w = nextWord; w < words.size() && words[w].timestamp == rgb[i].timestamp; ++w) {
+			const auto it = std::find(lexicon.begin(), lexicon.end(), words[w].text);
+			if (it == lexicon.end())
+				continue;
+			const std::size_t index = static_cast<std::size_t>(it - lexicon.begin());
+			for (const textspot::Proposal &p : spotter.proposer().proposals()) {
+				if (learned[index] >= cap || overlap(p, words[w].quad) < 0.5f)
+					continue;
+				const cv::Rect box = cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
+						     cv::Rect(0, 0, gray.cols, gray.rows);
+				if (trained.learn(gray(box), static_cast<int>(index)))
+					++learned[index];
+			}
+		}
+		if (frames % 20 == 0)
+			std::fprintf(stderr, "\rtrain: frame %ld, %d models learned", frames, std::accumulate(learned.begin(), learned.end(), 0));
+	}
+	Status saved = trained.saveModels(*line->value("out"));
+	if (!saved) {
+		std::fprintf(stderr, "\nwayword train: %s\n", saved.toString().c_str());
+		return 1;
+	}
+	std::fprintf(stderr, "\n");
+	int none = 0;
+	for (std::size_t w = 0; w < lexicon.size(); ++w)
+		none += learned[w] == 0;
+	std::printf("train: %ld frames, %d models learned (%d lexicon words without any), written to %s\n", frames,
+		    std::accumulate(learned.begin(), learned.end(), 0), none, line->value("out")->c_str());
+	return 0;
 }
 
 } /* namespace wayword::app */

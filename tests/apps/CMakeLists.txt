@@ -101,3 +101,11 @@ if(TARGET wayword::pipeline AND TARGET wayword::pubsub AND WAYWORD_HAVE_SIM)
             ${CMAKE_CURRENT_BINARY_DIR}/run_with_companion)
   set_tests_properties(wayword.companion.help wayword.run.with_companion PROPERTIES LABELS "apps" TIMEOUT 300)
 endif()
+
+# wayword train on the tiny replay writes a model file the spotter then loads; a
+# missing model file is an error naming it.
+add_test(NAME wayword.train.tiny COMMAND wayword train ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models.txt --every 1)
+set_tests_properties(wayword.train.tiny PROPERTIES PASS_REGULAR_EXPRESSION "train: 10 frames, [0-9]+ models learned" LABELS "apps")
+add_test(NAME wayword.spot.models_missing COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_nomodels
+         --models /nonexistent/models.txt)
+set_tests_properties(wayword.spot.models_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/models.txt: cannot open" LABELS "apps")

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -55,17 +56,25 @@ float iou(const Proposal &p, const Truth &t)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--decoder junction|tesseract]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--decoder junction|tesseract] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
 	int frames = 200, every = 5;
-	std::string debug;
+	std::string debug, crops;
 	for (int i = 2; i + 1 < argc; i += 2) {
 		const std::string key = argv[i];
 		if (key == "--frames") frames = std::atoi(argv[i + 1]);
 		else if (key == "--every") every = std::max(1, std::atoi(argv[i + 1]));
 		else if (key == "--debug") debug = argv[i + 1];
+		else if (key == "--write-crops") crops = argv[i + 1];
+	}
+	std::ofstream cropList;
+	int cropCount = 0;
+	if (!crops.empty()) {
+		std::filesystem::create_directories(crops);
+		cropList.open(crops + "/list.txt");
+		cropList << "# proposal crops overlapping a true word by half, for `wayword spot --learn`\n";
 	}
 	std::vector<std::string> lexicon;
 	{
@@ -176,6 +185,17 @@ int main(int argc, char **argv)
 			for (const Proposal &p : proposer.proposals())
 				best = std::max(best, iou(p, t));
 			found += best >= 0.5f;
+			/* Training data: the proposal windows that hit this word, as the decoder will see them. */
+			if (cropList.is_open())
+				for (const Proposal &p : proposer.proposals()) {
+					if (iou(p, t) < 0.5f)
+						continue;
+					const cv::Rect box = cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width),
+								      static_cast<int>(p.height)) & cv::Rect(0, 0, gray.cols, gray.rows);
+					const std::string name = "crop" + std::to_string(cropCount++) + ".png";
+					cv::imwrite(crops + "/" + name, gray(box));
+					cropList << name << ' ' << t.text << '\n';
+				}
 			if (best < 0.5f && std::getenv("BENCH_TEXTSPOT_MISSES"))
 				std::printf("miss %s %s h %.0f box %.0fx%.0f best IoU %.2f\n", rgb[f].first.c_str(), t.text.c_str(),
 					    static_cast<double>(t.height), static_cast<double>(t.x1 - t.x0), static_cast<double>(t.y1 - t.y0),

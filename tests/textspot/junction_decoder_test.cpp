@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -75,3 +76,43 @@ TEST(JunctionDecoder, ReadsThePapersLabCropsAfterLearningItsTrainingCrops)
 
 } /* namespace */
 } /* namespace wayword::textspot */
+
+TEST(JunctionDecoder, ModelsRoundTripAndBadFilesNameTheLine)
+{
+	const std::vector<std::string> lexicon = {"FOUR", "SCORE"};
+	wayword::textspot::JunctionDecoder decoder(lexicon);
+	const int rendered = decoder.modelCount(0);
+	ASSERT_GT(rendered, 0);
+	const std::string path = ::testing::TempDir() + "/models.txt";
+	ASSERT_TRUE(decoder.saveModels(path));
+	wayword::textspot::JunctionDecoder loaded(lexicon);
+	loaded.clearModels();
+	EXPECT_EQ(loaded.modelCount(0), 0);
+	ASSERT_TRUE(loaded.loadModels(path));
+	EXPECT_EQ(loaded.modelCount(0), rendered);
+	EXPECT_EQ(loaded.modelCount(1), decoder.modelCount(1));
+	/* The same models read the same. */
+	cv::Mat sign(60, 260, CV_8UC1, cv::Scalar(220));
+	cv::putText(sign, "SCORE", cv::Point(8, 48), cv::FONT_HERSHEY_DUPLEX, 1.6, cv::Scalar(20), 3, cv::LINE_AA);
+	const wayword::textspot::Decoded a = decoder.decode(sign), b = loaded.decode(sign);
+	EXPECT_EQ(a.best, b.best);
+	EXPECT_NEAR(a.score, b.score, 1e-3);
+
+	struct Case {
+		const char *text, *expected;
+	} cases[] = {
+		{"SEVEN 270 0\n", "not in the lexicon"},
+		{"FOUR 10 1 2 3 4 5 6 7 8 9 10\n", "values do not fit"},
+		{"FOUR 216 1 2 3\n", "finite numbers"},
+		{"FOUR\n", "expected 'WORD n"},
+	};
+	for (const Case &c : cases) {
+		const std::string bad = ::testing::TempDir() + "/bad_models.txt";
+		std::ofstream(bad) << "# header\n" << c.text;
+		const wayword::Status status = loaded.loadModels(bad);
+		ASSERT_FALSE(status) << c.text;
+		EXPECT_NE(status.message().find(c.expected), std::string::npos) << status.toString();
+		EXPECT_NE(status.message().find("bad_models.txt:2"), std::string::npos) << status.toString();
+	}
+	EXPECT_EQ(loaded.loadModels("/nonexistent/models.txt").code(), wayword::StatusCode::kNotFound);
+}

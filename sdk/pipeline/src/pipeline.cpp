@@ -142,6 +142,8 @@ Expected<std::unique_ptr<Pipeline>> Pipeline::create(hal::Source &source, const 
 	if (config.spotter.max_detections > kMaxWordsPerFrame)
 		return makeError(StatusCode::kOutOfRange, "spotter.max_detections: at most ", kMaxWordsPerFrame);
 	auto impl = std::make_unique<Impl>(source, config);
+	if (!config.models.empty())
+		WAYWORD_RETURN_IF_ERROR(impl->spotter.decoder().loadModels(config.models));
 	if (config.decoder == "tesseract") {
 #ifdef WAYWORD_HAVE_TESSERACT
 		WAYWORD_RETURN_IF_ERROR(impl->spotter.useTesseract());

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include <opencv2/imgproc.hpp>
 #ifdef WAYWORD_HAVE_FREETYPE
@@ -98,6 +100,7 @@ bool JunctionDecoder::prepare(const cv::Mat &input)
 		std::memset(padded_.ptr(y), 0, static_cast<std::size_t>(padded_.cols));
 	binary.copyTo(padded_(cv::Rect(margin, margin, width_, config_.height)));
 	encoder_.setStride(static_cast<int>(padded_.step));
+	junctionPixels_ = 0;
 	for (int y = 0; y < config_.height; ++y)
 		for (int x = 0; x < width_; ++x) {
 			JunctionCode &code = codes_[static_cast<std::size_t>(y * config_.max_width + x)];
@@ -105,6 +108,7 @@ bool JunctionDecoder::prepare(const cv::Mat &input)
 			const std::uint8_t *p = padded_.ptr<std::uint8_t>(y + margin) + x + margin;
 			if (*p == 0 || !encoder_.encode(p, code))
 				code = JunctionCode{};
+			junctionPixels_ += code.segments != 0;
 		}
 	return true;
 }
@@ -229,7 +233,68 @@ Status JunctionDecoder::learn(const cv::Mat &crop, int word)
 		return makeError(StatusCode::kInvalidArgument, "junction decoder: word ", word, " is not in the lexicon");
 	if (!prepare(crop))
 		return makeError(StatusCode::kInvalidArgument, "junction decoder: crop too small to learn from");
-	models_[static_cast<std::size_t>(word)].push_back(describe(word));
+	auto &models = models_[static_cast<std::size_t>(word)];
+	if (static_cast<int>(models.size()) >= config_.max_models_per_word)
+		return makeError(StatusCode::kResourceExhausted, "junction decoder: '", lexicon_[static_cast<std::size_t>(word)], "' has ",
+				 config_.max_models_per_word, " models already (max_models_per_word)");
+	models.push_back(describe(word));
+	return Status::ok();
+}
+
+void JunctionDecoder::clearModels()
+{
+	for (auto &models : models_)
+		models.clear();
+}
+
+Status JunctionDecoder::saveModels(const std::string &path) const
+{
+	std::FILE *out = std::fopen(path.c_str(), "w");
+	if (!out)
+		return makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
+	std::fprintf(out, "# wayword junction decoder models v1: WORD n v1 .. vn (n = letters x %d)\n", kCellFeatures);
+	for (std::size_t w = 0; w < lexicon_.size(); ++w)
+		for (const Descriptor &d : models_[w]) {
+			std::string text = lexicon_[w];
+			std::replace(text.begin(), text.end(), ' ', '_');
+			std::fprintf(out, "%s %zu", text.c_str(), d.size());
+			for (const float v : d)
+				std::fprintf(out, " %.4g", static_cast<double>(v));
+			std::fprintf(out, "\n");
+		}
+	return std::fclose(out) == 0 ? Status::ok() : makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
+}
+
+Status JunctionDecoder::loadModels(const std::string &path)
+{
+	std::ifstream in(path);
+	if (!in)
+		return makeError(StatusCode::kNotFound, path, ": cannot open the decoder models");
+	int number = 0;
+	for (std::string line; std::getline(in, line);) {
+		++number;
+		if (line.empty() || line[0] == '#')
+			continue;
+		std::istringstream fields(line);
+		std::string text;
+		std::size_t n = 0;
+		if (!(fields >> text >> n))
+			return makeError(StatusCode::kParseError, path, ":", number, ": expected 'WORD n v1 .. vn'");
+		std::replace(text.begin(), text.end(), '_', ' ');
+		const auto it = std::find(lexicon_.begin(), lexicon_.end(), text);
+		if (it == lexicon_.end())
+			return makeError(StatusCode::kParseError, path, ":", number, ": '", text, "' is not in the lexicon");
+		const std::size_t word = static_cast<std::size_t>(it - lexicon_.begin());
+		if (n != std::max<std::size_t>(1, text.size()) * kCellFeatures)
+			return makeError(StatusCode::kParseError, path, ":", number, ": ", n, " values do not fit '", text, "' (",
+					 std::max<std::size_t>(1, text.size()) * kCellFeatures, " expected)");
+		Descriptor d(n);
+		for (float &v : d)
+			if (!(fields >> v) || !std::isfinite(v))
+				return makeError(StatusCode::kParseError, path, ":", number, ": expected ", n, " finite numbers");
+		if (static_cast<int>(models_[word].size()) < config_.max_models_per_word)
+			models_[word].push_back(std::move(d));
+	}
 	return Status::ok();
 }
 
@@ -263,7 +328,9 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop)
 	/* Short words carry few letter cells of evidence: textures pass as them far more often. */
 	const bool shortWord = bestWord >= 0 && static_cast<int>(lexicon_[static_cast<std::size_t>(bestWord)].size()) <= config_.short_word_letters;
 	const float needed = shortWord ? std::max(config_.accept_score, config_.short_word_score) : config_.accept_score;
-	if (bestWord >= 0 && best >= needed && result.margin >= config_.accept_margin)
+	const bool enoughEvidence = bestWord >= 0 && static_cast<float>(junctionPixels_) >=
+								    config_.min_junctions_per_letter * static_cast<float>(lexicon_[static_cast<std::size_t>(bestWord)].size());
+	if (bestWord >= 0 && enoughEvidence && best >= needed && result.margin >= config_.accept_margin)
 		result.word = bestWord;
 	return result;
 }

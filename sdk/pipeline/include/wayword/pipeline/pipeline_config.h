@@ -28,6 +28,7 @@ struct StageConfig {
 struct PipelineConfig {
 	StageConfig stages;
 	std::string decoder = "junction";    /* junction or tesseract */
+	std::string models;                  /* junction-decoder models (`wayword train`) added at start-up; "" none */
 	/*
 	 * Stricter acceptance than the spotter's own defaults: a false word costs a
 	 * spurious landmark, a missed one only a later reading (measured in

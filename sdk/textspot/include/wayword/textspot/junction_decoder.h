@@ -22,6 +22,13 @@ struct DecoderConfig {
 	 */
 	int short_word_letters = 3;
 	float short_word_score = 0.80f;
+	/*
+	 * Junction pixels per letter a crop must have: nearly empty crops give sparse
+	 * descriptors whose cosine with some model is 1 by accident.
+	 */
+	float min_junctions_per_letter = 3.0f;
+	/* Models learned per word at most (learn() beyond it is refused): decoding cost grows with them. */
+	int max_models_per_word = 256;
 	JunctionParams jbp = {16, 3, 5, 128, 4, true}; /* on the binarised crop: any change is an edge */
 	/*
 	 * TrueType faces the word models are rendered in (file names under
@@ -60,6 +67,16 @@ public:
 
 	/* Adds a model of `word` (lexicon index) from a labelled grey crop. */
 	Status learn(const cv::Mat &crop, int word);
+	/*
+	 * Writes every model to a text file (a header, then 'WORD n v1 .. vn' per model),
+	 * and reads such a file back, adding its models to those there are. Reading
+	 * checks each line: a word not in the lexicon, a length that does not fit the
+	 * word, a non-finite value is an error naming the file and line.
+	 */
+	Status saveModels(const std::string &path) const;
+	Status loadModels(const std::string &path);
+	/* Drops every model (e.g. the rendered ones, before loading learned ones). */
+	void clearModels();
 	/* Reads a grey crop of one word. */
 	Decoded decode(const cv::Mat &crop);
 
@@ -90,6 +107,7 @@ private:
 	std::vector<float> scratch_; /* one descriptor of the longest word */
 	std::vector<float> rows_;    /* the crop resampled horizontally, before the vertical pass */
 	int width_ = 0;
+	int junctionPixels_ = 0; /* of the last prepared crop */
 };
 
 } /* namespace wayword::textspot */
