@@ -43,18 +43,10 @@ const std::vector<OptionSpec> kRunOptions = {
 	{"help", nullptr, "show this help"},
 };
 
-std::string seconds(Timestamp t)
-{
-	char text[32];
-	std::snprintf(text, sizeof(text), "%lld.%06lld", static_cast<long long>(t / 1000000000),
-		      static_cast<long long>((t % 1000000000) / 1000));
-	return text;
-}
-
 void writePose(std::FILE *out, Timestamp t, const Eigen::Isometry3d &T)
 {
 	const Eigen::Quaterniond q(T.rotation());
-	std::fprintf(out, "%s %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", seconds(t).c_str(), T.translation().x(), T.translation().y(),
+	std::fprintf(out, "%s %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", hal::formatTimestamp(t).c_str(), T.translation().x(), T.translation().y(),
 		     T.translation().z(), q.x(), q.y(), q.z(), q.w());
 }
 
@@ -66,7 +58,7 @@ public:
 	void onPose(Timestamp, const Eigen::Isometry3d &) override {}
 	void onDetection(const mapping::WordObservation &d) override
 	{
-		std::fprintf(out_, "%s %s %.3f", seconds(d.timestamp).c_str(), d.text.view().data(), static_cast<double>(d.score));
+		std::fprintf(out_, "%s %s %.3f", hal::formatTimestamp(d.timestamp).c_str(), d.text.view().data(), static_cast<double>(d.score));
 		for (const float v : d.quad)
 			std::fprintf(out_, " %.1f", static_cast<double>(v));
 		std::fprintf(out_, "\n");

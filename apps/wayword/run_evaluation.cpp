@@ -1,5 +1,7 @@
 #include "run_evaluation.h"
 
+#include "wayword/pipeline/pipeline.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,14 +9,6 @@
 namespace wayword::app {
 
 namespace {
-
-Eigen::Isometry3d isometryOf(const hal::Pose &pose)
-{
-	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-	T.linear() = Eigen::Quaterniond(pose.rotation[3], pose.rotation[0], pose.rotation[1], pose.rotation[2]).normalized().toRotationMatrix();
-	T.translation() = Eigen::Vector3d(pose.translation[0], pose.translation[1], pose.translation[2]);
-	return T;
-}
 
 /* Squared size of a relative-pose difference: metres squared plus radians squared. */
 double squaredDifference(const Eigen::Isometry3d &a, const Eigen::Isometry3d &b)
@@ -33,12 +27,12 @@ bool truePose(const GroundTruth &truth, Timestamp t, Eigen::Isometry3d &out)
 		return false;
 	const auto it = std::lower_bound(poses.begin(), poses.end(), t, [](const hal::VioPose &p, Timestamp x) { return p.timestamp < x; });
 	if (it->timestamp == t || it == poses.begin()) {
-		out = isometryOf(it->T_world_camera);
+		out = pipeline::toIsometry(it->T_world_camera);
 		return true;
 	}
 	const hal::VioPose &b = *it, &a = *(it - 1);
 	const double s = static_cast<double>(t - a.timestamp) / static_cast<double>(b.timestamp - a.timestamp);
-	const Eigen::Isometry3d A = isometryOf(a.T_world_camera), B = isometryOf(b.T_world_camera);
+	const Eigen::Isometry3d A = pipeline::toIsometry(a.T_world_camera), B = pipeline::toIsometry(b.T_world_camera);
 	out = Eigen::Isometry3d::Identity();
 	out.linear() = Eigen::Quaterniond(A.rotation()).slerp(s, Eigen::Quaterniond(B.rotation())).toRotationMatrix();
 	out.translation() = (1 - s) * A.translation() + s * B.translation();

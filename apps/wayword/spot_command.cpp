@@ -43,14 +43,6 @@ const std::vector<OptionSpec> kDecodeOptions = {
 	{"help", nullptr, "show this help"},
 };
 
-std::string seconds(Timestamp t)
-{
-	char text[32];
-	std::snprintf(text, sizeof(text), "%lld.%06lld", static_cast<long long>(t / 1000000000),
-		      static_cast<long long>((t % 1000000000) / 1000));
-	return text;
-}
-
 Status learnList(textspot::JunctionDecoder &decoder, const std::string &list)
 {
 	std::ifstream in(list);
@@ -222,13 +214,13 @@ int spotCommand(const std::vector<std::string> &args)
 		proposals += static_cast<long>(spotter.proposer().proposals().size());
 		for (const textspot::Detection &d : spotter.detections()) {
 			++accepted;
-			detections << seconds(rgb[i].timestamp) << ' ' << (*lexicon)[static_cast<std::size_t>(d.word)] << ' ' << d.score;
+			detections << hal::formatTimestamp(rgb[i].timestamp) << ' ' << (*lexicon)[static_cast<std::size_t>(d.word)] << ' ' << d.score;
 			for (const float v : d.quad)
 				detections << ' ' << v;
 			detections << '\n';
 		}
 		if (debug)
-			drawDebug(gray, spotter, *debug + "/" + seconds(rgb[i].timestamp) + ".png");
+			drawDebug(gray, spotter, *debug + "/" + hal::formatTimestamp(rgb[i].timestamp) + ".png");
 		if (frames % 20 == 0)
 			std::fprintf(stderr, "\rspot: frame %ld of %zu, %ld words accepted", frames, (rgb.size() + static_cast<std::size_t>(every) - 1) / static_cast<std::size_t>(every), accepted);
 	}

@@ -11,7 +11,6 @@ namespace wayword::hal {
 
 namespace fs = std::filesystem;
 using replay_text::formatDouble;
-using replay_text::formatTimestamp;
 
 namespace {
 

@@ -1,5 +1,7 @@
 #include "wayword/hal/samples.h"
 
+#include "replay_text.h"
+
 namespace wayword::hal {
 
 std::size_t bytesPerPixel(PixelFormat format)
@@ -26,5 +28,7 @@ Timestamp sampleTimestamp(const Sample &sample)
 {
 	return std::visit([](const auto &s) { return s.timestamp; }, sample);
 }
+
+std::string formatTimestamp(Timestamp t) { return replay_text::formatTimestamp(t); }
 
 } /* namespace wayword::hal */

@@ -58,14 +58,6 @@ struct PublishMessage {
 	LandmarkState landmark;
 };
 
-Eigen::Isometry3d isometryOf(const hal::Pose &pose)
-{
-	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-	T.linear() = Eigen::Quaterniond(pose.rotation[3], pose.rotation[0], pose.rotation[1], pose.rotation[2]).normalized().toRotationMatrix();
-	T.translation() = Eigen::Vector3d(pose.translation[0], pose.translation[1], pose.translation[2]);
-	return T;
-}
-
 Eigen::Isometry3d interpolate(Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b, Timestamp t)
 {
 	if (tb <= ta)
@@ -99,6 +91,14 @@ Eigen::Isometry3d transformOf(const hal::Transform4 &m)
 void bump(std::uint64_t &counter) { __atomic_store_n(&counter, __atomic_load_n(&counter, __ATOMIC_RELAXED) + 1, __ATOMIC_RELAXED); }
 
 } /* namespace */
+
+Eigen::Isometry3d toIsometry(const hal::Pose &pose)
+{
+	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+	T.linear() = Eigen::Quaterniond(pose.rotation[3], pose.rotation[0], pose.rotation[1], pose.rotation[2]).normalized().toRotationMatrix();
+	T.translation() = Eigen::Vector3d(pose.translation[0], pose.translation[1], pose.translation[2]);
+	return T;
+}
 
 struct Pipeline::Impl {
 	hal::Source &source;
@@ -261,7 +261,7 @@ Status Pipeline::run(Progress progress, void *context)
 				if (haveVio && toSeconds(pose->timestamp - vioTime) > config_.mapper.vio.max_gap)
 					bump(stats_.vio_gaps);
 				previous = vio, previousTime = vioTime, havePrevious = haveVio;
-				vio = isometryOf(pose->T_world_camera), vioTime = pose->timestamp, haveVio = true;
+				vio = toIsometry(pose->T_world_camera), vioTime = pose->timestamp, haveVio = true;
 				flushTicks(t, false);
 			} else if (auto *rgb = std::get_if<hal::RgbFrame>(&sample)) {
 				bump(stats_.rgb_frames);

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <variant>
 
 #include "wayword/core/clock.h"
@@ -95,5 +96,8 @@ struct VioPose {
 using Sample = std::variant<ImuSample, VioPose, DepthFrame, RgbFrame>;
 
 Timestamp sampleTimestamp(const Sample &sample);
+
+/* Seconds as replay and result files write them (REPLAY_FORMAT.md): 6 decimals, 9 when needed. */
+std::string formatTimestamp(Timestamp t);
 
 } /* namespace wayword::hal */

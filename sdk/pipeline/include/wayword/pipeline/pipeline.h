@@ -17,6 +17,9 @@
 
 namespace wayword::pipeline {
 
+/* A HAL pose (translation, Hamilton quaternion x y z w) as an Eigen transform. */
+Eigen::Isometry3d toIsometry(const hal::Pose &pose);
+
 /* A landmark as publishers see it. */
 struct LandmarkState {
 	int id = -1;
