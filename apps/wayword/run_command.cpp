@@ -169,8 +169,13 @@ int runCommand(const std::vector<std::string> &args)
 		truth.landmarks = dataset->landmarksGt();
 		uri = "replay:" + uri;
 	}
-	if (line->has("paced"))
-		uri += uri.rfind("replay:", 0) == 0 ? "?speed=1" : "";
+	if (line->has("paced")) {
+		if (uri.rfind("replay:", 0) != 0) {
+			std::fprintf(stderr, "wayword run: --paced applies to replay directories (the simulator renders as fast as it can)\n");
+			return 2;
+		}
+		uri += "?speed=1";
+	}
 	Expected<std::unique_ptr<hal::Source>> source = hal::openSource(uri);
 	if (!source) {
 		std::fprintf(stderr, "wayword run: %s\n", source.status().toString().c_str());

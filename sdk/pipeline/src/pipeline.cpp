@@ -331,29 +331,31 @@ Status Pipeline::run(Progress progress, void *context)
 			bump(stats_.spotted_frames);
 			const geometry::DepthImageView depth{job.has_depth ? job.depth.pixels() : nullptr, job.depth.width, job.depth.height,
 							     job.depth.scale};
-			StageTimer::Scope timed(depthTimer_);
-			for (const textspot::Detection &d : m.spotter.detections()) {
-				if (out.count == kMaxWordsPerFrame)
-					break;
-				mapping::WordObservation &word = out.words[static_cast<std::size_t>(out.count++)];
-				word = mapping::WordObservation{};
-				word.timestamp = rgb.timestamp;
-				word.word = d.word;
-				word.text.assign(m.spotter.lexicon()[static_cast<std::size_t>(d.word)]);
-				word.score = d.score;
-				word.quad = d.quad;
-				geometry::WordPoint point;
-				switch (m.points.estimate(d.quad.data(), depth, point)) {
-				case geometry::WordPointOutcome::kOk:
-					word.has_point = true;
-					word.point_camera = point.point_camera;
-					word.covariance = point.covariance;
-					break;
-				case geometry::WordPointOutcome::kNoDepth: bump(stats_.words_no_depth); break;
-				case geometry::WordPointOutcome::kDepthEdge: bump(stats_.words_depth_edge); break;
-				case geometry::WordPointOutcome::kBadQuad: bump(stats_.words_bad_quad); break;
+			{ /* the depth lookups alone, not the wait for the mapper's queue */
+				StageTimer::Scope timed(depthTimer_);
+				for (const textspot::Detection &d : m.spotter.detections()) {
+					if (out.count == kMaxWordsPerFrame)
+						break;
+					mapping::WordObservation &word = out.words[static_cast<std::size_t>(out.count++)];
+					word = mapping::WordObservation{};
+					word.timestamp = rgb.timestamp;
+					word.word = d.word;
+					word.text.assign(m.spotter.lexicon()[static_cast<std::size_t>(d.word)]);
+					word.score = d.score;
+					word.quad = d.quad;
+					geometry::WordPoint point;
+					switch (m.points.estimate(d.quad.data(), depth, point)) {
+					case geometry::WordPointOutcome::kOk:
+						word.has_point = true;
+						word.point_camera = point.point_camera;
+						word.covariance = point.covariance;
+						break;
+					case geometry::WordPointOutcome::kNoDepth: bump(stats_.words_no_depth); break;
+					case geometry::WordPointOutcome::kDepthEdge: bump(stats_.words_depth_edge); break;
+					case geometry::WordPointOutcome::kBadQuad: bump(stats_.words_bad_quad); break;
+					}
+					bump(stats_.detections);
 				}
-				bump(stats_.detections);
 			}
 			job = FrameJob{}; /* the frame buffers go back to the source's pools now */
 			push(*m.words, std::move(out), stats_.words_dropped);
