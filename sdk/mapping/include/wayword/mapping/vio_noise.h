@@ -4,7 +4,9 @@
 // correlated (a slowly varying velocity bias, a yaw random walk), but a smoother
 // assumes independent steps; the model therefore grows with the square root of the
 // distance walked, with coefficients chosen so that the accumulated uncertainty
-// matches the drift measured over a loop (tens of metres), not over one step.
+// matches the drift measured over a loop (tens of metres), not over one step: on
+// the default simulated session the VIO is off by 0.41 m per horizontal axis (RMS)
+// after 54 m, and 0.04 * sqrt(54) = 0.29 m, so the gate (3.4 sigma) admits it.
 // Roll and pitch of a gravity-aligned VIO are observable and get a small constant.
 
 #include <Eigen/Core>
@@ -13,7 +15,7 @@
 namespace wayword::mapping {
 
 struct VioNoiseModel {
-	double horizontal_sigma_per_sqrt_m = 0.016; /* m per sqrt(m walked), each horizontal axis */
+	double horizontal_sigma_per_sqrt_m = 0.04;  /* m per sqrt(m walked), each horizontal axis */
 	double vertical_sigma_per_sqrt_m = 0.004;   /* m per sqrt(m walked) */
 	double translation_sigma_floor = 0.002;     /* m per keyframe step (standing still) */
 	double yaw_sigma_per_sqrt_m = 0.0016;       /* rad per sqrt(m walked) */
