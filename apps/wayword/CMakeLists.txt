@@ -2,6 +2,7 @@
 add_executable(wayword
   main.cpp
   command_line.cpp
+  result_format.cpp
   inspect_command.cpp
   spot_command.cpp
 )

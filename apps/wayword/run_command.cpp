@@ -1,8 +1,6 @@
 // wayword run: text-SLAM end to end on a replay or the simulated device, with the
 // result files of REPLAY_FORMAT.md, pictures and a report.
 
-#include <sys/resource.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +11,7 @@
 
 #include "command_line.h"
 #include "commands.h"
+#include "result_format.h"
 #include "run_evaluation.h"
 #include "svg_plot.h"
 #include "wayword/hal/open_source.h"
@@ -58,10 +57,7 @@ public:
 	void onPose(Timestamp, const Eigen::Isometry3d &) override {}
 	void onDetection(const mapping::WordObservation &d) override
 	{
-		std::fprintf(out_, "%s %s %.3f", hal::formatTimestamp(d.timestamp).c_str(), d.text.view().data(), static_cast<double>(d.score));
-		for (const float v : d.quad)
-			std::fprintf(out_, " %.1f", static_cast<double>(v));
-		std::fprintf(out_, "\n");
+		std::fprintf(out_, "%s %s\n", hal::formatTimestamp(d.timestamp).c_str(), detectionFields(d.text.view(), d.score, d.quad).c_str());
 	}
 	void onLandmark(const pipeline::LandmarkState &) override { ++landmarkUpdates_; }
 	void onMapComplete(Timestamp) override { ++maps_; }
@@ -83,13 +79,6 @@ void showProgress(void *context, double streamSeconds, std::uint64_t frames, std
 		return;
 	std::fprintf(stderr, "\rrun: %.0f s of the session, %llu frames spotted, %llu words accepted   ", streamSeconds,
 		     static_cast<unsigned long long>(frames), static_cast<unsigned long long>(detections));
-}
-
-void timing(std::FILE *out, const StageTimer &timer, const char *suffix)
-{
-	const TimingSummary t = timer.summary();
-	std::fprintf(out, "    \"%s\": {\"count\": %llu, \"median_ms\": %.3f, \"p99_ms\": %.3f, \"max_ms\": %.3f}%s\n", timer.name().c_str(),
-		     static_cast<unsigned long long>(t.count), t.median_ms, t.p99_ms, t.max_ms, suffix);
 }
 
 /* The 3-sigma bound of the VIO alone: its noise model composed along the keyframes. */
@@ -268,8 +257,7 @@ int runCommand(const std::vector<std::string> &args)
 	const mapping::MapperStats &ms = mapper.stats();
 	const TrajectoryEvaluation te = evaluateTrajectory(mapper, truth);
 	const MapEvaluation me = evaluateMap(mapper, truth, (*source)->info().lexicon);
-	struct rusage usage {};
-	getrusage(RUSAGE_SELF, &usage);
+	const long peakKiB = peakResidentKiB();
 
 	std::FILE *stats = std::fopen((out + "/stats.json").c_str(), "w");
 	if (!stats) {
@@ -281,14 +269,14 @@ int runCommand(const std::vector<std::string> &args)
 	std::fprintf(stats, "  \"faster_than_real_time\": %.2f,\n  \"flow_control\": \"%s\",\n",
 		     s.wall_seconds > 0 ? s.stream_seconds / s.wall_seconds : 0.0, s.flow_blocking ? "block" : "drop");
 	std::fprintf(stats, "  \"stages\": {\n");
-	timing(stats, run.spotter().junctionTimer(), ",");
-	timing(stats, run.spotter().proposalTimer(), ",");
-	timing(stats, run.spotter().decodeTimer(), ",");
-	timing(stats, run.spotTimer(), ",");
-	timing(stats, run.depthTimer(), ",");
-	timing(stats, run.mapTimer(), ",");
-	timing(stats, mapper.updateTimer(), ",");
-	timing(stats, run.latencyTimer(), "");
+	writeStageTiming(stats, run.spotter().junctionTimer(), ",");
+	writeStageTiming(stats, run.spotter().proposalTimer(), ",");
+	writeStageTiming(stats, run.spotter().decodeTimer(), ",");
+	writeStageTiming(stats, run.spotTimer(), ",");
+	writeStageTiming(stats, run.depthTimer(), ",");
+	writeStageTiming(stats, run.mapTimer(), ",");
+	writeStageTiming(stats, mapper.updateTimer(), ",");
+	writeStageTiming(stats, run.latencyTimer(), "");
 	std::fprintf(stats, "  },\n  \"counts\": {\n");
 	const std::pair<const char *, std::uint64_t> counts[] = {
 		{"rgb_frames", s.rgb_frames}, {"depth_frames", s.depth_frames}, {"vio_poses", s.vio_poses}, {"vio_gaps", s.vio_gaps},
@@ -329,7 +317,7 @@ int runCommand(const std::vector<std::string> &args)
 			     static_cast<unsigned long long>(dds->stats().maps), static_cast<unsigned long long>(dds->stats().write_errors),
 			     static_cast<unsigned long long>(dds->stats().landmarks_truncated));
 #endif
-	std::fprintf(stats, "},\n  \"peak_rss_kib\": %ld\n}\n", usage.ru_maxrss);
+	std::fprintf(stats, "},\n  \"peak_rss_kib\": %ld\n}\n", peakKiB);
 	std::fclose(stats);
 
 	std::printf("run: %llu frames in %.1f s (%.1fx real time), %llu words accepted, %zu landmarks, %llu loop closures, "
@@ -425,7 +413,7 @@ int runCommand(const std::vector<std::string> &args)
 		     spot.p99_ms, spot.max_ms, map.median_ms, map.p99_ms, map.max_ms, latency.median_ms, latency.p99_ms, latency.max_ms,
 		     static_cast<unsigned long long>(s.frames_dropped_spotter), static_cast<unsigned long long>(s.words_dropped),
 		     static_cast<unsigned long long>(s.events_dropped), static_cast<unsigned long long>(s.updates_dropped),
-		     static_cast<unsigned long long>(s.source_pool_drops), static_cast<double>(usage.ru_maxrss) / 1024.0);
+		     static_cast<unsigned long long>(s.source_pool_drops), static_cast<double>(peakKiB) / 1024.0);
 	std::fclose(report);
 	std::printf("run: ATE text-SLAM %.3f m, VIO alone %.3f m (ratio %.2f); %d of %d signs mapped, %d duplicates, %d spurious, "
 		    "median landmark error %.3f m, %d wrong loop closures\n",

@@ -1,8 +1,6 @@
 // wayword smooth: solves a SLAM dataset (iSAM text format or g2o) step by step, as a
 // robot would receive it, or in one batch, and writes the estimate as g2o vertices.
 
-#include <sys/resource.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +11,7 @@
 
 #include "command_line.h"
 #include "commands.h"
+#include "result_format.h"
 #include "wayword/core/clock.h"
 #include "wayword/core/stage_timer.h"
 #include "wayword/smoother/dataset_solver.h"
@@ -35,13 +34,6 @@ const std::vector<OptionSpec> kOptions = {
 	{"progress", nullptr, "print a progress line while solving"},
 	{"help", nullptr, "show this help"},
 };
-
-long peakResidentKiB()
-{
-	struct rusage usage {};
-	getrusage(RUSAGE_SELF, &usage);
-	return usage.ru_maxrss;
-}
 
 /* The 2D batch reference's estimate, in the same g2o form as DatasetSolver::writeG2o. */
 Status writeEstimate2D(const std::string &path, const smoother::Dataset &dataset, const smoother::Estimate2D &estimate)

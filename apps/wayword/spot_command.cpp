@@ -1,8 +1,6 @@
 // wayword spot / wayword decode: the text spotter on a replay, on images, or the
 // decoder alone on word crops.
 
-#include <sys/resource.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +15,7 @@
 
 #include "command_line.h"
 #include "commands.h"
+#include "result_format.h"
 #include "wayword/hal/replay_dataset.h"
 #include "wayword/textspot/text_spotter.h"
 
@@ -93,13 +92,6 @@ void drawDebug(const cv::Mat &gray, const textspot::TextSpotter &spotter, const 
 	cv::imwrite(path, out);
 }
 
-void printTiming(std::FILE *out, const char *indent, const StageTimer &timer, const char *suffix)
-{
-	const TimingSummary t = timer.summary();
-	std::fprintf(out, "%s\"%s\": {\"median_ms\": %.3f, \"p99_ms\": %.3f, \"max_ms\": %.3f}%s\n", indent, timer.name().c_str(), t.median_ms,
-		     t.p99_ms, t.max_ms, suffix);
-}
-
 } /* namespace */
 
 int spotCommand(const std::vector<std::string> &args)
@@ -174,10 +166,7 @@ int spotCommand(const std::vector<std::string> &args)
 				return 1;
 			}
 			for (const textspot::Detection &d : spotter.detections()) {
-				std::printf("%s %s %.3f", path.c_str(), (*lexicon)[static_cast<std::size_t>(d.word)].c_str(), static_cast<double>(d.score));
-				for (const float v : d.quad)
-					std::printf(" %.1f", static_cast<double>(v));
-				std::printf("\n");
+				std::printf("%s %s\n", path.c_str(), detectionFields((*lexicon)[static_cast<std::size_t>(d.word)], d.score, d.quad).c_str());
 			}
 			if (debug)
 				drawDebug(gray, spotter, *debug + "/" + std::filesystem::path(path).stem().string() + ".png");
@@ -214,10 +203,8 @@ int spotCommand(const std::vector<std::string> &args)
 		proposals += static_cast<long>(spotter.proposer().proposals().size());
 		for (const textspot::Detection &d : spotter.detections()) {
 			++accepted;
-			detections << hal::formatTimestamp(rgb[i].timestamp) << ' ' << (*lexicon)[static_cast<std::size_t>(d.word)] << ' ' << d.score;
-			for (const float v : d.quad)
-				detections << ' ' << v;
-			detections << '\n';
+			detections << hal::formatTimestamp(rgb[i].timestamp) << ' '
+				   << detectionFields((*lexicon)[static_cast<std::size_t>(d.word)], d.score, d.quad) << '\n';
 		}
 		if (debug)
 			drawDebug(gray, spotter, *debug + "/" + hal::formatTimestamp(rgb[i].timestamp) + ".png");
@@ -226,8 +213,6 @@ int spotCommand(const std::vector<std::string> &args)
 	}
 	std::fprintf(stderr, "\rspot: %ld frames, %ld words accepted, %.1f proposals per frame\n", frames, accepted,
 		     frames ? static_cast<double>(proposals) / static_cast<double>(frames) : 0.0);
-	struct rusage usage {};
-	getrusage(RUSAGE_SELF, &usage);
 	std::FILE *stats = std::fopen((out + "/stats.json").c_str(), "w");
 	if (!stats || !detections) {
 		std::fprintf(stderr, "wayword spot: cannot write into %s\n", out.c_str());
@@ -237,10 +222,10 @@ int spotCommand(const std::vector<std::string> &args)
 		     frames, accepted, frames ? static_cast<double>(proposals) / static_cast<double>(frames) : 0.0,
 		     static_cast<unsigned long long>(spotter.dropped()));
 	std::fprintf(stats, "  \"stages\": {\n");
-	printTiming(stats, "    ", spotter.junctionTimer(), ",");
-	printTiming(stats, "    ", spotter.proposalTimer(), ",");
-	printTiming(stats, "    ", spotter.decodeTimer(), "");
-	std::fprintf(stats, "  },\n  \"peak_rss_kib\": %ld\n}\n", usage.ru_maxrss);
+	writeStageTiming(stats, spotter.junctionTimer(), ",");
+	writeStageTiming(stats, spotter.proposalTimer(), ",");
+	writeStageTiming(stats, spotter.decodeTimer(), "");
+	std::fprintf(stats, "  },\n  \"peak_rss_kib\": %ld\n}\n", peakResidentKiB());
 	std::fclose(stats);
 	return 0;
 }
