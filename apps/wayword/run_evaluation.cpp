@@ -31,11 +31,7 @@ bool truePose(const GroundTruth &truth, Timestamp t, Eigen::Isometry3d &out)
 		return true;
 	}
 	const hal::VioPose &b = *it, &a = *(it - 1);
-	const double s = static_cast<double>(t - a.timestamp) / static_cast<double>(b.timestamp - a.timestamp);
-	const Eigen::Isometry3d A = pipeline::toIsometry(a.T_world_camera), B = pipeline::toIsometry(b.T_world_camera);
-	out = Eigen::Isometry3d::Identity();
-	out.linear() = Eigen::Quaterniond(A.rotation()).slerp(s, Eigen::Quaterniond(B.rotation())).toRotationMatrix();
-	out.translation() = (1 - s) * A.translation() + s * B.translation();
+	out = pipeline::interpolatePose(a.timestamp, pipeline::toIsometry(a.T_world_camera), b.timestamp, pipeline::toIsometry(b.T_world_camera), t);
 	return true;
 }
 

@@ -58,16 +58,6 @@ struct PublishMessage {
 	LandmarkState landmark;
 };
 
-Eigen::Isometry3d interpolate(Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b, Timestamp t)
-{
-	if (tb <= ta)
-		return b;
-	const double s = std::clamp(static_cast<double>(t - ta) / static_cast<double>(tb - ta), 0.0, 1.0);
-	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-	T.linear() = Eigen::Quaterniond(a.rotation()).slerp(s, Eigen::Quaterniond(b.rotation())).toRotationMatrix();
-	T.translation() = (1.0 - s) * a.translation() + s * b.translation();
-	return T;
-}
 
 geometry::PinholeCamera cameraOf(const hal::CameraIntrinsics &in)
 {
@@ -97,6 +87,17 @@ Eigen::Isometry3d toIsometry(const hal::Pose &pose)
 	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
 	T.linear() = Eigen::Quaterniond(pose.rotation[3], pose.rotation[0], pose.rotation[1], pose.rotation[2]).normalized().toRotationMatrix();
 	T.translation() = Eigen::Vector3d(pose.translation[0], pose.translation[1], pose.translation[2]);
+	return T;
+}
+
+Eigen::Isometry3d interpolatePose(Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b, Timestamp t)
+{
+	if (tb <= ta)
+		return b;
+	const double s = std::clamp(static_cast<double>(t - ta) / static_cast<double>(tb - ta), 0.0, 1.0);
+	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+	T.linear() = Eigen::Quaterniond(a.rotation()).slerp(s, Eigen::Quaterniond(b.rotation())).toRotationMatrix();
+	T.translation() = (1.0 - s) * a.translation() + s * b.translation();
 	return T;
 }
 
@@ -215,7 +216,7 @@ Status Pipeline::run(Progress progress, void *context)
 				bump(stats_.frames_without_vio);
 				event.vio = vio;
 			} else {
-				event.vio = havePrevious ? interpolate(previousTime, previous, vioTime, vio, t) : vio;
+				event.vio = havePrevious ? interpolatePose(previousTime, previous, vioTime, vio, t) : vio;
 				event.vio_gap = havePrevious && t > previousTime &&
 						toSeconds(vioTime - previousTime) > config_.mapper.vio.max_gap;
 			}

@@ -20,6 +20,9 @@ namespace wayword::pipeline {
 /* A HAL pose (translation, Hamilton quaternion x y z w) as an Eigen transform. */
 Eigen::Isometry3d toIsometry(const hal::Pose &pose);
 
+/* The pose at t between a (at ta) and b (at tb): linear in translation, slerp in rotation; clamped to [ta, tb]. */
+Eigen::Isometry3d interpolatePose(Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b, Timestamp t);
+
 /* A landmark as publishers see it. */
 struct LandmarkState {
 	int id = -1;
