@@ -99,6 +99,32 @@ std::vector<double> vioSigmaBounds(const mapping::TextMapper &mapper)
 	return bounds;
 }
 
+/* Every reading the mapper took or gated out, in the order it decided: why the map is what it is. */
+bool writeAssociations(const std::string &path, const mapping::TextMapper &mapper)
+{
+	std::FILE *f = std::fopen(path.c_str(), "w");
+	if (!f)
+		return false;
+	std::fprintf(f, "# the mapper's decision on each reading with depth, in the order taken\n"
+			"# timestamp OUTCOME landmark TEXT mahalanobis2 x y z (camera frame, m)\n"
+			"# OUTCOME: mapped, loop_closure, promoted (a candidate became the landmark), rejected (outside\n"
+			"# the gate of this landmark, the nearest of its text; the reading became a candidate)\n");
+	for (const mapping::AssociationRecord &r : mapper.associations()) {
+		const char *outcome = "mapped";
+		switch (r.outcome) {
+		case mapping::AssociationOutcome::kMapped: break;
+		case mapping::AssociationOutcome::kLoopClosure: outcome = "loop_closure"; break;
+		case mapping::AssociationOutcome::kPromoted: outcome = "promoted"; break;
+		case mapping::AssociationOutcome::kRejected: outcome = "rejected"; break;
+		}
+		const mapping::TextLandmark &l = mapper.landmarks()[static_cast<std::size_t>(r.landmark)];
+		std::fprintf(f, "%s %s %d %s %.3f %.4f %.4f %.4f\n", hal::formatTimestamp(r.timestamp).c_str(), outcome, r.landmark,
+			     l.text.view().data(), static_cast<double>(r.mahalanobis2), static_cast<double>(r.point_camera.x()),
+			     static_cast<double>(r.point_camera.y()), static_cast<double>(r.point_camera.z()));
+	}
+	return std::fclose(f) == 0;
+}
+
 } /* namespace */
 
 int runCommand(const std::vector<std::string> &args)
@@ -108,7 +134,8 @@ int runCommand(const std::vector<std::string> &args)
 		"Runs text-SLAM on SOURCE, a replay directory or the simulated device ('sim:' or\n"
 		"'sim:seed=3,laps=2'): the spotter, mapper and publisher threads of the pipeline, the\n"
 		"device VIO corrected by text landmarks in the incremental smoother. Writes into DIR:\n"
-		"trajectory.txt, odometry_used.txt, detections.txt, landmarks.txt, stats.json; where\n"
+		"trajectory.txt, odometry_used.txt, detections.txt, landmarks.txt, stats.json,\n"
+		"associations.txt (the mapper's decision on each reading); where\n"
 		"ground truth exists also report.txt, trajectory.svg (from above, with the landmarks)\n"
 		"and error.svg (error over time with the smoother's 3-sigma bound).";
 	int exitCode = 0;
@@ -252,6 +279,10 @@ int runCommand(const std::vector<std::string> &args)
 	std::fclose(trajectory);
 	std::fclose(odometry);
 	std::fclose(landmarks);
+	if (!writeAssociations(out + "/associations.txt", mapper)) {
+		std::fprintf(stderr, "wayword run: cannot write into %s\n", out.c_str());
+		return 1;
+	}
 
 	const pipeline::PipelineStats &s = run.stats();
 	const mapping::MapperStats &ms = mapper.stats();

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "allocation_counter.h"
 #include "wayword/geometry/word_point.h"
 
@@ -100,6 +102,41 @@ TEST(WordPoint, FrontalAndSlantedWalls)
 		EXPECT_GT(along_ray, point.covariance(0, 0));
 		EXPECT_LT(std::sqrt(along_ray), 0.1);
 	}
+}
+
+/*
+ * At a grazing angle a centre-pixel error slides the point along the wall: the
+ * covariance must hold the displacement a shifted quad really causes (a model with
+ * pixel noise across the ray only puts it at many sigmas, and gates re-readings out).
+ */
+TEST(WordPoint, CovarianceFollowsTheWallAtGrazingAngles)
+{
+	const PinholeCamera rgb = rgbCamera(), depth = depthCamera();
+	WordPointEstimator estimator(rgb, depth, rgbFromDepth());
+	const double angle = 1.2; /* 69 degrees of incidence */
+	const Eigen::Vector3d normalRgb(std::sin(angle), 0.0, -std::cos(angle));
+	const Eigen::Vector3d centre(0.2, -0.1, 2.5);
+	const Eigen::Isometry3d T = rgbFromDepth();
+	const std::vector<std::uint16_t> pixels =
+		planeDepth(T.rotation().transpose() * normalRgb, normalRgb.dot(centre) - normalRgb.dot(T.translation()), depth);
+	const Eigen::Vector3d along = Eigen::Vector3d(0, 1, 0).cross(normalRgb).normalized();
+	std::array<float, 8> quad = quadOf(centre, along, rgb);
+	WordPoint point, shifted;
+	ASSERT_EQ(estimator.estimate(quad.data(), {pixels.data(), depth.width, depth.height, 1000.0}, point), WordPointOutcome::kOk);
+	/* One sigma to the right: the centre's noise is the larger of pixel_sigma and a share of the word's width. */
+	const double width = 0.5 * static_cast<double>(std::hypot(quad[2] - quad[0], quad[3] - quad[1]) + std::hypot(quad[4] - quad[6], quad[5] - quad[7]));
+	const double shift = std::max(estimator.config().pixel_sigma, estimator.config().centre_sigma_fraction * width);
+	for (int i = 0; i < 4; ++i)
+		quad[static_cast<std::size_t>(2 * i)] += static_cast<float>(shift);
+	ASSERT_EQ(estimator.estimate(quad.data(), {pixels.data(), depth.width, depth.height, 1000.0}, shifted), WordPointOutcome::kOk);
+	const Eigen::Vector3d moved = shifted.point_camera - point.point_camera;
+	EXPECT_LT(std::abs(moved.dot(normalRgb)), 0.2 * moved.norm()) << "the point slides along the wall";
+	const double mahalanobis2 = moved.dot(point.covariance.ldlt().solve(moved));
+	EXPECT_GT(mahalanobis2, 0.3);
+	EXPECT_LT(mahalanobis2, 1.5) << "a one-sigma pixel shift is about one sigma of the point";
+	/* And the long axis lies along the wall, not along the ray. */
+	const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(point.covariance);
+	EXPECT_GT(std::abs(eigen.eigenvectors().col(2).dot(along)), 0.9);
 }
 
 TEST(WordPoint, MissingDepthEdgesAndBadQuads)

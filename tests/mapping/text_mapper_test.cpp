@@ -185,6 +185,12 @@ TEST(TextMapper, WrongPlaceIsRejectedNotMerged)
 	ASSERT_TRUE(mapper.addObservations({&o, 1}));
 	EXPECT_EQ(mapper.stats().rejected_associations, rejected + 1);
 	EXPECT_EQ(mapper.landmarks().size(), before);
+	/* The log says which landmark gated it out, and by how much. */
+	const AssociationRecord &last = mapper.associations().back();
+	EXPECT_EQ(last.outcome, AssociationOutcome::kRejected);
+	EXPECT_EQ(last.timestamp, timeOf(k));
+	EXPECT_EQ(mapper.landmarks()[static_cast<std::size_t>(last.landmark)].text.view(), "FOUR");
+	EXPECT_GT(last.mahalanobis2, 11.34f);
 }
 
 TEST(TextMapper, LateAndUnknownObservations)

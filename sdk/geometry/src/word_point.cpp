@@ -160,13 +160,34 @@ WordPointOutcome WordPointEstimator::estimate(const float *quad, const DepthImag
 	out.point_camera = z * ray;
 	out.normal_camera = normal;
 	out.samples = count;
-	const double sigma_normalized = config_.pixel_sigma / rgb_.fx;
+	/*
+	 * The centre's pixel noise: at least pixel_sigma, and a share of the word's size,
+	 * since a word window frames its word only to within a fraction of it (windows lie
+	 * on a grid of a third of their height, their widths in steps).
+	 */
+	const double width = 0.5 * ((corners[1] - corners[0]).norm() + (corners[2] - corners[3]).norm());
+	const double height = 0.5 * ((corners[3] - corners[0]).norm() + (corners[2] - corners[1]).norm());
+	const double sigma_u = std::max(config_.pixel_sigma, config_.centre_sigma_fraction * width) / rgb_.fx;
+	const double sigma_v = std::max(config_.pixel_sigma, config_.centre_sigma_fraction * height) / rgb_.fy;
 	const double sigma_depth = config_.depth_sigma + config_.depth_sigma_per_m2 * z * z + spread;
-	Eigen::Matrix3d J;
-	J << z, 0.0, n.x(), 0.0, z, n.y(), 0.0, 0.0, 1.0;
-	const Eigen::Vector3d variances(sigma_normalized * sigma_normalized, sigma_normalized * sigma_normalized,
-					sigma_depth * sigma_depth);
-	out.covariance = J * variances.asDiagonal() * J.transpose();
+	if (normal.isZero()) {
+		/* No surface: pixel noise across the ray, depth noise along the optical axis. */
+		Eigen::Matrix3d J;
+		J << z, 0.0, n.x(), 0.0, z, n.y(), 0.0, 0.0, 1.0;
+		const Eigen::Vector3d variances(sigma_u * sigma_u, sigma_v * sigma_v, sigma_depth * sigma_depth);
+		out.covariance = J * variances.asDiagonal() * J.transpose();
+		return WordPointOutcome::kOk;
+	}
+	/*
+	 * Through the ray-plane cut p = d r / (n.r): a centre-pixel error slides the point
+	 * along the surface, by 1 / cos(incidence) more than across the ray; the plane's
+	 * offset error moves it along the ray by the range noise.
+	 */
+	const double along = normal.dot(ray);
+	const Eigen::Vector3d du = sigma_u * z * (Eigen::Vector3d::UnitX() - ray * (normal.x() / along));
+	const Eigen::Vector3d dv = sigma_v * z * (Eigen::Vector3d::UnitY() - ray * (normal.y() / along));
+	const Eigen::Vector3d alongRay = ray.normalized() * sigma_depth;
+	out.covariance = du * du.transpose() + dv * dv.transpose() + alongRay * alongRay.transpose();
 	return WordPointOutcome::kOk;
 }
 

@@ -189,7 +189,8 @@ Status TextMapper::observe(const WordObservation &observation)
 	/* Mapped landmarks of the same text: the smallest Mahalanobis distance inside the gate wins. */
 	int best = -1;
 	double bestDistance = std::numeric_limits<double>::infinity();
-	bool nearbyRejected = false;
+	int rejected = -1;
+	double rejectedDistance = std::numeric_limits<double>::infinity();
 	for (const TextLandmark &landmark : landmarks_) {
 		if (!sameText(observation.word, observation.text.view(), landmark.word, landmark.text.view()))
 			continue;
@@ -199,8 +200,8 @@ Status TextMapper::observe(const WordObservation &observation)
 		if (gate(landmark.id, measurement, distance)) {
 			if (distance < bestDistance)
 				best = landmark.id, bestDistance = distance;
-		} else {
-			nearbyRejected = true;
+		} else if (rejected < 0 || distance < rejectedDistance) {
+			rejected = landmark.id, rejectedDistance = distance;
 		}
 	}
 	if (best >= 0) {
@@ -218,8 +219,10 @@ Status TextMapper::observe(const WordObservation &observation)
 		log(measurement, best, closure ? AssociationOutcome::kLoopClosure : AssociationOutcome::kMapped, bestDistance);
 		return Status::ok();
 	}
-	if (nearbyRejected)
+	if (rejected >= 0) {
 		++stats_.rejected_associations;
+		log(measurement, rejected, AssociationOutcome::kRejected, rejectedDistance);
+	}
 
 	/* Not mapped yet: join a recent candidate of the same text nearby, or start one. */
 	Candidate *join = nullptr, *free = nullptr, *oldest = nullptr;
@@ -268,6 +271,7 @@ bool TextMapper::gate(int landmarkId, const Measurement &measurement, double &ma
 {
 	const TextLandmark &landmark = landmarks_[static_cast<std::size_t>(landmarkId)];
 	const int poseVariable = keyframes_[static_cast<std::size_t>(measurement.keyframe)].variable;
+	mahalanobis2 = std::numeric_limits<double>::infinity();
 	if (!smoother_->isPlaced(poseVariable) || !smoother_->isPlaced(landmark.variable))
 		return false;
 	Eigen::Matrix<double, 12, 12> joint;

@@ -33,7 +33,8 @@ struct WordPointConfig {
 	double max_depth = 8.0;        /* m */
 	double max_relative_spread = 0.08; /* median absolute deviation over depth: more is a depth edge */
 	double min_inlier_fraction = 0.75; /* readings near the median: fewer is a depth edge */
-	double pixel_sigma = 3.0;      /* px: uncertainty of the word centre in the image */
+	double pixel_sigma = 3.0;      /* px: uncertainty of the word centre in the image, at least */
+	double centre_sigma_fraction = 0.1; /* and this share of the word's width (height) in the image, across (up) */
 	double depth_sigma = 0.01;     /* m: constant part of the depth noise */
 	double depth_sigma_per_m2 = 0.006; /* m per m^2: the z^2 part (structured light, calibration) */
 };
@@ -62,8 +63,8 @@ const char *wordPointOutcomeName(WordPointOutcome outcome);
  * the RGB image, through T_rgb_depth and both intrinsics) are gathered; readings
  * far from their median are dropped, a plane is fitted to the rest, and the ray
  * through the quad's perspective centre (the intersection of its diagonals) is cut
- * with that plane. The covariance is first order in the centre pixel's noise and
- * the depth noise along the ray.
+ * with that plane. The covariance is first order in the centre pixel's noise through
+ * that cut (so at grazing angles it is long along the surface) and in the range noise.
  *
  * Thread contract: thread-bound (scratch buffers). Ownership: owns its scratch,
  * allocated in the constructor; estimate() never allocates.

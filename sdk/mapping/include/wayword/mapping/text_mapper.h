@@ -82,9 +82,10 @@ enum class AssociationOutcome : std::uint8_t {
 	kMapped,          /* a measurement of an existing landmark */
 	kLoopClosure,     /* the same, after the landmark was not seen for loop_closure_gap */
 	kPromoted,        /* a candidate reached confirm_observations and became a landmark */
+	kRejected,        /* same text nearby but outside the gate: landmark is the nearest such, in Mahalanobis terms */
 };
 
-/* A measurement that went into the map, for evaluation and the map's history. */
+/* A measurement that went into the map (or was gated out of it), for evaluation and the map's history. */
 struct AssociationRecord {
 	Timestamp timestamp = 0;
 	int landmark = -1;
