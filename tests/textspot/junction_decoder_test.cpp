@@ -40,6 +40,36 @@ TEST(JunctionDecoder, ReadsWordsOfAFaceItLearned)
 	EXPECT_GE(correct, 9);
 }
 
+/*
+ * A sign seen at an angle is narrower than the word: squeezed to 0.4 of its width, its
+ * letters no longer match the frontal models unless the crop is rectified first.
+ */
+TEST(JunctionDecoder, ReadsForeshortenedWordsByRectifyingThem)
+{
+	DecoderConfig plain;
+	plain.rectify_bins.clear();
+	JunctionDecoder rectifying(kLexicon), asIs(kLexicon, plain);
+	for (std::size_t w = 0; w < kLexicon.size(); ++w) {
+		ASSERT_TRUE(rectifying.learn(render(kLexicon[w], cv::FONT_HERSHEY_DUPLEX, 3), static_cast<int>(w)));
+		ASSERT_TRUE(asIs.learn(render(kLexicon[w], cv::FONT_HERSHEY_DUPLEX, 3), static_cast<int>(w)));
+	}
+	int rectified = 0, plainRead = 0;
+	for (std::size_t w = 0; w < kLexicon.size(); ++w) {
+		const cv::Mat frontal = render(kLexicon[w], cv::FONT_HERSHEY_DUPLEX, 4);
+		cv::Mat squeezed;
+		cv::resize(frontal, squeezed, cv::Size(std::max(8, frontal.cols * 2 / 5), frontal.rows), 0, 0, cv::INTER_AREA);
+		rectified += rectifying.decode(squeezed).best == static_cast<int>(w);
+		plainRead += asIs.decode(squeezed).best == static_cast<int>(w);
+	}
+	EXPECT_GE(rectified, 8) << "of " << kLexicon.size();
+	EXPECT_GT(rectified, plainRead + 2) << "rectification should read clearly more (" << plainRead << " without)";
+	/* Beyond rectify_max_stretch a crop is not that word at all. */
+	cv::Mat sliver;
+	cv::resize(render("FATHERS", cv::FONT_HERSHEY_DUPLEX, 4), sliver, cv::Size(20, 40), 0, 0, cv::INTER_AREA);
+	EXPECT_NE(rectifying.decode(sliver).best, 7);
+	EXPECT_FALSE(rectifying.learn(sliver, 7));
+}
+
 TEST(JunctionDecoder, RejectsWhatIsNotAWord)
 {
 	JunctionDecoder decoder(kLexicon);
@@ -105,6 +135,7 @@ TEST(JunctionDecoder, ModelsRoundTripAndBadFilesNameTheLine)
 		{"FOUR 10 1 2 3 4 5 6 7 8 9 10\n", "values do not fit"},
 		{"FOUR 216 1 2 3\n", "finite numbers"},
 		{"FOUR\n", "expected 'WORD n"},
+		{"# wayword junction decoder models v1: WORD n v1 .. vn\n", "another decoder version"},
 	};
 	for (const Case &c : cases) {
 		const std::string bad = ::testing::TempDir() + "/bad_models.txt";

@@ -41,22 +41,30 @@ float resample(Get get, int n, double scale, int i)
 
 } /* namespace */
 
-void JunctionDecoder::resizeInto(const cv::Mat &src, cv::Mat &dst)
+void JunctionDecoder::resampleRows(const cv::Mat &src)
 {
-	const double sx = static_cast<double>(src.cols) / dst.cols, sy = static_cast<double>(src.rows) / dst.rows;
-	for (int y = 0; y < src.rows; ++y) {
-		const std::uint8_t *row = src.ptr<std::uint8_t>(y);
-		float *out = &rows_[static_cast<std::size_t>(y) * static_cast<std::size_t>(config_.max_width)];
-		for (int x = 0; x < dst.cols; ++x)
-			out[x] = resample([row](int k) { return static_cast<double>(row[k]); }, src.cols, sx, x);
-	}
-	for (int x = 0; x < dst.cols; ++x)
-		for (int y = 0; y < dst.rows; ++y) {
-			const float v = resample(
-				[this, x](int k) { return static_cast<double>(rows_[static_cast<std::size_t>(k) * static_cast<std::size_t>(config_.max_width) + static_cast<std::size_t>(x)]); },
-				src.rows, sy, y);
-			dst.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+	/* The vertical pass once per crop, into float columns: each width is then one cheap horizontal pass. */
+	const double sy = static_cast<double>(src.rows) / config_.height;
+	const std::size_t stride = static_cast<std::size_t>(kMaxCropWidth);
+	for (int x = 0; x < src.cols; ++x)
+		for (int y = 0; y < config_.height; ++y)
+			rows_[static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x)] = resample(
+				[&src, x](int k) { return static_cast<double>(src.ptr<std::uint8_t>(k)[x]); }, src.rows, sy, y);
+	sourceWidth_ = src.cols;
+}
+
+void JunctionDecoder::resampleColumns(cv::Mat &dst) const
+{
+	const double sx = static_cast<double>(sourceWidth_) / dst.cols;
+	const std::size_t stride = static_cast<std::size_t>(kMaxCropWidth);
+	for (int y = 0; y < dst.rows; ++y) {
+		const float *row = &rows_[static_cast<std::size_t>(y) * stride];
+		std::uint8_t *out = dst.ptr<std::uint8_t>(y);
+		for (int x = 0; x < dst.cols; ++x) {
+			const float v = resample([row](int k) { return static_cast<double>(row[k]); }, sourceWidth_, sx, x);
+			out[x] = static_cast<std::uint8_t>(std::clamp(v + 0.5f, 0.0f, 255.0f));
 		}
+	}
 }
 
 JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const DecoderConfig &config)
@@ -71,24 +79,54 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 	for (const std::string &word : lexicon_)
 		longest = std::max(longest, word.size());
 	scratch_.resize(longest * kCellFeatures);
-	rows_.resize(static_cast<std::size_t>(kMaxCropHeight) * static_cast<std::size_t>(config_.max_width));
+	rows_.resize(static_cast<std::size_t>(config_.height) * static_cast<std::size_t>(kMaxCropWidth));
+	for (const std::string &word : lexicon_)
+		aspect_.push_back(wordAspect(word));
+	wordWidth_.resize(lexicon_.size());
+	distinctWidths_.resize(lexicon_.size() + 1);
 	for (std::size_t w = 0; w < lexicon_.size(); ++w)
 		learnRendered(static_cast<int>(w));
 }
 
-bool JunctionDecoder::prepare(const cv::Mat &input)
+bool JunctionDecoder::load(const cv::Mat &input)
 {
-	if (input.empty() || input.rows < 4 || input.cols < 4)
+	if (input.empty() || input.rows < 4 || input.cols < 4 || input.rows > kMaxCropHeight || input.cols > kMaxCropWidth)
 		return false;
-	cv::Mat gray = input;
 	if (input.channels() == 3)
-		cv::cvtColor(input, gray, cv::COLOR_BGR2GRAY);
-	if (input.rows > kMaxCropHeight)
-		return false;
+		cv::cvtColor(input, gray_, cv::COLOR_BGR2GRAY);
+	else
+		gray_ = input;
 	const double scale = static_cast<double>(config_.height) / input.rows;
-	width_ = std::clamp(static_cast<int>(std::lround(input.cols * scale)), 8, config_.max_width);
+	nativeWidth_ = std::clamp(static_cast<int>(std::lround(input.cols * scale)), 8, config_.max_width);
+	resampleRows(gray_);
+	return true;
+}
+
+int JunctionDecoder::widthFor(int word) const
+{
+	/* Foreshortened (narrower than the word would be) by more than the bin step: rectified to a bin. */
+	const float nominal = static_cast<float>(config_.height) * aspect_[static_cast<std::size_t>(word)];
+	/* Narrower than any readable view of the word: it is not that word. */
+	if (config_.rectify_max_stretch > 0.0f && static_cast<float>(nativeWidth_) * config_.rectify_max_stretch < nominal)
+		return 0;
+	if (config_.rectify_bins.empty() || static_cast<float>(nativeWidth_) * config_.rectify_min_stretch >= nominal)
+		return nativeWidth_;
+	int best = nativeWidth_;
+	float bestRatio = 1e9f;
+	for (const float aspect : config_.rectify_bins) {
+		const int width = std::min(config_.max_width, static_cast<int>(std::lround(aspect * static_cast<float>(config_.height))));
+		const float ratio = std::abs(std::log(static_cast<float>(width) / nominal));
+		if (width > nativeWidth_ && ratio < bestRatio)
+			best = width, bestRatio = ratio;
+	}
+	return best;
+}
+
+void JunctionDecoder::prepareAt(int width)
+{
+	width_ = width;
 	cv::Mat normalized = normalized_(cv::Rect(0, 0, width_, config_.height));
-	resizeInto(gray, normalized);
+	resampleColumns(normalized);
 	cv::Mat binary = binary_(cv::Rect(0, 0, width_, config_.height));
 	cv::threshold(normalized, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
 	/* Text is the minority: make it the foreground (255). */
@@ -110,7 +148,6 @@ bool JunctionDecoder::prepare(const cv::Mat &input)
 				code = JunctionCode{};
 			junctionPixels_ += code.segments != 0;
 		}
-	return true;
 }
 
 JunctionDecoder::Descriptor JunctionDecoder::describe(int word) const
@@ -155,15 +192,29 @@ void JunctionDecoder::describeInto(int word, float *d) const
 
 namespace {
 
-float cosine(const float *a, std::size_t n, const std::vector<float> &b)
+/* Four partial sums: the loop vectorises without -ffast-math reassociating a single one. */
+float dot(const float *a, const float *b, std::size_t n)
 {
-	float ab = 0.0f, aa = 0.0f, bb = 0.0f;
-	for (std::size_t i = 0; i < n && i < b.size(); ++i) {
-		ab += a[i] * b[i];
-		aa += a[i] * a[i];
-		bb += b[i] * b[i];
+	float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
+	std::size_t i = 0;
+	for (; i + 4 <= n; i += 4) {
+		s0 += a[i] * b[i];
+		s1 += a[i + 1] * b[i + 1];
+		s2 += a[i + 2] * b[i + 2];
+		s3 += a[i + 3] * b[i + 3];
 	}
-	return aa > 0.0f && bb > 0.0f ? ab / std::sqrt(aa * bb) : 0.0f;
+	for (; i < n; ++i)
+		s0 += a[i] * b[i];
+	return (s0 + s1) + (s2 + s3);
+}
+
+/* Models are kept at unit length, so a cosine is one dot product over the crop's norm. */
+void normalise(std::vector<float> &d)
+{
+	const float norm = std::sqrt(dot(d.data(), d.data(), d.size()));
+	if (norm > 0.0f)
+		for (float &v : d)
+			v /= norm;
 }
 
 } /* namespace */
@@ -231,13 +282,19 @@ Status JunctionDecoder::learn(const cv::Mat &crop, int word)
 {
 	if (word < 0 || static_cast<std::size_t>(word) >= lexicon_.size())
 		return makeError(StatusCode::kInvalidArgument, "junction decoder: word ", word, " is not in the lexicon");
-	if (!prepare(crop))
+	if (!load(crop))
 		return makeError(StatusCode::kInvalidArgument, "junction decoder: crop too small to learn from");
+	const int width = widthFor(word);
+	if (width == 0)
+		return makeError(StatusCode::kInvalidArgument, "junction decoder: crop too narrow for '", lexicon_[static_cast<std::size_t>(word)],
+				 "' (foreshortened beyond rectify_max_stretch)");
+	prepareAt(width);
 	auto &models = models_[static_cast<std::size_t>(word)];
 	if (static_cast<int>(models.size()) >= config_.max_models_per_word)
 		return makeError(StatusCode::kResourceExhausted, "junction decoder: '", lexicon_[static_cast<std::size_t>(word)], "' has ",
 				 config_.max_models_per_word, " models already (max_models_per_word)");
 	models.push_back(describe(word));
+	normalise(models.back());
 	return Status::ok();
 }
 
@@ -252,7 +309,7 @@ Status JunctionDecoder::saveModels(const std::string &path) const
 	std::FILE *out = std::fopen(path.c_str(), "w");
 	if (!out)
 		return makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
-	std::fprintf(out, "# wayword junction decoder models v1: WORD n v1 .. vn (n = letters x %d)\n", kCellFeatures);
+	std::fprintf(out, "%s: WORD n v1 .. vn (n = letters x %d)\n", kModelsHeader, kCellFeatures);
 	for (std::size_t w = 0; w < lexicon_.size(); ++w)
 		for (const Descriptor &d : models_[w]) {
 			std::string text = lexicon_[w];
@@ -273,6 +330,9 @@ Status JunctionDecoder::loadModels(const std::string &path)
 	int number = 0;
 	for (std::string line; std::getline(in, line);) {
 		++number;
+		if (line.rfind("# wayword junction decoder models", 0) == 0 && line.rfind(kModelsHeader, 0) != 0)
+			return makeError(StatusCode::kParseError, path, ":", number, ": models of another decoder version ('", line.substr(2, 38),
+					 "'; this one reads v2): learn them again with wayword train");
 		if (line.empty() || line[0] == '#')
 			continue;
 		std::istringstream fields(line);
@@ -292,6 +352,7 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		for (float &v : d)
 			if (!(fields >> v) || !std::isfinite(v))
 				return makeError(StatusCode::kParseError, path, ":", number, ": expected ", n, " finite numbers");
+		normalise(d);
 		if (static_cast<int>(models_[word].size()) < config_.max_models_per_word)
 			models_[word].push_back(std::move(d));
 	}
@@ -301,25 +362,46 @@ Status JunctionDecoder::loadModels(const std::string &path)
 Decoded JunctionDecoder::decode(const cv::Mat &crop)
 {
 	Decoded result;
-	if (!prepare(crop))
+	if (!load(crop))
 		return result;
-	float best = -1.0f, second = -1.0f;
-	int bestWord = -1;
+	/* Words grouped by the width they are read at: each width is prepared once. */
+	int widths = 0;
 	for (std::size_t w = 0; w < lexicon_.size(); ++w) {
-		if (models_[w].empty())
+		wordWidth_[w] = models_[w].empty() ? 0 : widthFor(static_cast<int>(w));
+		if (wordWidth_[w] == 0)
 			continue;
-		/* Into scratch: decoding allocates nothing. */
-		describeInto(static_cast<int>(w), scratch_.data());
-		const std::size_t n = std::max<std::size_t>(1, lexicon_[w].size()) * kCellFeatures;
-		float score = 0.0f;
-		for (const Descriptor &model : models_[w])
-			score = std::max(score, cosine(scratch_.data(), n, model));
-		if (score > best) {
-			second = best;
-			best = score;
-			bestWord = static_cast<int>(w);
-		} else if (score > second) {
-			second = score;
+		bool known = false;
+		for (int k = 0; k < widths && !known; ++k)
+			known = distinctWidths_[static_cast<std::size_t>(k)] == wordWidth_[w];
+		if (!known)
+			distinctWidths_[static_cast<std::size_t>(widths++)] = wordWidth_[w];
+	}
+	float best = -1.0f, second = -1.0f;
+	int bestWord = -1, bestJunctions = 0;
+	for (int k = 0; k < widths; ++k) {
+		prepareAt(distinctWidths_[static_cast<std::size_t>(k)]);
+		for (std::size_t w = 0; w < lexicon_.size(); ++w) {
+			if (wordWidth_[w] != width_)
+				continue;
+			/* Into scratch: decoding allocates nothing. */
+			describeInto(static_cast<int>(w), scratch_.data());
+			const std::size_t n = std::max<std::size_t>(1, lexicon_[w].size()) * kCellFeatures;
+			const float norm = std::sqrt(dot(scratch_.data(), scratch_.data(), n));
+			float score = 0.0f;
+			if (norm > 0.0f) {
+				float best_dot = 0.0f;
+				for (const Descriptor &model : models_[w])
+					best_dot = std::max(best_dot, dot(scratch_.data(), model.data(), n));
+				score = best_dot / norm;
+			}
+			if (score > best) {
+				second = best;
+				best = score;
+				bestWord = static_cast<int>(w);
+				bestJunctions = junctionPixels_;
+			} else if (score > second) {
+				second = score;
+			}
 		}
 	}
 	result.best = bestWord;
@@ -328,7 +410,7 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop)
 	/* Short words carry few letter cells of evidence: textures pass as them far more often. */
 	const bool shortWord = bestWord >= 0 && static_cast<int>(lexicon_[static_cast<std::size_t>(bestWord)].size()) <= config_.short_word_letters;
 	const float needed = shortWord ? std::max(config_.accept_score, config_.short_word_score) : config_.accept_score;
-	const bool enoughEvidence = bestWord >= 0 && static_cast<float>(junctionPixels_) >=
+	const bool enoughEvidence = bestWord >= 0 && static_cast<float>(bestJunctions) >=
 								    config_.min_junctions_per_letter * static_cast<float>(lexicon_[static_cast<std::size_t>(bestWord)].size());
 	if (bestWord >= 0 && enoughEvidence && best >= needed && result.margin >= config_.accept_margin)
 		result.word = bestWord;

@@ -27,6 +27,17 @@ struct DecoderConfig {
 	 * descriptors whose cosine with some model is 1 by accident.
 	 */
 	float min_junctions_per_letter = 3.0f;
+	/*
+	 * Rectification of foreshortened crops: a crop narrower than its word would be
+	 * (a sign seen at an angle) by more than rectify_min_stretch is stretched to the
+	 * nearest of these widths (in crop heights) before it is read as that word, and so
+	 * is a crop learned from. On the simulated corridor most readings of side-wall
+	 * signs are below half their width. Empty: every crop is read as it is.
+	 */
+	std::vector<float> rectify_bins = {1.6f, 2.4f, 3.6f, 5.4f, 8.0f};
+	float rectify_min_stretch = 1.3f;
+	/* A crop narrower than 1 / rectify_max_stretch of a word is not read as it (0: no limit). */
+	float rectify_max_stretch = 3.5f;
 	/* Models learned per word at most (learn() beyond it is refused): decoding cost grows with them. */
 	int max_models_per_word = 256;
 	JunctionParams jbp = {16, 3, 5, 128, 4, true}; /* on the binarised crop: any change is an edge */
@@ -87,25 +98,39 @@ public:
 
 private:
 	static constexpr int kCellFeatures = 6 + 48;
+	/* v2: foreshortened crops are rectified before they are described (v1 models do not fit). */
+	static constexpr const char *kModelsHeader = "# wayword junction decoder models v2";
 	using Descriptor = std::vector<float>;
 
-	/* Binarised, height-normalised crop with its per-pixel junction classes. */
-	bool prepare(const cv::Mat &crop);
+	/* Takes a crop (grey view, native width at the normalised height); false when unusable. */
+	bool load(const cv::Mat &crop);
+	/* The width a word is read at: the native one, a rectified one for a foreshortened crop, 0: not at all. */
+	int widthFor(int word) const;
+	/* The loaded crop binarised at the normalised height and `width`, with per-pixel junction classes. */
+	void prepareAt(int width);
 	Descriptor describe(int word) const;
 	void describeInto(int word, float *out) const;
-	void resizeInto(const cv::Mat &src, cv::Mat &dst);
+	/* Area/linear resampling to the normalised height (once per crop), then to a width. */
+	void resampleRows(const cv::Mat &src);
+	void resampleColumns(cv::Mat &dst) const;
 	static constexpr int kMaxCropHeight = 1080; /* taller crops are refused */
+	static constexpr int kMaxCropWidth = 4096;  /* and wider ones */
 	void learnRendered(int word);
 
 	std::vector<std::string> lexicon_;
 	DecoderConfig config_;
 	JunctionEncoder encoder_;
 	std::vector<std::vector<Descriptor>> models_;
-	cv::Mat normalized_, binary_, padded_;
+	cv::Mat gray_, normalized_, binary_, padded_;
+	std::vector<float> aspect_;       /* nominal width / height per word */
+	std::vector<int> wordWidth_;      /* per word: the width the current crop is read at */
+	std::vector<int> distinctWidths_; /* the widths to prepare for the current crop */
+	int nativeWidth_ = 0;
 	std::vector<JunctionCode> codes_;  /* per pixel of the crop (segments 0: none) */
 	std::vector<std::string> faces_;
 	std::vector<float> scratch_; /* one descriptor of the longest word */
-	std::vector<float> rows_;    /* the crop resampled horizontally, before the vertical pass */
+	std::vector<float> rows_;    /* the crop resampled vertically (height x kMaxCropWidth), before the horizontal pass */
+	int sourceWidth_ = 0;
 	int width_ = 0;
 	int junctionPixels_ = 0; /* of the last prepared crop */
 };
