@@ -27,3 +27,16 @@ endif()
 add_executable(bench_textspot bench_textspot.cpp)
 target_link_libraries(bench_textspot PRIVATE wayword::textspot opencv_core opencv_imgproc opencv_imgcodecs)
 wayword_set_warnings(bench_textspot)
+
+# The spotter against cv::text's ER pipeline and whole-frame Tesseract (the issue's peers),
+# where OpenCV's text module (libopencv-contrib-dev) and libtesseract-dev are.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(WAYWORD_BENCH_TESSERACT QUIET IMPORTED_TARGET tesseract)
+endif()
+if(TARGET opencv_text AND WAYWORD_BENCH_TESSERACT_FOUND)
+  add_executable(bench_textspot_peers bench_textspot_peers.cpp)
+  target_link_libraries(bench_textspot_peers PRIVATE wayword::textspot opencv_core opencv_imgproc opencv_imgcodecs opencv_text
+                        PkgConfig::WAYWORD_BENCH_TESSERACT)
+  wayword_set_warnings(bench_textspot_peers)
+endif()

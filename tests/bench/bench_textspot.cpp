@@ -19,36 +19,21 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "session_truth.h"
 #include "wayword/textspot/junction_detector.h"
 #include "wayword/textspot/text_spotter.h"
 #include "wayword/textspot/word_proposals.h"
 
 using namespace wayword::textspot;
 
+using wayword::bench::median;
+using Truth = wayword::bench::WordTruth;
+
 namespace {
-
-struct Truth {
-	std::string text;
-	float x0, y0, x1, y1; /* bounding box of the quad */
-	float height;         /* mean of the left and right edges */
-};
-
-double median(std::vector<double> v)
-{
-	if (v.empty())
-		return 0.0;
-	std::sort(v.begin(), v.end());
-	return v[v.size() / 2];
-}
 
 float iou(const Proposal &p, const Truth &t)
 {
-	const float x0 = std::max(p.x, t.x0), y0 = std::max(p.y, t.y0);
-	const float x1 = std::min(p.x + p.width, t.x1), y1 = std::min(p.y + p.height, t.y1);
-	if (x1 <= x0 || y1 <= y0)
-		return 0.0f;
-	const float inter = (x1 - x0) * (y1 - y0);
-	return inter / (p.width * p.height + (t.x1 - t.x0) * (t.y1 - t.y0) - inter);
+	return wayword::bench::iou({p.x, p.y, p.width, p.height}, t);
 }
 
 } /* namespace */
@@ -56,7 +41,7 @@ float iou(const Proposal &p, const Truth &t)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--decoder junction|tesseract] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--decoder junction|tesseract] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -76,46 +61,10 @@ int main(int argc, char **argv)
 		cropList.open(crops + "/list.txt");
 		cropList << "# proposal crops overlapping a true word by half, for `wayword spot --learn`\n";
 	}
-	std::vector<std::string> lexicon;
-	{
-		std::ifstream in(dir + "/lexicon.txt");
-		for (std::string line; std::getline(in, line);)
-			if (!line.empty() && line[0] != '#')
-				lexicon.push_back(line);
-	}
-	std::vector<std::pair<std::string, std::string>> rgb; /* timestamp, path */
-	{
-		std::ifstream in(dir + "/rgb.txt");
-		for (std::string line; std::getline(in, line);) {
-			if (line.empty() || line[0] == '#')
-				continue;
-			std::istringstream fields(line);
-			std::string t, path;
-			fields >> t >> path;
-			rgb.emplace_back(t, path);
-		}
-	}
-	std::map<std::string, std::vector<Truth>> truth;
-	{
-		std::ifstream in(dir + "/words.txt");
-		for (std::string line; std::getline(in, line);) {
-			if (line.empty() || line[0] == '#')
-				continue;
-			std::istringstream fields(line);
-			std::string t;
-			Truth w;
-			float u[8];
-			fields >> t >> w.text;
-			for (float &v : u)
-				fields >> v;
-			w.x0 = std::min({u[0], u[2], u[4], u[6]});
-			w.x1 = std::max({u[0], u[2], u[4], u[6]});
-			w.y0 = std::min({u[1], u[3], u[5], u[7]});
-			w.y1 = std::max({u[1], u[3], u[5], u[7]});
-			w.height = 0.5f * (std::hypot(u[6] - u[0], u[7] - u[1]) + std::hypot(u[4] - u[2], u[5] - u[3]));
-			truth[t].push_back(w);
-		}
-	}
+	wayword::bench::SessionTruth session = wayword::bench::readSessionTruth(dir);
+	const std::vector<std::string> &lexicon = session.lexicon;
+	const auto &rgb = session.rgb;
+	auto &truth = session.words;
 	if (lexicon.empty() || rgb.empty()) {
 		std::fprintf(stderr, "bench_textspot: %s has no lexicon.txt or rgb.txt entries\n", dir.c_str());
 		return 1;
@@ -125,8 +74,17 @@ int main(int argc, char **argv)
 		const std::string key = argv[i];
 		if (key == "--accept") config.decoder.accept_score = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--margin") config.decoder.accept_margin = std::strtof(argv[i + 1], nullptr);
+		else if (key == "--short") config.decoder.short_word_score = std::strtof(argv[i + 1], nullptr);
 	}
 	TextSpotter spotter(lexicon, config);
+	for (int i = 2; i + 1 < argc; i += 2)
+		if (std::string(argv[i]) == "--models") {
+			const wayword::Status loaded = spotter.decoder().loadModels(argv[i + 1]);
+			if (!loaded) {
+				std::fprintf(stderr, "bench_textspot: %s\n", loaded.toString().c_str());
+				return 1;
+			}
+		}
 	for (int i = 2; i + 1 < argc; i += 2)
 		if (std::string(argv[i]) == "--decoder" && std::string(argv[i + 1]) == "tesseract") {
 #ifdef WAYWORD_HAVE_TESSERACT
@@ -141,7 +99,7 @@ int main(int argc, char **argv)
 		}
 	const JunctionDetector &detector = spotter.junctions();
 	const WordProposer &proposer = spotter.proposer();
-	int detections = 0, correctDetections = 0, wordTruths = 0, wordsFound = 0;
+	int detections = 0, correctDetections = 0, wordTruths = 0, wordsFound = 0, readableTruths = 0, readableFound = 0;
 	std::vector<double> nJunctions, nProposals, nWindows, nCandidates, nKeypoints;
 	int truths = 0, found = 0, processed = 0;
 	for (std::size_t f = 0; f < rgb.size() && processed < frames; f += static_cast<std::size_t>(every)) {
@@ -176,6 +134,10 @@ int main(int argc, char **argv)
 				read = read || (t.text == lexicon[static_cast<std::size_t>(d.word)] && iou(box, t) >= 0.5f);
 			}
 			wordsFound += read;
+			if (session.widthShown(t) >= 0.5f) {
+				++readableTruths;
+				readableFound += read;
+			}
 		}
 		for (const Truth &t : truth[rgb[f].first]) {
 			if (t.height < 24.0f)
@@ -231,6 +193,8 @@ int main(int argc, char **argv)
 	std::printf("end to end: precision %d / %d = %.3f, recall (words >= 24 px) %d / %d = %.3f\n", correctDetections, detections,
 		    detections ? static_cast<double>(correctDetections) / detections : 0.0, wordsFound, wordTruths,
 		    wordTruths ? static_cast<double>(wordsFound) / wordTruths : 0.0);
+	std::printf("recall of words >= 24 px seen at >= half their width (at most 60 degrees off): %d / %d = %.3f\n", readableFound,
+		    readableTruths, readableTruths ? static_cast<double>(readableFound) / readableTruths : 0.0);
 	std::printf("proposal recall at IoU >= 0.5, words >= 24 px: %d / %d = %.3f\n", found, truths,
 		    truths ? static_cast<double>(found) / truths : 0.0);
 	return 0;
