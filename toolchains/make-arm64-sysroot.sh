@@ -20,6 +20,7 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libeigen3-dev libgtest-dev libgmock-dev
   libsuitesparse-dev
+  cyclonedds-dev cyclonedds-tools
 )
 stamp_text="${packages[*]}"
 stamp="$dir/.wayword-sysroot"

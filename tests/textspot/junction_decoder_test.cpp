@@ -49,19 +49,24 @@ TEST(JunctionDecoder, ReadsForeshortenedWordsByRectifyingThem)
 	DecoderConfig plain;
 	plain.rectify_bins.clear();
 	JunctionDecoder rectifying(kLexicon), asIs(kLexicon, plain);
+	/* Only the frontal renderings learned here: the faces rendered at start-up differ by build (FreeType or not). */
+	rectifying.clearModels();
+	asIs.clearModels();
 	for (std::size_t w = 0; w < kLexicon.size(); ++w) {
 		ASSERT_TRUE(rectifying.learn(render(kLexicon[w], cv::FONT_HERSHEY_DUPLEX, 3), static_cast<int>(w)));
 		ASSERT_TRUE(asIs.learn(render(kLexicon[w], cv::FONT_HERSHEY_DUPLEX, 3), static_cast<int>(w)));
 	}
+	/* Read means accepted (score and margin over the thresholds) as the right word. */
 	int rectified = 0, plainRead = 0;
 	for (std::size_t w = 0; w < kLexicon.size(); ++w) {
 		const cv::Mat frontal = render(kLexicon[w], cv::FONT_HERSHEY_DUPLEX, 4);
 		cv::Mat squeezed;
 		cv::resize(frontal, squeezed, cv::Size(std::max(8, frontal.cols * 2 / 5), frontal.rows), 0, 0, cv::INTER_AREA);
-		rectified += rectifying.decode(squeezed).best == static_cast<int>(w);
-		plainRead += asIs.decode(squeezed).best == static_cast<int>(w);
+		rectified += rectifying.decode(squeezed).word == static_cast<int>(w);
+		plainRead += asIs.decode(squeezed).word == static_cast<int>(w);
 	}
-	EXPECT_GE(rectified, 8) << "of " << kLexicon.size();
+	std::printf("foreshortened to 0.4: %d of %zu read rectified, %d as they are\n", rectified, kLexicon.size(), plainRead);
+	EXPECT_GE(rectified, 7) << "of " << kLexicon.size();
 	EXPECT_GT(rectified, plainRead + 2) << "rectification should read clearly more (" << plainRead << " without)";
 	/* Beyond rectify_max_stretch a crop is not that word at all. */
 	cv::Mat sliver;
