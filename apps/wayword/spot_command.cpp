@@ -126,7 +126,19 @@ int spotCommand(const std::vector<std::string> &args)
 		std::fprintf(stderr, "wayword spot: %s\n", lexicon.status().toString().c_str());
 		return 1;
 	}
-	textspot::TextSpotter spotter(*lexicon);
+	/* Images: buffers sized for the largest one (a replay keeps the 1280x720 default). */
+	textspot::SpotterConfig config;
+	if (!replay)
+		for (const std::string &path : line->positional()) {
+			const cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+			if (image.empty()) {
+				std::fprintf(stderr, "wayword spot: %s: cannot read the image\n", path.c_str());
+				return 1;
+			}
+			config.junctions.max_width = std::max(config.junctions.max_width, image.cols);
+			config.junctions.max_height = std::max(config.junctions.max_height, image.rows);
+		}
+	textspot::TextSpotter spotter(*lexicon, config);
 	if (const auto decoder = line->value("decoder"); decoder && *decoder != "junction") {
 #ifdef WAYWORD_HAVE_TESSERACT
 		Status loaded = *decoder == "tesseract" ? spotter.useTesseract()
@@ -162,7 +174,7 @@ int spotCommand(const std::vector<std::string> &args)
 		for (const std::string &path : line->positional()) {
 			const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
 			if (gray.empty() || !spotter.spot(gray)) {
-				std::fprintf(stderr, "wayword spot: %s: cannot read, or larger than 1280x720\n", path.c_str());
+				std::fprintf(stderr, "wayword spot: %s: cannot read the image\n", path.c_str());
 				return 1;
 			}
 			for (const textspot::Detection &d : spotter.detections()) {

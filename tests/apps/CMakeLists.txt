@@ -65,6 +65,11 @@ set_tests_properties(wayword.spot.no_arguments PROPERTIES WILL_FAIL TRUE)
 add_test(NAME wayword.spot.tiny_replay COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_tiny
   --lexicon ${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt)
 set_tests_properties(wayword.spot.tiny_replay PROPERTIES PASS_REGULAR_EXPRESSION "spot: 10 frames, [0-9]+ words accepted")
+# A real scene image larger than 1280x720 (1280x960): spot sizes itself for the images.
+set(scene ${PROJECT_SOURCE_DIR}/../shared/data/scenetext/opencv_contrib_text_samples/scenetext02.jpg)
+add_test(NAME wayword.spot.large_image COMMAND sh -c "[ -f '${scene}' ] || { echo 'skipped: ${scene} absent (shared data)'; exit 77; }; \
+  exec '$<TARGET_FILE:wayword>' spot --lexicon '${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt' '${scene}'")
+set_tests_properties(wayword.spot.large_image PROPERTIES SKIP_RETURN_CODE 77 LABELS "apps")
 add_test(NAME wayword.spot.replay_without_out COMMAND wayword spot ${tiny})
 set_tests_properties(wayword.spot.replay_without_out PROPERTIES WILL_FAIL TRUE)
 add_test(NAME wayword.decode.help COMMAND wayword decode --help)

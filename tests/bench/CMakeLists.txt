@@ -40,3 +40,8 @@ if(TARGET opencv_text AND WAYWORD_BENCH_TESSERACT_FOUND)
                         PkgConfig::WAYWORD_BENCH_TESSERACT)
   wayword_set_warnings(bench_textspot_peers)
 endif()
+
+# Both decoders on the papers' real word crops (tests/bench/bench_decoders.cpp).
+add_executable(bench_decoders bench_decoders.cpp)
+target_link_libraries(bench_decoders PRIVATE wayword::textspot opencv_core opencv_imgcodecs)
+wayword_set_warnings(bench_decoders)

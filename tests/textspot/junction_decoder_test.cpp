@@ -86,26 +86,44 @@ TEST(JunctionDecoder, RejectsWhatIsNotAWord)
 	EXPECT_FALSE(decoder.learn(render("FOUR", cv::FONT_HERSHEY_DUPLEX, 3), 99));
 }
 
-TEST(JunctionDecoder, ReadsThePapersLabCropsAfterLearningItsTrainingCrops)
+/*
+ * The lab's test/ crops are byte-identical copies of train/ crops, so learning train/
+ * and reading test/ proves nothing. The last fifth of each class (by file number:
+ * later frames) is held out of learning instead.
+ */
+TEST(JunctionDecoder, ReadsHeldOutLabCropsAfterLearningTheOthers)
 {
 	const std::string root = test::sharedDataPath("scenetext/hcw_lexicon_word_crops/lab_dataset");
 	WAYWORD_SKIP_WITHOUT(root + "/train");
 	/* File names start with the class: 0 FOUR, 1 SCORE, 2 AND, 3 SEVEN (all_list.txt). */
-	JunctionDecoder decoder(kLexicon);
-	auto label = [](const std::filesystem::path &file) { return std::stoi(file.filename().string().substr(0, 1)); };
+	std::vector<std::filesystem::path> files[4];
 	for (const auto &entry : std::filesystem::directory_iterator(root + "/train"))
-		ASSERT_TRUE(decoder.learn(cv::imread(entry.path().string(), cv::IMREAD_GRAYSCALE), label(entry.path())));
-	int total = 0, accepted = 0, correct = 0;
-	for (const auto &entry : std::filesystem::directory_iterator(root + "/test")) {
-		const Decoded d = decoder.decode(cv::imread(entry.path().string(), cv::IMREAD_GRAYSCALE));
-		++total;
-		if (d.word >= 0) {
-			++accepted;
-			correct += d.word == label(entry.path());
+		files[std::stoi(entry.path().filename().string().substr(0, 1))].push_back(entry.path());
+	JunctionDecoder decoder(kLexicon);
+	std::vector<std::pair<std::filesystem::path, int>> heldOut;
+	for (int label = 0; label < 4; ++label) {
+		std::sort(files[label].begin(), files[label].end());
+		const std::size_t cut = files[label].size() * 4 / 5;
+		for (std::size_t i = 0; i < files[label].size(); ++i) {
+			if (i < cut)
+				ASSERT_TRUE(decoder.learn(cv::imread(files[label][i].string(), cv::IMREAD_GRAYSCALE), label));
+			else
+				heldOut.emplace_back(files[label][i], label);
 		}
 	}
+	int accepted = 0, correct = 0, best = 0;
+	for (const auto &[file, label] : heldOut) {
+		const Decoded d = decoder.decode(cv::imread(file.string(), cv::IMREAD_GRAYSCALE));
+		best += d.best == label;
+		if (d.word >= 0) {
+			++accepted;
+			correct += d.word == label;
+		}
+	}
+	const double total = static_cast<double>(heldOut.size());
 	ASSERT_GT(total, 100);
-	EXPECT_GE(static_cast<double>(correct) / total, 0.95) << correct << " of " << total;
+	EXPECT_GE(best / total, 0.90) << best << " of " << total << " best-scored right";
+	EXPECT_GE(correct / total, 0.75) << correct << " of " << total << " accepted and right";
 	EXPECT_GE(static_cast<double>(correct) / std::max(accepted, 1), 0.98) << correct << " of " << accepted << " accepted";
 }
 
