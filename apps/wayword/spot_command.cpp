@@ -17,6 +17,9 @@
 #include "commands.h"
 #include "result_format.h"
 #include "wayword/hal/replay_dataset.h"
+#ifdef WAYWORD_HAVE_PIPELINE
+#include "wayword/pipeline/pipeline.h"
+#endif
 #include "wayword/textspot/text_spotter.h"
 
 namespace wayword::app {
@@ -31,6 +34,7 @@ const std::vector<OptionSpec> kSpotOptions = {
 	{"learn", "LIST", "add decoder models from labelled crops: lines 'CROP WORD', paths relative to LIST"},
 	{"decoder", "NAME", "junction (default) or tesseract (the paper's comparison; where libtesseract is)"},
 	{"models", "FILE", "add junction-decoder models from a file `wayword train` wrote"},
+	{"no-rectify", nullptr, "replay mode: decode windows as they are, not rectified onto their wall (depth)"},
 	{"debug-dir", "DIR", "write each frame with junctions, proposals and decoded words drawn on it"},
 	{"help", nullptr, "show this help"},
 };
@@ -91,6 +95,49 @@ void drawDebug(const cv::Mat &gray, const textspot::TextSpotter &spotter, const 
 	}
 	cv::imwrite(path, out);
 }
+
+} /* namespace */
+
+namespace {
+
+#ifdef WAYWORD_HAVE_PIPELINE
+/*
+ * The wall rectifier fed with the depth frame nearest each RGB frame (within 100 ms),
+ * as the pipeline's source pairs them, for commands that read a replay themselves.
+ */
+class DepthRectifier
+{
+public:
+	DepthRectifier(const hal::ReplayDataset &dataset, bool enabled)
+		: dataset_(dataset), enabled_(enabled && !dataset.depth().empty()),
+		  rectifier_(pipeline::makeRectifier(dataset.calibration(), pipeline::PipelineConfig{}.depth))
+	{
+	}
+
+	/* The rectifier holding the depth frame of the RGB frame at t; null when disabled. */
+	textspot::WallRectifier *at(Timestamp t)
+	{
+		if (!enabled_)
+			return nullptr;
+		const auto &depths = dataset_.depth();
+		while (next_ + 1 < depths.size() && std::llabs(depths[next_ + 1].timestamp - t) <= std::llabs(depths[next_].timestamp - t))
+			++next_;
+		depth_.release();
+		if (std::llabs(depths[next_].timestamp - t) <= 100'000'000)
+			depth_ = cv::imread(dataset_.imagePath(depths[next_]), cv::IMREAD_UNCHANGED);
+		const bool usable = depth_.type() == CV_16UC1 && depth_.isContinuous();
+		rectifier_.setDepth({usable ? depth_.ptr<std::uint16_t>() : nullptr, depth_.cols, depth_.rows, dataset_.calibration().depth_scale});
+		return &rectifier_;
+	}
+
+private:
+	const hal::ReplayDataset &dataset_;
+	bool enabled_;
+	textspot::WallRectifier rectifier_;
+	std::size_t next_ = 0;
+	cv::Mat depth_;
+};
+#endif
 
 } /* namespace */
 
@@ -204,10 +251,18 @@ int spotCommand(const std::vector<std::string> &args)
 	const long limit = static_cast<long>(*limitValue);
 	long frames = 0, accepted = 0, proposals = 0;
 	const auto &rgb = dataset->rgb();
+#ifdef WAYWORD_HAVE_PIPELINE
+	DepthRectifier walls(*dataset, !line->has("no-rectify"));
+#endif
 	for (std::size_t i = 0; i < rgb.size() && frames < limit; i += static_cast<std::size_t>(every)) {
 		const std::string path = first + "/" + rgb[i].path;
 		const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
-		if (gray.empty() || !spotter.spot(gray)) {
+#ifdef WAYWORD_HAVE_PIPELINE
+		const bool spotted = !gray.empty() && spotter.spot(gray, walls.at(rgb[i].timestamp));
+#else
+		const bool spotted = !gray.empty() && spotter.spot(gray);
+#endif
+		if (!spotted) {
 			std::fprintf(stderr, "\nwayword spot: %s: cannot read, or larger than 1280x720\n", path.c_str());
 			return 1;
 		}
@@ -324,6 +379,7 @@ const std::vector<OptionSpec> kTrainOptions = {
 	{"frames", "N", "at most N frames (default: all)"},
 	{"per-word", "N", "models learned per lexicon word at most (default 48)"},
 	{"no-rendered", nullptr, "leave out the models rendered from TrueType faces"},
+	{"no-rectify", nullptr, "learn the windows as they are, not rectified onto their wall (for spotter.rectify 0)"},
 	{"help", nullptr, "show this help"},
 };
 
@@ -384,9 +440,18 @@ int trainCommand(const std::vector<std::string> &args)
 	const long maxFrames = static_cast<long>(*limit);
 	const int cap = static_cast<int>(*perWord);
 	const auto &rgb = dataset->rgb();
+#ifdef WAYWORD_HAVE_PIPELINE
+	/* Windows are learned as the pipeline decodes them: rectified onto their wall from the depth frame. */
+	DepthRectifier walls(*dataset, !line->has("no-rectify"));
+#endif
 	for (std::size_t i = 0; i < rgb.size() && frames < maxFrames; i += static_cast<std::size_t>(*every)) {
 		const cv::Mat gray = cv::imread(dataset->imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
+#ifdef WAYWORD_HAVE_PIPELINE
+		textspot::WallRectifier *wall = walls.at(rgb[i].timestamp);
+		if (gray.empty() || !spotter.spot(gray, wall)) {
+#else
 		if (gray.empty() || !spotter.spot(gray)) {
+#endif
 			std::fprintf(stderr, "\nwayword train: %s: cannot read, or larger than 1280x720\n", dataset->imagePath(rgb[i]).c_str());
 			return 1;
 		}
@@ -401,9 +466,13 @@ int trainCommand(const std::vector<std::string> &args)
 			for (const textspot::Proposal &p : spotter.proposer().proposals()) {
 				if (learned[index] >= cap || overlap(p, words[w].quad) < 0.5f)
 					continue;
-				const cv::Rect box = cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
-						     cv::Rect(0, 0, gray.cols, gray.rows);
-				if (trained.learn(gray(box), static_cast<int>(index)))
+#ifdef WAYWORD_HAVE_PIPELINE
+				const cv::Mat crop = spotter.cropFor(gray, p, wall);
+#else
+				const cv::Mat crop = gray(cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
+							  cv::Rect(0, 0, gray.cols, gray.rows));
+#endif
+				if (trained.learn(crop, static_cast<int>(index)))
 					++learned[index];
 			}
 		}

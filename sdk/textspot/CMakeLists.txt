@@ -19,6 +19,14 @@ if(TARGET opencv_freetype)
   target_compile_definitions(wayword_textspot PRIVATE WAYWORD_HAVE_FREETYPE)
 endif()
 
+# Word windows rectified onto their wall from the depth frame, where wayword::geometry
+# (Eigen) is: the pipeline and `wayword train` pass one to TextSpotter::spot().
+if(TARGET wayword::geometry)
+  target_sources(wayword_textspot PRIVATE src/wall_rectifier.cpp)
+  target_link_libraries(wayword_textspot PUBLIC wayword::geometry)
+  target_compile_definitions(wayword_textspot PUBLIC WAYWORD_HAVE_RECTIFIER)
+endif()
+
 # The Tesseract decoder (the paper's comparison), where Debian's libtesseract-dev is.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)

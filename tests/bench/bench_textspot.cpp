@@ -41,7 +41,7 @@ float iou(const Proposal &p, const Truth &t)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--decoder junction|tesseract] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--oracle 1] [--decoder junction|tesseract] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -77,6 +77,11 @@ int main(int argc, char **argv)
 		else if (key == "--short") config.decoder.short_word_score = std::strtof(argv[i + 1], nullptr);
 	}
 	TextSpotter spotter(lexicon, config);
+	bool oracle = false;
+	for (int i = 2; i + 1 < argc; i += 2)
+		oracle = oracle || (std::string(argv[i]) == "--oracle" && std::string(argv[i + 1]) == "1");
+	/* Per width-shown bin (tenths): true words >= 24 px; read right from the box; from the rectified quad. */
+	int oracleWords[11] = {}, oracleBox[11] = {}, oracleQuad[11] = {};
 	for (int i = 2; i + 1 < argc; i += 2)
 		if (std::string(argv[i]) == "--models") {
 			const wayword::Status loaded = spotter.decoder().loadModels(argv[i + 1]);
@@ -163,6 +168,29 @@ int main(int argc, char **argv)
 					    static_cast<double>(t.height), static_cast<double>(t.x1 - t.x0), static_cast<double>(t.y1 - t.y0),
 					    static_cast<double>(best));
 		}
+		/*
+		 * The decoder's ceiling: each true word cut out by its bounding box (a perfect
+		 * axis-aligned window) and by its quad warped to a frontal rectangle (what
+		 * rectification from the wall's normal could reach at best).
+		 */
+		for (const Truth &t : oracle ? truth[rgb[f].first] : std::vector<Truth>{}) {
+			const auto word = std::find(lexicon.begin(), lexicon.end(), t.text);
+			if (t.height < 24.0f || word == lexicon.end() || t.x0 < 0 || t.y0 < 0 || t.x1 >= static_cast<float>(gray.cols) ||
+			    t.y1 >= static_cast<float>(gray.rows))
+				continue;
+			const int index = static_cast<int>(word - lexicon.begin());
+			const int bin = std::min(10, static_cast<int>(session.widthShown(t) * 10.0f));
+			++oracleWords[bin];
+			const cv::Rect box(static_cast<int>(t.x0), static_cast<int>(t.y0), static_cast<int>(t.x1 - t.x0) + 1, static_cast<int>(t.y1 - t.y0) + 1);
+			oracleBox[bin] += spotter.decoder().decode(gray(box)).word == index;
+			const float h = 40.0f, pad = 5.0f, w = h * session.aspect[t.text];
+			const cv::Point2f from[4] = {{t.quad[0], t.quad[1]}, {t.quad[2], t.quad[3]}, {t.quad[4], t.quad[5]}, {t.quad[6], t.quad[7]}};
+			const cv::Point2f to[4] = {{pad, pad}, {pad + w, pad}, {pad + w, pad + h}, {pad, pad + h}};
+			cv::Mat frontal;
+			cv::warpPerspective(gray, frontal, cv::getPerspectiveTransform(from, to), cv::Size(static_cast<int>(w + 2 * pad), static_cast<int>(h + 2 * pad)),
+					    cv::INTER_AREA);
+			oracleQuad[bin] += spotter.decoder().decode(frontal).word == index;
+		}
 		if (!debug.empty()) {
 			cv::Mat out;
 			cv::cvtColor(gray, out, cv::COLOR_GRAY2BGR);
@@ -195,6 +223,13 @@ int main(int argc, char **argv)
 		    wordTruths ? static_cast<double>(wordsFound) / wordTruths : 0.0);
 	std::printf("recall of words >= 24 px seen at >= half their width (at most 60 degrees off): %d / %d = %.3f\n", readableFound,
 		    readableTruths, readableTruths ? static_cast<double>(readableFound) / readableTruths : 0.0);
+	if (oracle) {
+		std::printf("| width shown | true words >= 24 px | read from their box | read from their rectified quad |\n|---|---|---|---|\n");
+		for (int b = 0; b <= 10; ++b)
+			if (oracleWords[b])
+				std::printf("| %.1f-%.1f | %d | %.2f | %.2f |\n", b / 10.0, (b + 1) / 10.0, oracleWords[b],
+					    static_cast<double>(oracleBox[b]) / oracleWords[b], static_cast<double>(oracleQuad[b]) / oracleWords[b]);
+	}
 	std::printf("proposal recall at IoU >= 0.5, words >= 24 px: %d / %d = %.3f\n", found, truths,
 		    truths ? static_cast<double>(found) / truths : 0.0);
 	return 0;

@@ -18,6 +18,7 @@ struct WordTruth {
 	std::string text;
 	float x0 = 0, y0 = 0, x1 = 0, y1 = 0; /* bounding box of the quad */
 	float height = 0;                     /* mean of the left and right edges */
+	float quad[8] = {};                   /* u0 v0 .. u3 v3: top-left, top-right, bottom-right, bottom-left */
 };
 
 struct Box {
@@ -68,6 +69,7 @@ inline SessionTruth readSessionTruth(const std::string &dir)
 		fields >> t >> w.text;
 		for (float &v : u)
 			fields >> v;
+		std::copy(u, u + 8, w.quad);
 		w.x0 = std::min({u[0], u[2], u[4], u[6]});
 		w.x1 = std::max({u[0], u[2], u[4], u[6]});
 		w.y0 = std::min({u[1], u[3], u[5], u[7]});

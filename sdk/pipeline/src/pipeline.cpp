@@ -59,6 +59,11 @@ struct PublishMessage {
 };
 
 
+/* One writer, any readers: a counter bumped by its stage thread. */
+void bump(std::uint64_t &counter) { __atomic_store_n(&counter, __atomic_load_n(&counter, __ATOMIC_RELAXED) + 1, __ATOMIC_RELAXED); }
+
+} /* namespace */
+
 geometry::PinholeCamera cameraOf(const hal::CameraIntrinsics &in)
 {
 	geometry::PinholeCamera camera;
@@ -77,10 +82,10 @@ Eigen::Isometry3d transformOf(const hal::Transform4 &m)
 	return T;
 }
 
-/* One writer, any readers: a counter bumped by its stage thread. */
-void bump(std::uint64_t &counter) { __atomic_store_n(&counter, __atomic_load_n(&counter, __ATOMIC_RELAXED) + 1, __ATOMIC_RELAXED); }
-
-} /* namespace */
+textspot::WallRectifier makeRectifier(const hal::Calibration &calibration, const geometry::WordPointConfig &depth)
+{
+	return textspot::WallRectifier(cameraOf(calibration.rgb), cameraOf(calibration.depth), transformOf(calibration.T_rgb_depth), depth);
+}
 
 Eigen::Isometry3d toIsometry(const hal::Pose &pose)
 {
@@ -105,6 +110,8 @@ struct Pipeline::Impl {
 	hal::Source &source;
 	textspot::TextSpotter spotter;
 	geometry::WordPointEstimator points;
+	textspot::WallRectifier rectifier;
+	bool rectify = true;
 	mapping::TextMapper mapper;
 	std::unique_ptr<SpscQueue<FrameJob>> frames;
 	std::unique_ptr<SpscQueue<FrameWords>> words;
@@ -120,7 +127,7 @@ struct Pipeline::Impl {
 		: source(s), spotter(s.info().lexicon, config.spotter),
 		  points(cameraOf(s.info().calibration.rgb), cameraOf(s.info().calibration.depth),
 			 transformOf(s.info().calibration.T_rgb_depth), config.depth),
-		  mapper(config.mapper), covariances(static_cast<std::size_t>(config.mapper.max_landmarks)),
+		  rectifier(makeRectifier(s.info().calibration, config.depth)), rectify(config.rectify != 0), mapper(config.mapper), covariances(static_cast<std::size_t>(config.mapper.max_landmarks)),
 		  gray(config.spotter.junctions.max_height, config.spotter.junctions.max_width, CV_8UC1)
 	{
 		for (int i = 0; i < config.mapper.max_landmarks; ++i)
@@ -322,7 +329,8 @@ Status Pipeline::run(Progress progress, void *context)
 				else
 					cv::Mat(rgb.height, rgb.width, CV_8UC1, rgb.buffer.data(), rgb.strideBytes()).copyTo(view);
 				StageTimer::Scope timed(spotTimer_);
-				ok = m.spotter.spot(view);
+				m.rectifier.setDepth({job.has_depth ? job.depth.pixels() : nullptr, job.depth.width, job.depth.height, job.depth.scale});
+				ok = m.rectify ? m.spotter.spot(view, &m.rectifier) : m.spotter.spot(view);
 			}
 			if (!ok) {
 				bump(stats_.spot_failures);

@@ -42,6 +42,7 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"stages", "flow_control", &c.flow_control, 0, 0, "auto, block (replays wait for the spotter) or drop (oldest frame, counted)"},
 		{"spotter", "decoder", &c.decoder, 0, 0, "junction or tesseract"},
 		{"spotter", "models", &c.models, 0, 0, "junction-decoder models written by `wayword train` (empty: rendered faces only)"},
+		{"spotter", "rectify", &c.rectify, 0, 1, "1: word windows rectified onto their wall (depth) before decoding"},
 		{"spotter", "max_detections", &t.max_detections, 1, 1024, "accepted words per frame at most"},
 		{"spotter", "max_proposals", &t.proposals.max_proposals, 1, 4096, "word windows decoded per frame at most"},
 		{"spotter", "accept_score", &t.decoder.accept_score, 0, 1, "junction decoder: cosine similarity a word must reach"},

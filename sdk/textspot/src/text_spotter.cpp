@@ -14,6 +14,25 @@ TextSpotter::TextSpotter(const std::vector<std::string> &lexicon, const SpotterC
 	detections_.resize(static_cast<std::size_t>(std::max(1, config.max_detections)));
 }
 
+#ifdef WAYWORD_HAVE_RECTIFIER
+bool TextSpotter::spot(const cv::Mat &gray, WallRectifier *rectifier)
+{
+	rectifier_ = rectifier;
+	const bool ok = spot(gray);
+	rectifier_ = nullptr;
+	return ok;
+}
+
+cv::Mat TextSpotter::cropFor(const cv::Mat &gray, const Proposal &p, WallRectifier *rectifier)
+{
+	if (rectifier && rectifier->rectify(gray, p, rectified_))
+		return rectified_;
+	const cv::Rect box = cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
+			     cv::Rect(0, 0, gray.cols, gray.rows);
+	return gray(box);
+}
+#endif
+
 bool TextSpotter::spot(const cv::Mat &gray)
 {
 	count_ = 0;
@@ -35,10 +54,15 @@ bool TextSpotter::spot(const cv::Mat &gray)
 				     cv::Rect(0, 0, gray.cols, gray.rows);
 		if (box.width < 4 || box.height < 4)
 			continue;
-#ifdef WAYWORD_HAVE_TESSERACT
-		const Decoded d = tesseract_ ? tesseract_->decode(gray(box)) : decoder_.decode(gray(box));
+#ifdef WAYWORD_HAVE_RECTIFIER
+		const cv::Mat crop = cropFor(gray, p, rectifier_);
 #else
-		const Decoded d = decoder_.decode(gray(box));
+		const cv::Mat crop = gray(box);
+#endif
+#ifdef WAYWORD_HAVE_TESSERACT
+		const Decoded d = tesseract_ ? tesseract_->decode(crop) : decoder_.decode(crop);
+#else
+		const Decoded d = decoder_.decode(crop);
 #endif
 		if (d.word < 0)
 			continue;

@@ -11,7 +11,9 @@
 
 #include "wayword/core/stage_timer.h"
 #include "wayword/core/status.h"
+#include "wayword/geometry/pinhole_camera.h"
 #include "wayword/hal/source.h"
+#include "wayword/textspot/wall_rectifier.h"
 #include "wayword/mapping/text_mapper.h"
 #include "wayword/pipeline/pipeline_config.h"
 
@@ -22,6 +24,13 @@ Eigen::Isometry3d toIsometry(const hal::Pose &pose);
 
 /* The pose at t between a (at ta) and b (at tb): linear in translation, slerp in rotation; clamped to [ta, tb]. */
 Eigen::Isometry3d interpolatePose(Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b, Timestamp t);
+
+/* A HAL camera calibration as the geometry's camera model. */
+geometry::PinholeCamera cameraOf(const hal::CameraIntrinsics &intrinsics);
+/* A HAL 4x4 row-major transform as an Eigen transform. */
+Eigen::Isometry3d transformOf(const hal::Transform4 &m);
+/* The spotter's wall rectifier for a device's calibration (RGB, depth, T_rgb_depth). */
+textspot::WallRectifier makeRectifier(const hal::Calibration &calibration, const geometry::WordPointConfig &depth);
 
 /* A landmark as publishers see it. */
 struct LandmarkState {

@@ -29,6 +29,7 @@ struct PipelineConfig {
 	StageConfig stages;
 	std::string decoder = "junction";    /* junction or tesseract */
 	std::string models;                  /* junction-decoder models (`wayword train`) added at start-up; "" none */
+	int rectify = 1;                     /* 1: word windows rectified onto their wall from the depth frame before decoding */
 	/*
 	 * Stricter acceptance than the spotter's own defaults: a false word costs a
 	 * spurious landmark, a missed one only a later reading (measured in

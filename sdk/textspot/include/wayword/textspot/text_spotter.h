@@ -16,6 +16,9 @@
 #ifdef WAYWORD_HAVE_TESSERACT
 #include "wayword/textspot/tesseract_decoder.h"
 #endif
+#ifdef WAYWORD_HAVE_RECTIFIER
+#include "wayword/textspot/wall_rectifier.h"
+#endif
 #include "wayword/textspot/word_proposals.h"
 
 namespace wayword::textspot {
@@ -49,6 +52,16 @@ public:
 
 	/* An 8-bit grey frame; false when it exceeds the configured size. */
 	bool spot(const cv::Mat &gray);
+#ifdef WAYWORD_HAVE_RECTIFIER
+	/*
+	 * The same, with each word window rectified onto its wall (from the rectifier's
+	 * depth frame) before it is decoded; windows with no wall under them are decoded
+	 * as they are. Learned models should be learned through the same rectifier.
+	 */
+	bool spot(const cv::Mat &gray, WallRectifier *rectifier);
+	/* What the decoder reads for a window: its rectified crop where the rectifier finds a wall, else the window (valid until the next call). */
+	cv::Mat cropFor(const cv::Mat &gray, const Proposal &window, WallRectifier *rectifier);
+#endif
 
 	std::span<const Detection> detections() const { return {detections_.data(), count_}; }
 	const std::vector<std::string> &lexicon() const { return decoder_.lexicon(); }
@@ -72,6 +85,10 @@ private:
 #ifdef WAYWORD_HAVE_TESSERACT
 	std::unique_ptr<TesseractDecoder> tesseract_;
 #endif
+#ifdef WAYWORD_HAVE_RECTIFIER
+	WallRectifier *rectifier_ = nullptr; /* the current spot()'s, if any (borrowed) */
+#endif
+	cv::Mat rectified_;
 	std::vector<Detection> detections_;
 	std::size_t count_ = 0;
 	std::uint64_t dropped_ = 0;

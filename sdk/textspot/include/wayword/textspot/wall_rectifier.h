@@ -1,0 +1,57 @@
+#pragma once
+
+#include <cstdint>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "wayword/geometry/word_point.h"
+#include "wayword/textspot/word_proposals.h"
+
+namespace wayword::textspot {
+
+struct RectifierConfig {
+	int height = 36;       /* px: the frontal crop's height (the decoder brings it to 30) */
+	int max_width = 480;   /* px */
+	float max_aspect = 12; /* wider footprints (a window spilling far along a grazing wall) are not rectified */
+};
+
+/*
+ * WallRectifier: warps a word window to a frontal view of the wall it lies on, as the
+ * first paper's scene priors suggest. The wall under the window comes from the
+ * registered depth frame (geometry::WordPointEstimator's plane fit); the window's
+ * corners are cast onto it, and the footprint's bounding rectangle in the wall's own
+ * axes (vertical: the image's up, projected onto the wall) is resampled by one
+ * homography. A sign seen at 60 degrees then reads like one seen head-on: no
+ * foreshortening, no perspective taper. Where no wall is found (no depth, an edge,
+ * a strip of readings) the window is used as it is.
+ *
+ * Memory: the estimator's scratch and one crop buffer, allocated in the constructor;
+ * rectify() allocates nothing. Thread contract: thread-bound (the spotter thread).
+ * Ownership: owns its estimator and buffer; the depth frame is borrowed per frame
+ * (setDepth) and must outlive the spot() that uses it.
+ */
+class WallRectifier
+{
+public:
+	WallRectifier(const geometry::PinholeCamera &rgb, const geometry::PinholeCamera &depth, const Eigen::Isometry3d &T_rgb_depth,
+		      const geometry::WordPointConfig &points = {}, const RectifierConfig &config = {});
+
+	/* The depth frame registered with the next frame spotted (pixels null: none). */
+	void setDepth(const geometry::DepthImageView &depth) { depth_ = depth; }
+	/* `out` becomes a view of the frontal crop; false when the window has no wall under it. */
+	bool rectify(const cv::Mat &gray, const Proposal &window, cv::Mat &out);
+
+	std::uint64_t rectified() const { return rectified_; }
+	std::uint64_t unrectified() const { return unrectified_; }
+
+private:
+	geometry::PinholeCamera rgb_;
+	geometry::WordPointEstimator points_;
+	RectifierConfig config_;
+	geometry::DepthImageView depth_;
+	cv::Mat buffer_;
+	std::uint64_t rectified_ = 0, unrectified_ = 0;
+};
+
+} /* namespace wayword::textspot */

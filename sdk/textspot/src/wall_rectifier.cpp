@@ -1,0 +1,79 @@
+#include "wayword/textspot/wall_rectifier.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace wayword::textspot {
+
+WallRectifier::WallRectifier(const geometry::PinholeCamera &rgb, const geometry::PinholeCamera &depth, const Eigen::Isometry3d &T_rgb_depth,
+			     const geometry::WordPointConfig &points, const RectifierConfig &config)
+	: rgb_(rgb), points_(rgb, depth, T_rgb_depth, points), config_(config)
+{
+	buffer_.create(config_.height, config_.max_width, CV_8UC1);
+}
+
+bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat &out)
+{
+	const float quad[8] = {window.x, window.y, window.x + window.width, window.y, window.x + window.width, window.y + window.height,
+			       window.x, window.y + window.height};
+	geometry::WordPoint point;
+	if (!depth_.pixels || points_.estimate(quad, depth_, point) != geometry::WordPointOutcome::kOk || point.normal_camera.isZero()) {
+		++unrectified_;
+		return false;
+	}
+	const Eigen::Vector3d n = point.normal_camera.normalized();
+	const double offset = n.dot(point.point_camera);
+	/* The wall's axes: vertical is the image's up laid onto the wall, horizontal points image-right. */
+	Eigen::Vector3d up = Eigen::Vector3d(0.0, -1.0, 0.0) - n * (-n.y());
+	if (up.norm() < 0.3) { /* a floor or ceiling seen from above or below: no upright text there */
+		++unrectified_;
+		return false;
+	}
+	up.normalize();
+	Eigen::Vector3d right = up.cross(n).normalized();
+	if (right.x() < 0.0)
+		right = -right;
+	/* The window's corners on the wall, in the wall's axes around the word's centre. */
+	double a0 = 1e9, a1 = -1e9, b0 = 1e9, b1 = -1e9;
+	for (int i = 0; i < 4; ++i) {
+		const Eigen::Vector2d u = rgb_.undistortPixel({quad[2 * i], quad[2 * i + 1]});
+		const Eigen::Vector3d ray(u.x(), u.y(), 1.0);
+		const double along = n.dot(ray);
+		if (std::abs(along) < 1e-6 || offset / along <= 0.0) {
+			++unrectified_;
+			return false;
+		}
+		const Eigen::Vector3d p = ray * (offset / along) - point.point_camera;
+		a0 = std::min(a0, p.dot(right)), a1 = std::max(a1, p.dot(right));
+		b0 = std::min(b0, p.dot(up)), b1 = std::max(b1, p.dot(up));
+	}
+	const double metres = b1 - b0;
+	const double aspect = (a1 - a0) / std::max(metres, 1e-6);
+	if (!(metres > 0.0) || aspect > static_cast<double>(config_.max_aspect)) {
+		++unrectified_;
+		return false;
+	}
+	const int width = std::clamp(static_cast<int>(std::lround(aspect * config_.height)), 8, config_.max_width);
+	/* Output pixel (x, y) -> wall point -> image pixel: one homography (the lens distortion is small at word scale). */
+	const double sx = (a1 - a0) / width, sy = metres / config_.height;
+	const Eigen::Vector3d origin = point.point_camera + right * a0 + up * b1;
+	Eigen::Matrix3d M;
+	M.col(0) = right * sx;
+	M.col(1) = -up * sy;
+	M.col(2) = origin + 0.5 * M.col(0) + 0.5 * M.col(1); /* pixel centres */
+	Eigen::Matrix3d K;
+	K << rgb_.fx, 0.0, rgb_.cx, 0.0, rgb_.fy, rgb_.cy, 0.0, 0.0, 1.0;
+	const Eigen::Matrix3d H = K * M;
+	cv::Matx33d map;
+	for (int r = 0; r < 3; ++r)
+		for (int c = 0; c < 3; ++c)
+			map(r, c) = H(r, c);
+	out = buffer_(cv::Rect(0, 0, width, config_.height));
+	cv::warpPerspective(gray, out, map, out.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+	++rectified_;
+	return true;
+}
+
+} /* namespace wayword::textspot */
