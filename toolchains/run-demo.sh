@@ -3,9 +3,9 @@
 # the default preset into build/, and runs Wayword's main job on its embedded
 # default: the simulated office walk (9 traverses of a 20 m x 12 m corridor loop with
 # the 25 lexicon signs). The session is rendered once into build/sessions/ and
-# reused by later runs; decoder models are learned once on a second simulated walk
-# (`wayword train`), then the job runs text-SLAM on the session (`wayword run`) and
-# shows where the report and the pictures are.
+# reused by later runs; then the job runs text-SLAM on the session (`wayword run`,
+# decoder models rendered from TrueType faces, word windows rectified onto their wall
+# from the depth frames) and shows where the report and the pictures are.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,22 +25,9 @@ else
   build/bin/wayword sim --out "$session" --seed 1
   echo "$fingerprint" > "$stamp"
 fi
-# Decoder models learned on another walk (seed 2), never on the session evaluated.
-training=build/sessions/training-seed2
-models=build/models/junction-seed2.txt
-if [[ -f "$training/.wayword-complete" && "$(cat "$training/.wayword-complete")" == "$fingerprint" && -f $models ]]; then
-  echo "+ reusing the decoder models in $models"
-else
-  rm -rf "$training" && mkdir -p build/models
-  echo "+ build/bin/wayword sim --out $training --seed 2 --duration 120     (once)"
-  build/bin/wayword sim --out "$training" --seed 2 --duration 120
-  echo "+ build/bin/wayword train $training --out $models"
-  build/bin/wayword train "$training" --out "$models"
-  echo "$fingerprint" > "$training/.wayword-complete"
-fi
 echo
-echo "+ build/bin/wayword run $session --out build/run-default --models $models --config config/trained-models.yaml     (about 2 minutes)"
-build/bin/wayword run "$session" --out build/run-default --models "$models" --config config/trained-models.yaml
+echo "+ build/bin/wayword run $session --out build/run-default     (about 3 minutes)"
+build/bin/wayword run "$session" --out build/run-default
 echo
 cat build/run-default/report.txt
 echo

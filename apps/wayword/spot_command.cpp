@@ -466,13 +466,14 @@ int trainCommand(const std::vector<std::string> &args)
 			for (const textspot::Proposal &p : spotter.proposer().proposals()) {
 				if (learned[index] >= cap || overlap(p, words[w].quad) < 0.5f)
 					continue;
+				bool rectified = false;
 #ifdef WAYWORD_HAVE_PIPELINE
-				const cv::Mat crop = spotter.cropFor(gray, p, wall);
+				const cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
 #else
 				const cv::Mat crop = gray(cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
 							  cv::Rect(0, 0, gray.cols, gray.rows));
 #endif
-				if (trained.learn(crop, static_cast<int>(index)))
+				if (trained.learn(crop, static_cast<int>(index), rectified))
 					++learned[index];
 			}
 		}

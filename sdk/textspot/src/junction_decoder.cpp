@@ -83,6 +83,9 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 	for (const std::string &word : lexicon_)
 		aspect_.push_back(wordAspect(word));
 	wordWidth_.resize(lexicon_.size());
+	columnSums_.resize(static_cast<std::size_t>(config_.max_width + 1) * kColumnFeatures);
+	means_.resize(lexicon_.size());
+	meanScratch_.resize(longest * kCellFeatures);
 	distinctWidths_.resize(lexicon_.size() + 1);
 	for (std::size_t w = 0; w < lexicon_.size(); ++w)
 		learnRendered(static_cast<int>(w));
@@ -148,6 +151,7 @@ void JunctionDecoder::prepareAt(int width)
 				code = JunctionCode{};
 			junctionPixels_ += code.segments != 0;
 		}
+	buildColumnSums();
 }
 
 JunctionDecoder::Descriptor JunctionDecoder::describe(int word) const
@@ -157,29 +161,55 @@ JunctionDecoder::Descriptor JunctionDecoder::describe(int word) const
 	return d;
 }
 
-void JunctionDecoder::describeInto(int word, float *d) const
+void JunctionDecoder::buildColumnSums()
+{
+	/* Per column: junction pixels in each third of the height, and per junction class; then prefix sums. */
+	const std::size_t stride = kColumnFeatures;
+	std::fill_n(columnSums_.begin(), static_cast<std::size_t>(width_ + 1) * kColumnFeatures, 0);
+	for (int y = 0; y < config_.height; ++y) {
+		const int band = y * 3 / config_.height;
+		for (int x = 0; x < width_; ++x) {
+			const JunctionCode &code = codes_[static_cast<std::size_t>(y * config_.max_width + x)];
+			if (code.segments == 0)
+				continue;
+			std::int32_t *column = &columnSums_[static_cast<std::size_t>(x + 1) * stride];
+			++column[band];
+			++column[3 + code.descriptorClass()];
+		}
+	}
+	for (int x = 1; x <= width_; ++x)
+		for (std::size_t f = 0; f < stride; ++f)
+			columnSums_[static_cast<std::size_t>(x) * stride + f] += columnSums_[static_cast<std::size_t>(x - 1) * stride + f];
+}
+
+void JunctionDecoder::describeRange(int word, int from, int to, float *d) const
 {
 	const std::string &text = lexicon_[static_cast<std::size_t>(word)];
 	const int n = std::max<int>(1, static_cast<int>(text.size()));
+	const int span = std::max(1, to - from);
 	std::fill(d, d + n * kCellFeatures, 0.0f);
-	/* Letter cells by the word's letter widths. */
+	const std::size_t stride = kColumnFeatures;
+	auto sums = [&](int a, int b, std::size_t f) {
+		a = std::clamp(a, 0, width_), b = std::clamp(b, 0, width_);
+		return b > a ? static_cast<float>(columnSums_[static_cast<std::size_t>(b) * stride + f] - columnSums_[static_cast<std::size_t>(a) * stride + f])
+			     : 0.0f;
+	};
+	/* Letter cells by the word's letter widths; each split in a left and right half and three bands. */
 	const float total = wordAspect(text);
 	float start = 0.0f;
 	for (int letter = 0; letter < n; ++letter) {
 		const float advance = letterAdvance(text[static_cast<std::size_t>(letter)]) + (letter + 1 < n ? 0.06f : 0.0f);
-		const int x0 = static_cast<int>(std::lround(start / total * static_cast<float>(width_)));
-		const int x1 = std::max(x0 + 1, static_cast<int>(std::lround((start + advance) / total * static_cast<float>(width_))));
+		const int x0 = from + static_cast<int>(std::lround(start / total * static_cast<float>(span)));
+		const int x1 = std::max(x0 + 1, from + static_cast<int>(std::lround((start + advance) / total * static_cast<float>(span))));
 		start += advance;
+		const int mid = x0 + (x1 - x0 + 1) / 2;
 		float *cell = &d[static_cast<std::size_t>(letter * kCellFeatures)];
-		for (int y = 0; y < config_.height; ++y)
-			for (int x = x0; x < std::min(x1, width_); ++x) {
-				const JunctionCode &code = codes_[static_cast<std::size_t>(y * config_.max_width + x)];
-				if (code.segments == 0)
-					continue;
-				const int gx = (x - x0) * 2 / (x1 - x0), gy = y * 3 / config_.height;
-				cell[gy * 2 + gx] += 1.0f;
-				cell[6 + code.descriptorClass()] += 1.0f;
-			}
+		for (std::size_t band = 0; band < 3; ++band) {
+			cell[band * 2] = sums(x0, mid, band);
+			cell[band * 2 + 1] = sums(mid, x1, band);
+		}
+		for (std::size_t c = 0; c < 48; ++c)
+			cell[6 + c] = sums(x0, x1, 3 + c);
 		/* Each letter weighs the same, whatever its junction count. */
 		float norm = 0.0f;
 		for (int i = 0; i < kCellFeatures; ++i)
@@ -188,6 +218,11 @@ void JunctionDecoder::describeInto(int word, float *d) const
 			for (int i = 0; i < kCellFeatures; ++i)
 				cell[i] /= std::sqrt(norm);
 	}
+}
+
+void JunctionDecoder::describeInto(int word, float *d) const
+{
+	describeRange(word, 0, width_, d);
 }
 
 namespace {
@@ -278,13 +313,13 @@ void JunctionDecoder::learnRendered(int word)
 		faces_.push_back("hershey");
 }
 
-Status JunctionDecoder::learn(const cv::Mat &crop, int word)
+Status JunctionDecoder::learn(const cv::Mat &crop, int word, bool search)
 {
 	if (word < 0 || static_cast<std::size_t>(word) >= lexicon_.size())
 		return makeError(StatusCode::kInvalidArgument, "junction decoder: word ", word, " is not in the lexicon");
 	if (!load(crop))
 		return makeError(StatusCode::kInvalidArgument, "junction decoder: crop too small to learn from");
-	const int width = widthFor(word);
+	const int width = search ? nativeWidth_ : widthFor(word);
 	if (width == 0)
 		return makeError(StatusCode::kInvalidArgument, "junction decoder: crop too narrow for '", lexicon_[static_cast<std::size_t>(word)],
 				 "' (foreshortened beyond rectify_max_stretch)");
@@ -293,8 +328,18 @@ Status JunctionDecoder::learn(const cv::Mat &crop, int word)
 	if (static_cast<int>(models.size()) >= config_.max_models_per_word)
 		return makeError(StatusCode::kResourceExhausted, "junction decoder: '", lexicon_[static_cast<std::size_t>(word)], "' has ",
 				 config_.max_models_per_word, " models already (max_models_per_word)");
-	models.push_back(describe(word));
+	if (search && !means_[static_cast<std::size_t>(word)].empty()) {
+		prepareAt(nativeWidth_);
+		int from = 0, to = width_;
+		if (!placeWord(word, from, to))
+			return makeError(StatusCode::kInvalidArgument, "junction decoder: no place for '", lexicon_[static_cast<std::size_t>(word)], "' in the crop");
+		models.emplace_back(std::max<std::size_t>(1, lexicon_[static_cast<std::size_t>(word)].size()) * kCellFeatures);
+		describeRange(word, from, to, models.back().data());
+	} else {
+		models.push_back(describe(word));
+	}
 	normalise(models.back());
+	updateMean(word);
 	return Status::ok();
 }
 
@@ -302,6 +347,8 @@ void JunctionDecoder::clearModels()
 {
 	for (auto &models : models_)
 		models.clear();
+	for (auto &mean : means_)
+		mean.clear();
 }
 
 Status JunctionDecoder::saveModels(const std::string &path) const
@@ -356,14 +403,57 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		if (static_cast<int>(models_[word].size()) < config_.max_models_per_word)
 			models_[word].push_back(std::move(d));
 	}
+	for (std::size_t w = 0; w < lexicon_.size(); ++w)
+		updateMean(static_cast<int>(w));
 	return Status::ok();
 }
 
-Decoded JunctionDecoder::decode(const cv::Mat &crop)
+void JunctionDecoder::updateMean(int word)
+{
+	Descriptor &mean = means_[static_cast<std::size_t>(word)];
+	const auto &models = models_[static_cast<std::size_t>(word)];
+	mean.clear();
+	if (models.empty())
+		return;
+	mean.assign(models.front().size(), 0.0f);
+	for (const Descriptor &m : models)
+		for (std::size_t i = 0; i < mean.size(); ++i)
+			mean[i] += m[i];
+	normalise(mean);
+}
+
+bool JunctionDecoder::placeWord(int word, int &from, int &to)
+{
+	const Descriptor &mean = means_[static_cast<std::size_t>(word)];
+	if (mean.empty())
+		return false;
+	const std::size_t n = mean.size();
+	/* The word's width at the crop's height: text about three quarters of it, as in the models' renderings. */
+	const float nominal = static_cast<float>(config_.height) * (0.75f * aspect_[static_cast<std::size_t>(word)] + 0.25f);
+	float best = -1.0f;
+	for (const float scale : {0.8f, 1.0f, 1.25f}) {
+		const int span = std::clamp(static_cast<int>(std::lround(nominal * scale)), 8, width_);
+		const int step = std::max(2, span / 16);
+		for (int x = 0; x + span <= width_ || x == 0; x += step) {
+			describeRange(word, x, x + span, meanScratch_.data());
+			const float norm = std::sqrt(dot(meanScratch_.data(), meanScratch_.data(), n));
+			const float score = norm > 0.0f ? dot(meanScratch_.data(), mean.data(), n) / norm : 0.0f;
+			if (score > best)
+				best = score, from = x, to = x + span;
+			if (x + span >= width_)
+				break;
+		}
+	}
+	return best > 0.0f;
+}
+
+Decoded JunctionDecoder::decode(const cv::Mat &crop, bool search)
 {
 	Decoded result;
 	if (!load(crop))
 		return result;
+	if (search)
+		return decodeSearching();
 	/* Words grouped by the width they are read at: each width is prepared once. */
 	int widths = 0;
 	for (std::size_t w = 0; w < lexicon_.size(); ++w) {
@@ -404,16 +494,59 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop)
 			}
 		}
 	}
+	return verdict(bestWord, best, second, bestJunctions);
+}
+
+Decoded JunctionDecoder::verdict(int bestWord, float best, float second, int junctions) const
+{
+	Decoded result;
 	result.best = bestWord;
 	result.score = std::max(best, 0.0f);
 	result.margin = best - std::max(second, 0.0f);
 	/* Short words carry few letter cells of evidence: textures pass as them far more often. */
 	const bool shortWord = bestWord >= 0 && static_cast<int>(lexicon_[static_cast<std::size_t>(bestWord)].size()) <= config_.short_word_letters;
 	const float needed = shortWord ? std::max(config_.accept_score, config_.short_word_score) : config_.accept_score;
-	const bool enoughEvidence = bestWord >= 0 && static_cast<float>(bestJunctions) >=
+	const bool enoughEvidence = bestWord >= 0 && static_cast<float>(junctions) >=
 								    config_.min_junctions_per_letter * static_cast<float>(lexicon_[static_cast<std::size_t>(bestWord)].size());
 	if (bestWord >= 0 && enoughEvidence && best >= needed && result.margin >= config_.accept_margin)
 		result.word = bestWord;
+	return result;
+}
+
+Decoded JunctionDecoder::decodeSearching()
+{
+	prepareAt(nativeWidth_);
+	float best = -1.0f, second = -1.0f;
+	int bestWord = -1, bestJunctions = 0, bestFrom = 0, bestTo = width_;
+	for (std::size_t w = 0; w < lexicon_.size(); ++w) {
+		int from = 0, to = width_;
+		if (models_[w].empty() || !placeWord(static_cast<int>(w), from, to))
+			continue;
+		describeRange(static_cast<int>(w), from, to, scratch_.data());
+		const std::size_t n = std::max<std::size_t>(1, lexicon_[w].size()) * kCellFeatures;
+		const float norm = std::sqrt(dot(scratch_.data(), scratch_.data(), n));
+		if (norm <= 0.0f)
+			continue;
+		float bestDot = 0.0f;
+		for (const Descriptor &model : models_[w])
+			bestDot = std::max(bestDot, dot(scratch_.data(), model.data(), n));
+		const float score = bestDot / norm;
+		if (score > best) {
+			second = best;
+			best = score;
+			bestWord = static_cast<int>(w);
+			bestFrom = from, bestTo = to;
+			bestJunctions = 0;
+			for (std::size_t band = 0; band < 3; ++band)
+				bestJunctions += columnSums_[static_cast<std::size_t>(to) * kColumnFeatures + band] -
+						 columnSums_[static_cast<std::size_t>(from) * kColumnFeatures + band];
+		} else if (score > second) {
+			second = score;
+		}
+	}
+	Decoded result = verdict(bestWord, best, second, bestJunctions);
+	result.from = static_cast<float>(bestFrom) / static_cast<float>(width_);
+	result.to = static_cast<float>(bestTo) / static_cast<float>(width_);
 	return result;
 }
 

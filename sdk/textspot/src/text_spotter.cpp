@@ -6,6 +6,17 @@
 
 namespace wayword::textspot {
 
+namespace {
+
+cv::Rect boundsOf(const std::array<float, 8> &q)
+{
+	const float x0 = std::min({q[0], q[2], q[4], q[6]}), x1 = std::max({q[0], q[2], q[4], q[6]});
+	const float y0 = std::min({q[1], q[3], q[5], q[7]}), y1 = std::max({q[1], q[3], q[5], q[7]});
+	return cv::Rect(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1 - x0) + 1, static_cast<int>(y1 - y0) + 1);
+}
+
+} /* namespace */
+
 TextSpotter::TextSpotter(const std::vector<std::string> &lexicon, const SpotterConfig &config)
 	: config_(config), detector_(config.junctions),
 	  proposer_(config.proposals, lexicon, config.junctions.max_width, config.junctions.max_height, config.junctions.levels),
@@ -23,9 +34,10 @@ bool TextSpotter::spot(const cv::Mat &gray, WallRectifier *rectifier)
 	return ok;
 }
 
-cv::Mat TextSpotter::cropFor(const cv::Mat &gray, const Proposal &p, WallRectifier *rectifier)
+cv::Mat TextSpotter::cropFor(const cv::Mat &gray, const Proposal &p, WallRectifier *rectifier, bool &rectified)
 {
-	if (rectifier && rectifier->rectify(gray, p, rectified_))
+	rectified = rectifier && rectifier->rectify(gray, p, rectified_);
+	if (rectified)
 		return rectified_;
 	const cv::Rect box = cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
 			     cv::Rect(0, 0, gray.cols, gray.rows);
@@ -54,32 +66,44 @@ bool TextSpotter::spot(const cv::Mat &gray)
 				     cv::Rect(0, 0, gray.cols, gray.rows);
 		if (box.width < 4 || box.height < 4)
 			continue;
+		bool rectified = false;
 #ifdef WAYWORD_HAVE_RECTIFIER
-		const cv::Mat crop = cropFor(gray, p, rectifier_);
+		const cv::Mat crop = cropFor(gray, p, rectifier_, rectified);
 #else
 		const cv::Mat crop = gray(box);
 #endif
 #ifdef WAYWORD_HAVE_TESSERACT
-		const Decoded d = tesseract_ ? tesseract_->decode(crop) : decoder_.decode(crop);
+		const Decoded d = tesseract_ ? tesseract_->decode(crop) : decoder_.decode(crop, rectified);
 #else
-		const Decoded d = decoder_.decode(crop);
+		const Decoded d = decoder_.decode(crop, rectified);
 #endif
 		if (d.word < 0)
 			continue;
+		/* The word's quad: the window, or where the search found the word on the wall, back in the image. */
+		std::array<float, 8> quad = {static_cast<float>(box.x), static_cast<float>(box.y), static_cast<float>(box.x + box.width),
+					     static_cast<float>(box.y), static_cast<float>(box.x + box.width), static_cast<float>(box.y + box.height),
+					     static_cast<float>(box.x), static_cast<float>(box.y + box.height)};
+#ifdef WAYWORD_HAVE_RECTIFIER
+		if (rectified) {
+			/* Text fills about three quarters of the crop's height, as in the models. */
+			const float x0 = d.from * static_cast<float>(crop.cols), x1 = d.to * static_cast<float>(crop.cols);
+			const float y0 = 0.125f * static_cast<float>(crop.rows), y1 = 0.875f * static_cast<float>(crop.rows);
+			const float corners[8] = {x0, y0, x1, y0, x1, y1, x0, y1};
+			for (std::size_t c = 0; c < 4; ++c)
+				rectifier_->toImage(corners[2 * c], corners[2 * c + 1], quad[2 * c], quad[2 * c + 1]);
+		}
+#endif
+		const cv::Rect found = boundsOf(quad);
 		/* One detection per word and place: a better-scored overlapping one replaces it. */
 		bool merged = false;
 		for (std::size_t k = 0; k < count_ && !merged; ++k) {
 			Detection &other = detections_[k];
-			const cv::Rect otherBox(static_cast<int>(other.quad[0]), static_cast<int>(other.quad[1]),
-						static_cast<int>(other.quad[2] - other.quad[0]), static_cast<int>(other.quad[7] - other.quad[1]));
-			if (other.word == d.word && (otherBox & box).area() > 0) {
+			if (other.word == d.word && (boundsOf(other.quad) & found).area() > 0) {
 				merged = true;
 				if (d.score <= other.score)
 					continue;
 				other.score = d.score;
-				other.quad = {static_cast<float>(box.x), static_cast<float>(box.y), static_cast<float>(box.x + box.width),
-					      static_cast<float>(box.y), static_cast<float>(box.x + box.width), static_cast<float>(box.y + box.height),
-					      static_cast<float>(box.x), static_cast<float>(box.y + box.height)};
+				other.quad = quad;
 			}
 		}
 		if (merged)
@@ -91,9 +115,7 @@ bool TextSpotter::spot(const cv::Mat &gray)
 		Detection &det = detections_[count_++];
 		det.word = d.word;
 		det.score = d.score;
-		det.quad = {static_cast<float>(box.x), static_cast<float>(box.y), static_cast<float>(box.x + box.width),
-			    static_cast<float>(box.y), static_cast<float>(box.x + box.width), static_cast<float>(box.y + box.height),
-			    static_cast<float>(box.x), static_cast<float>(box.y + box.height)};
+		det.quad = quad;
 	}
 	return true;
 }

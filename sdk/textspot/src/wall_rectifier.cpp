@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
 
 namespace wayword::textspot {
 
@@ -35,10 +34,14 @@ bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat
 	Eigen::Vector3d right = up.cross(n).normalized();
 	if (right.x() < 0.0)
 		right = -right;
-	/* The window's corners on the wall, in the wall's axes around the word's centre. */
+	/* The widened window's corners on the wall, in the wall's axes around the word's centre. */
+	const float gx = config_.grow * window.height, gy = config_.grow_vertical * window.height;
+	const float x0 = std::max(0.0f, window.x - gx), x1 = std::min(static_cast<float>(gray.cols - 1), window.x + window.width + gx);
+	const float y0 = std::max(0.0f, window.y - gy), y1 = std::min(static_cast<float>(gray.rows - 1), window.y + window.height + gy);
+	const float grown[8] = {x0, y0, x1, y0, x1, y1, x0, y1};
 	double a0 = 1e9, a1 = -1e9, b0 = 1e9, b1 = -1e9;
 	for (int i = 0; i < 4; ++i) {
-		const Eigen::Vector2d u = rgb_.undistortPixel({quad[2 * i], quad[2 * i + 1]});
+		const Eigen::Vector2d u = rgb_.undistortPixel({grown[2 * i], grown[2 * i + 1]});
 		const Eigen::Vector3d ray(u.x(), u.y(), 1.0);
 		const double along = n.dot(ray);
 		if (std::abs(along) < 1e-6 || offset / along <= 0.0) {
@@ -70,10 +73,33 @@ bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat
 	for (int r = 0; r < 3; ++r)
 		for (int c = 0; c < 3; ++c)
 			map(r, c) = H(r, c);
+	toImage_ = map;
 	out = buffer_(cv::Rect(0, 0, width, config_.height));
-	cv::warpPerspective(gray, out, map, out.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+	/* Bilinear sampling through the homography, edges replicated; cv::warpPerspective allocates per call. */
+	const int lastX = gray.cols - 1, lastY = gray.rows - 1;
+	for (int y = 0; y < out.rows; ++y) {
+		std::uint8_t *row = out.ptr<std::uint8_t>(y);
+		for (int x = 0; x < out.cols; ++x) {
+			const double w = map(2, 0) * x + map(2, 1) * y + map(2, 2);
+			const double u = std::clamp((map(0, 0) * x + map(0, 1) * y + map(0, 2)) / w, 0.0, static_cast<double>(lastX));
+			const double v = std::clamp((map(1, 0) * x + map(1, 1) * y + map(1, 2)) / w, 0.0, static_cast<double>(lastY));
+			const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
+			const int u1 = std::min(u0 + 1, lastX), v1 = std::min(v0 + 1, lastY);
+			const double fu = u - u0, fv = v - v0;
+			const std::uint8_t *a = gray.ptr<std::uint8_t>(v0), *b = gray.ptr<std::uint8_t>(v1);
+			const double value = (a[u0] * (1.0 - fu) + a[u1] * fu) * (1.0 - fv) + (b[u0] * (1.0 - fu) + b[u1] * fu) * fv;
+			row[x] = static_cast<std::uint8_t>(value + 0.5);
+		}
+	}
 	++rectified_;
 	return true;
+}
+
+void WallRectifier::toImage(float x, float y, float &u, float &v) const
+{
+	const cv::Vec3d p = toImage_ * cv::Vec3d(static_cast<double>(x) - 0.5, static_cast<double>(y) - 0.5, 1.0); /* M maps pixel centres */
+	u = static_cast<float>(p[0] / p[2]);
+	v = static_cast<float>(p[1] / p[2]);
 }
 
 } /* namespace wayword::textspot */

@@ -33,12 +33,13 @@ struct PipelineConfig {
 	/*
 	 * Stricter acceptance than the spotter's own defaults: a false word costs a
 	 * spurious landmark, a missed one only a later reading (measured in
-	 * docs/RESULTS.md: at 0.80, 3-letter words were 90 % false on the default session).
+	 * docs/RESULTS.md: rectified and searched windows read at 0.88 / 0.95 with
+	 * rendered models gave 19 of 25 signs, 3 spurious; at 0.84 / 0.92, 83 % precision).
 	 */
 	textspot::SpotterConfig spotter = [] {
 		textspot::SpotterConfig c;
-		c.decoder.accept_score = 0.84f;
-		c.decoder.short_word_score = 0.92f;
+		c.decoder.accept_score = 0.88f;
+		c.decoder.short_word_score = 0.95f;
 		return c;
 	}();
 	geometry::WordPointConfig depth;

@@ -56,6 +56,8 @@ struct Decoded {
 	int best = -1;        /* the best word even when rejected (for tuning and debugging) */
 	float score = 0.0f;   /* cosine similarity with the word's model */
 	float margin = 0.0f;  /* over the second-best word */
+	/* Where the word was found along the crop (a searched decode), as fractions of its width; else 0 and 1. */
+	float from = 0.0f, to = 1.0f;
 };
 
 /*
@@ -76,8 +78,12 @@ class JunctionDecoder
 public:
 	JunctionDecoder(const std::vector<std::string> &lexicon, const DecoderConfig &config = {});
 
-	/* Adds a model of `word` (lexicon index) from a labelled grey crop. */
-	Status learn(const cv::Mat &crop, int word);
+	/*
+	 * Adds a model of `word` (lexicon index) from a labelled grey crop. With `search`
+	 * the crop may hold more than the word (a rectified, widened window): the model
+	 * is taken where the word's present models fit it best.
+	 */
+	Status learn(const cv::Mat &crop, int word, bool search = false);
 	/*
 	 * Writes every model to a text file (a header, then 'WORD n v1 .. vn' per model),
 	 * and reads such a file back, adding its models to those there are. Reading
@@ -88,8 +94,14 @@ public:
 	Status loadModels(const std::string &path);
 	/* Drops every model (e.g. the rendered ones, before loading learned ones). */
 	void clearModels();
-	/* Reads a grey crop of one word. */
-	Decoded decode(const cv::Mat &crop);
+	/*
+	 * Reads a grey crop of one word. With `search` the crop is a frontal view (a
+	 * rectified window, widened) that holds the word somewhere: each lexicon word is
+	 * slid along it at its own width (three scales), placed where its mean model fits
+	 * best, and scored there against all its models. A window that frames only part
+	 * of a word, or spills over a neighbour, then still reads the word.
+	 */
+	Decoded decode(const cv::Mat &crop, bool search = false);
 
 	const std::vector<std::string> &lexicon() const { return lexicon_; }
 	int modelCount(int word) const { return static_cast<int>(models_[static_cast<std::size_t>(word)].size()); }
@@ -98,6 +110,7 @@ public:
 
 private:
 	static constexpr int kCellFeatures = 6 + 48;
+	static constexpr std::size_t kColumnFeatures = 3 + 48; /* per column: junctions per third of the height, per class */
 	/* v2: foreshortened crops are rectified before they are described (v1 models do not fit). */
 	static constexpr const char *kModelsHeader = "# wayword junction decoder models v2";
 	using Descriptor = std::vector<float>;
@@ -110,6 +123,16 @@ private:
 	void prepareAt(int width);
 	Descriptor describe(int word) const;
 	void describeInto(int word, float *out) const;
+	/* The word's descriptor over columns [from, to) of the prepared crop (describeInto: the whole crop). */
+	void describeRange(int word, int from, int to, float *out) const;
+	void buildColumnSums();
+	/* The unit mean of a word's models, which places it in a search. */
+	void updateMean(int word);
+	/* Where along the prepared crop the word fits its mean model best: [from, to). */
+	bool placeWord(int word, int &from, int &to);
+	Decoded decodeSearching();
+	/* Acceptance: score, margin, short-word threshold, enough junctions. */
+	Decoded verdict(int bestWord, float best, float second, int junctions) const;
 	/* Area/linear resampling to the normalised height (once per crop), then to a width. */
 	void resampleRows(const cv::Mat &src);
 	void resampleColumns(cv::Mat &dst) const;
@@ -129,6 +152,9 @@ private:
 	std::vector<JunctionCode> codes_;  /* per pixel of the crop (segments 0: none) */
 	std::vector<std::string> faces_;
 	std::vector<float> scratch_; /* one descriptor of the longest word */
+	std::vector<std::int32_t> columnSums_; /* (max_width + 1) x kColumnFeatures prefix sums over columns */
+	std::vector<Descriptor> means_;        /* per word */
+	std::vector<float> meanScratch_;
 	std::vector<float> rows_;    /* the crop resampled vertically (height x kMaxCropWidth), before the horizontal pass */
 	int sourceWidth_ = 0;
 	int width_ = 0;

@@ -59,8 +59,12 @@ public:
 	 * as they are. Learned models should be learned through the same rectifier.
 	 */
 	bool spot(const cv::Mat &gray, WallRectifier *rectifier);
-	/* What the decoder reads for a window: its rectified crop where the rectifier finds a wall, else the window (valid until the next call). */
-	cv::Mat cropFor(const cv::Mat &gray, const Proposal &window, WallRectifier *rectifier);
+	/*
+	 * What the decoder reads for a window: its rectified, widened crop where the
+	 * rectifier finds a wall (then `rectified` is true and the word is searched for in
+	 * it), else the window. Valid until the next call.
+	 */
+	cv::Mat cropFor(const cv::Mat &gray, const Proposal &window, WallRectifier *rectifier, bool &rectified);
 #endif
 
 	std::span<const Detection> detections() const { return {detections_.data(), count_}; }

@@ -13,7 +13,14 @@ namespace wayword::textspot {
 struct RectifierConfig {
 	int height = 36;       /* px: the frontal crop's height (the decoder brings it to 30) */
 	int max_width = 480;   /* px */
-	float max_aspect = 12; /* wider footprints (a window spilling far along a grazing wall) are not rectified */
+	float max_aspect = 16; /* wider footprints (a window spilling far along a grazing wall) are not rectified */
+	/*
+	 * The window is widened by grow x its height on each side (and by grow_vertical x
+	 * its height above and below) before it is cast onto the wall: windows often frame
+	 * part of a word, and the decoder's search finds the word inside the frontal crop.
+	 */
+	float grow = 0.6f;
+	float grow_vertical = 0.15f;
 };
 
 /*
@@ -42,6 +49,9 @@ public:
 	/* `out` becomes a view of the frontal crop; false when the window has no wall under it. */
 	bool rectify(const cv::Mat &gray, const Proposal &window, cv::Mat &out);
 
+	/* A point of the last frontal crop (pixels) in the image it came from. */
+	void toImage(float x, float y, float &u, float &v) const;
+
 	std::uint64_t rectified() const { return rectified_; }
 	std::uint64_t unrectified() const { return unrectified_; }
 
@@ -51,6 +61,7 @@ private:
 	RectifierConfig config_;
 	geometry::DepthImageView depth_;
 	cv::Mat buffer_;
+	cv::Matx33d toImage_ = cv::Matx33d::eye(); /* the last crop's homography, crop -> image */
 	std::uint64_t rectified_ = 0, unrectified_ = 0;
 };
 

@@ -1,0 +1,158 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "allocation_counter.h"
+#include "wayword/textspot/junction_decoder.h"
+#include "wayword/textspot/wall_rectifier.h"
+
+using namespace wayword;
+using namespace wayword::textspot;
+
+namespace {
+
+const std::vector<std::string> kLexicon = {"FOUR", "SCORE", "AND", "SEVEN", "YEARS", "AGO", "OUR", "FATHERS"};
+
+/* The word in capitals with `margin` px of plate around it. */
+cv::Mat render(const std::string &text, int margin = 6)
+{
+	int base = 0;
+	const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_DUPLEX, 1.5, 3, &base);
+	cv::Mat canvas(size.height + 2 * margin, size.width + 2 * margin, CV_8UC1, cv::Scalar(215));
+	cv::putText(canvas, text, cv::Point(margin, size.height + margin), cv::FONT_HERSHEY_DUPLEX, 1.5, cv::Scalar(35), 3, cv::LINE_AA);
+	return canvas;
+}
+
+geometry::PinholeCamera camera(int width, int height, double f)
+{
+	geometry::PinholeCamera c;
+	c.width = width, c.height = height, c.fx = c.fy = f, c.cx = (width - 1) / 2.0, c.cy = (height - 1) / 2.0;
+	return c;
+}
+
+/*
+ * A sign on a wall turned by `angle` about the vertical, seen by a 1280x720 camera,
+ * with the registered depth frame of that wall (same optical centre, 320x180).
+ */
+struct SlantedSign {
+	geometry::PinholeCamera rgb = camera(1280, 720, 1000.0), depth = camera(320, 180, 250.0);
+	cv::Mat image;
+	std::vector<std::uint16_t> depthPixels;
+	cv::Rect bounds; /* the sign's word in the image */
+
+	SlantedSign(const std::string &text, double angle)
+	{
+		const cv::Mat sign = render(text, 1); /* bounds then frame the letters, as word windows do */
+		const Eigen::Vector3d centre(0.0, 0.0, 2.0);
+		const Eigen::Vector3d right(std::cos(angle), 0.0, std::sin(angle)), down(0.0, 1.0, 0.0);
+		const double metresPerPixel = 0.5 / sign.cols;
+		/* Sign pixel -> wall point -> image pixel. */
+		Eigen::Matrix3d M;
+		M.col(0) = right * metresPerPixel;
+		M.col(1) = down * metresPerPixel;
+		M.col(2) = centre - right * (0.5 * sign.cols * metresPerPixel) - down * (0.5 * sign.rows * metresPerPixel);
+		Eigen::Matrix3d K;
+		K << rgb.fx, 0, rgb.cx, 0, rgb.fy, rgb.cy, 0, 0, 1;
+		const Eigen::Matrix3d H = K * M;
+		cv::Matx33d map;
+		for (int r = 0; r < 3; ++r)
+			for (int c = 0; c < 3; ++c)
+				map(r, c) = H(r, c);
+		image = cv::Mat(720, 1280, CV_8UC1, cv::Scalar(215));
+		cv::warpPerspective(sign, image, map, image.size(), cv::INTER_AREA, cv::BORDER_TRANSPARENT);
+		std::vector<cv::Point2f> corners = {{0, 0}, {static_cast<float>(sign.cols), 0}, {static_cast<float>(sign.cols), static_cast<float>(sign.rows)},
+						    {0, static_cast<float>(sign.rows)}};
+		cv::perspectiveTransform(corners, corners, map);
+		bounds = cv::boundingRect(corners);
+		/* The wall n.p = d, n towards the camera. */
+		const Eigen::Vector3d normal = right.cross(down).normalized() * (right.cross(down).z() > 0 ? -1.0 : 1.0);
+		const double d = normal.dot(centre);
+		depthPixels.assign(static_cast<std::size_t>(depth.width * depth.height), 0);
+		for (int v = 0; v < depth.height; ++v)
+			for (int u = 0; u < depth.width; ++u) {
+				const Eigen::Vector3d ray((u - depth.cx) / depth.fx, (v - depth.cy) / depth.fy, 1.0);
+				const double z = d / normal.dot(ray);
+				if (z > 0.3 && z < 8.0)
+					depthPixels[static_cast<std::size_t>(v * depth.width + u)] = static_cast<std::uint16_t>(std::lround(z * 1000.0));
+			}
+	}
+
+	geometry::DepthImageView depthView() const { return {depthPixels.data(), depth.width, depth.height, 1000.0}; }
+};
+
+JunctionDecoder frontalDecoder()
+{
+	JunctionDecoder decoder(kLexicon);
+	decoder.clearModels();
+	for (std::size_t w = 0; w < kLexicon.size(); ++w)
+		EXPECT_TRUE(decoder.learn(render(kLexicon[w]), static_cast<int>(w)));
+	return decoder;
+}
+
+} /* namespace */
+
+/*
+ * A sign at 60 degrees, and a word window that frames only its left part (as word
+ * windows often do): rectified onto the wall and searched, the word is read; the
+ * window as it is reads worse. Rectifying and reading allocate nothing.
+ */
+TEST(WallRectifier, ReadsASlantedSignFromAPartialWindow)
+{
+	const SlantedSign scene("FATHERS", 60.0 * M_PI / 180.0);
+	ASSERT_GT(scene.bounds.width, 40);
+	WallRectifier rectifier(scene.rgb, scene.depth, Eigen::Isometry3d::Identity());
+	rectifier.setDepth(scene.depthView());
+	JunctionDecoder decoder = frontalDecoder();
+	Proposal window;
+	window.x = static_cast<float>(scene.bounds.x), window.y = static_cast<float>(scene.bounds.y);
+	window.width = 0.7f * static_cast<float>(scene.bounds.width), window.height = static_cast<float>(scene.bounds.height);
+	cv::Mat frontal;
+	ASSERT_TRUE(rectifier.rectify(scene.image, window, frontal));
+	EXPECT_GT(frontal.cols, frontal.rows * 2) << "a frontal crop is as wide as the word is";
+	const Decoded searched = decoder.decode(frontal, true);
+
+	EXPECT_EQ(searched.best, 7) << "best " << searched.best << " score " << searched.score;
+	const cv::Rect box(static_cast<int>(window.x), static_cast<int>(window.y), static_cast<int>(window.width), static_cast<int>(window.height));
+	const Decoded plain = decoder.decode(scene.image(box));
+	EXPECT_GT(searched.score, plain.best == 7 ? plain.score : 0.0f);
+	/* Where the search placed the word, back in the image: inside the sign's bounds, not just the window. */
+	float u0 = 0, v0 = 0, u1 = 0, v1 = 0;
+	rectifier.toImage(searched.from * static_cast<float>(frontal.cols), 0.5f * static_cast<float>(frontal.rows), u0, v0);
+	rectifier.toImage(searched.to * static_cast<float>(frontal.cols), 0.5f * static_cast<float>(frontal.rows), u1, v1);
+	EXPECT_NEAR(u0, scene.bounds.x, 0.15 * scene.bounds.width);
+	EXPECT_NEAR(u1, scene.bounds.x + scene.bounds.width, 0.15 * scene.bounds.width);
+
+	cv::Mat again;
+	{
+		wayword::test::AllocationScope scope;
+		for (int i = 0; i < 3; ++i)
+			ASSERT_TRUE(rectifier.rectify(scene.image, window, again));
+		EXPECT_EQ(scope.allocations(), 0u) << "rectify";
+	}
+	wayword::test::AllocationScope scope;
+	for (int i = 0; i < 3; ++i)
+		(void)decoder.decode(again, true);
+	EXPECT_EQ(scope.allocations(), 0u) << "decode";
+}
+
+TEST(WallRectifier, LeavesWindowsWithoutAWallAlone)
+{
+	const SlantedSign scene("FOUR", 0.3);
+	WallRectifier rectifier(scene.rgb, scene.depth, Eigen::Isometry3d::Identity());
+	Proposal window;
+	window.x = static_cast<float>(scene.bounds.x), window.y = static_cast<float>(scene.bounds.y);
+	window.width = static_cast<float>(scene.bounds.width), window.height = static_cast<float>(scene.bounds.height);
+	cv::Mat frontal;
+	rectifier.setDepth({nullptr, 0, 0, 1000.0});
+	EXPECT_FALSE(rectifier.rectify(scene.image, window, frontal)) << "no depth frame";
+	const std::vector<std::uint16_t> none(scene.depthPixels.size(), 0);
+	rectifier.setDepth({none.data(), scene.depth.width, scene.depth.height, 1000.0});
+	EXPECT_FALSE(rectifier.rectify(scene.image, window, frontal)) << "no readings";
+	rectifier.setDepth(scene.depthView());
+	EXPECT_TRUE(rectifier.rectify(scene.image, window, frontal));
+	EXPECT_EQ(rectifier.rectified(), 1u);
+	EXPECT_EQ(rectifier.unrectified(), 2u);
+}
