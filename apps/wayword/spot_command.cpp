@@ -18,7 +18,7 @@
 #include "result_format.h"
 #include "wayword/hal/replay_dataset.h"
 #ifdef WAYWORD_HAVE_PIPELINE
-#include "wayword/pipeline/pipeline.h"
+#include "wayword/pipeline/replay_rectifier.h"
 #endif
 #include "wayword/textspot/text_spotter.h"
 
@@ -95,49 +95,6 @@ void drawDebug(const cv::Mat &gray, const textspot::TextSpotter &spotter, const 
 	}
 	cv::imwrite(path, out);
 }
-
-} /* namespace */
-
-namespace {
-
-#ifdef WAYWORD_HAVE_PIPELINE
-/*
- * The wall rectifier fed with the depth frame nearest each RGB frame (within 100 ms),
- * as the pipeline's source pairs them, for commands that read a replay themselves.
- */
-class DepthRectifier
-{
-public:
-	DepthRectifier(const hal::ReplayDataset &dataset, bool enabled)
-		: dataset_(dataset), enabled_(enabled && !dataset.depth().empty()),
-		  rectifier_(pipeline::makeRectifier(dataset.calibration(), pipeline::PipelineConfig{}.depth))
-	{
-	}
-
-	/* The rectifier holding the depth frame of the RGB frame at t; null when disabled. */
-	textspot::WallRectifier *at(Timestamp t)
-	{
-		if (!enabled_)
-			return nullptr;
-		const auto &depths = dataset_.depth();
-		while (next_ + 1 < depths.size() && std::llabs(depths[next_ + 1].timestamp - t) <= std::llabs(depths[next_].timestamp - t))
-			++next_;
-		depth_.release();
-		if (std::llabs(depths[next_].timestamp - t) <= 100'000'000)
-			depth_ = cv::imread(dataset_.imagePath(depths[next_]), cv::IMREAD_UNCHANGED);
-		const bool usable = depth_.type() == CV_16UC1 && depth_.isContinuous();
-		rectifier_.setDepth({usable ? depth_.ptr<std::uint16_t>() : nullptr, depth_.cols, depth_.rows, dataset_.calibration().depth_scale});
-		return &rectifier_;
-	}
-
-private:
-	const hal::ReplayDataset &dataset_;
-	bool enabled_;
-	textspot::WallRectifier rectifier_;
-	std::size_t next_ = 0;
-	cv::Mat depth_;
-};
-#endif
 
 } /* namespace */
 
@@ -252,7 +209,7 @@ int spotCommand(const std::vector<std::string> &args)
 	long frames = 0, accepted = 0, proposals = 0;
 	const auto &rgb = dataset->rgb();
 #ifdef WAYWORD_HAVE_PIPELINE
-	DepthRectifier walls(*dataset, !line->has("no-rectify"));
+	pipeline::ReplayRectifier walls(*dataset, !line->has("no-rectify"));
 #endif
 	for (std::size_t i = 0; i < rgb.size() && frames < limit; i += static_cast<std::size_t>(every)) {
 		const std::string path = first + "/" + rgb[i].path;
@@ -442,7 +399,7 @@ int trainCommand(const std::vector<std::string> &args)
 	const auto &rgb = dataset->rgb();
 #ifdef WAYWORD_HAVE_PIPELINE
 	/* Windows are learned as the pipeline decodes them: rectified onto their wall from the depth frame. */
-	DepthRectifier walls(*dataset, !line->has("no-rectify"));
+	pipeline::ReplayRectifier walls(*dataset, !line->has("no-rectify"));
 #endif
 	for (std::size_t i = 0; i < rgb.size() && frames < maxFrames; i += static_cast<std::size_t>(*every)) {
 		const cv::Mat gray = cv::imread(dataset->imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);

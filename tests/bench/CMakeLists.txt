@@ -26,6 +26,10 @@ endif()
 # The text spotter's stages and proposal recall on a session (tests/bench/bench_textspot.cpp).
 add_executable(bench_textspot bench_textspot.cpp)
 target_link_libraries(bench_textspot PRIVATE wayword::textspot opencv_core opencv_imgproc opencv_imgcodecs)
+if(TARGET wayword::pipeline)
+  target_link_libraries(bench_textspot PRIVATE wayword::pipeline)
+  target_compile_definitions(bench_textspot PRIVATE WAYWORD_BENCH_RECTIFY)
+endif()
 wayword_set_warnings(bench_textspot)
 
 # The spotter against cv::text's ER pipeline and whole-frame Tesseract (the issue's peers),

@@ -20,6 +20,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "session_truth.h"
+#ifdef WAYWORD_BENCH_RECTIFY
+#include <memory>
+#include <optional>
+
+#include "wayword/pipeline/replay_rectifier.h"
+#endif
 #include "wayword/textspot/junction_detector.h"
 #include "wayword/textspot/text_spotter.h"
 #include "wayword/textspot/word_proposals.h"
@@ -36,12 +42,21 @@ float iou(const Proposal &p, const Truth &t)
 	return wayword::bench::iou({p.x, p.y, p.width, p.height}, t);
 }
 
+/* A detection's quad (a perspective quad where the word was searched on its wall) as its bounding box. */
+Proposal boundsOf(const Detection &d)
+{
+	const auto &q = d.quad;
+	const float x0 = std::min({q[0], q[2], q[4], q[6]}), x1 = std::max({q[0], q[2], q[4], q[6]});
+	const float y0 = std::min({q[1], q[3], q[5], q[7]}), y1 = std::max({q[1], q[3], q[5], q[7]});
+	return Proposal{x0, y0, x1 - x0, y1 - y0, d.word, d.score};
+}
+
 } /* namespace */
 
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--oracle 1] [--decoder junction|tesseract] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--oracle 1] [--rectify 1] [--decoder junction|tesseract] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -102,6 +117,28 @@ int main(int argc, char **argv)
 			return 2;
 #endif
 		}
+	bool rectify = false;
+	for (int i = 2; i + 1 < argc; i += 2)
+		rectify = rectify || (std::string(argv[i]) == "--rectify" && std::string(argv[i + 1]) == "1");
+#ifdef WAYWORD_BENCH_RECTIFY
+	/* Windows rectified onto their wall from the depth frames, as the pipeline decodes them. */
+	std::optional<wayword::hal::ReplayDataset> dataset;
+	std::unique_ptr<wayword::pipeline::ReplayRectifier> walls;
+	if (rectify) {
+		wayword::Expected<wayword::hal::ReplayDataset> opened = wayword::hal::ReplayDataset::open(dir);
+		if (!opened || opened->rgb().size() != rgb.size()) {
+			std::fprintf(stderr, "bench_textspot: --rectify: %s\n", opened ? "rgb.txt lists differ" : opened.status().toString().c_str());
+			return 1;
+		}
+		dataset.emplace(std::move(*opened));
+		walls = std::make_unique<wayword::pipeline::ReplayRectifier>(*dataset, true);
+	}
+#else
+	if (rectify) {
+		std::fprintf(stderr, "bench_textspot: --rectify needs the pipeline library in this build\n");
+		return 2;
+	}
+#endif
 	const JunctionDetector &detector = spotter.junctions();
 	const WordProposer &proposer = spotter.proposer();
 	int detections = 0, correctDetections = 0, wordTruths = 0, wordsFound = 0, readableTruths = 0, readableFound = 0;
@@ -114,7 +151,14 @@ int main(int argc, char **argv)
 		++processed;
 		const GrayView view{gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
 		(void)view;
+#ifdef WAYWORD_BENCH_RECTIFY
+		if (walls)
+			spotter.spot(gray, walls->at(dataset->rgb()[f].timestamp));
+		else
+			spotter.spot(gray);
+#else
 		spotter.spot(gray);
+#endif
 		nKeypoints.push_back(static_cast<double>(detector.lastStats().keypoints));
 		nJunctions.push_back(static_cast<double>(detector.lastStats().junctions));
 		nWindows.push_back(static_cast<double>(proposer.lastStats().windows));
@@ -123,7 +167,7 @@ int main(int argc, char **argv)
 		/* End to end: a detection is right when it names a visible word it overlaps by half. */
 		for (const Detection &d : spotter.detections()) {
 			++detections;
-			const Proposal box{d.quad[0], d.quad[1], d.quad[2] - d.quad[0], d.quad[7] - d.quad[1], d.word, d.score};
+			const Proposal box = boundsOf(d);
 			bool right = false;
 			for (const Truth &t : truth[rgb[f].first])
 				right = right || (t.text == lexicon[static_cast<std::size_t>(d.word)] && iou(box, t) >= 0.5f);
@@ -135,7 +179,7 @@ int main(int argc, char **argv)
 			++wordTruths;
 			bool read = false;
 			for (const Detection &d : spotter.detections()) {
-				const Proposal box{d.quad[0], d.quad[1], d.quad[2] - d.quad[0], d.quad[7] - d.quad[1], d.word, d.score};
+				const Proposal box = boundsOf(d);
 				read = read || (t.text == lexicon[static_cast<std::size_t>(d.word)] && iou(box, t) >= 0.5f);
 			}
 			wordsFound += read;

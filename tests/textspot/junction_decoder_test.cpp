@@ -75,6 +75,33 @@ TEST(JunctionDecoder, ReadsForeshortenedWordsByRectifyingThem)
 	EXPECT_FALSE(rectifying.learn(sliver, 7));
 }
 
+/*
+ * The word search in a frontal crop: a word with plate around it is found wherever
+ * it sits, and a lexicon word inside a longer one (OUR inside FOUR) is not placed
+ * there, since ink goes on beside it.
+ */
+TEST(JunctionDecoder, SearchesFrontalCropsForWholeWords)
+{
+	JunctionDecoder decoder(kLexicon);
+	decoder.clearModels();
+	for (std::size_t w = 0; w < kLexicon.size(); ++w)
+		ASSERT_TRUE(decoder.learn(render(kLexicon[w], cv::FONT_HERSHEY_DUPLEX, 3), static_cast<int>(w)));
+	int found = 0;
+	for (std::size_t w = 0; w < kLexicon.size(); ++w) {
+		const cv::Mat word = render(kLexicon[w], cv::FONT_HERSHEY_DUPLEX, 4);
+		/* Plate on both sides, more on the left: the word is not where a window would put it. */
+		cv::Mat crop(word.rows, word.cols + word.rows * 2, CV_8UC1, cv::Scalar(215));
+		word.copyTo(crop(cv::Rect(word.rows * 3 / 2, 0, word.cols, word.rows)));
+		const Decoded d = decoder.decode(crop, true);
+		found += d.best == static_cast<int>(w);
+		if (kLexicon[w] == "FOUR") {
+			EXPECT_EQ(d.best, static_cast<int>(w)) << "FOUR read as " << (d.best >= 0 ? kLexicon[static_cast<std::size_t>(d.best)] : "-");
+			EXPECT_GT(d.from, 0.2f) << "placed where it is";
+		}
+	}
+	EXPECT_GE(found, 9) << "of " << kLexicon.size();
+}
+
 TEST(JunctionDecoder, RejectsWhatIsNotAWord)
 {
 	JunctionDecoder decoder(kLexicon);

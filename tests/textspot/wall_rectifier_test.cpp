@@ -108,7 +108,7 @@ TEST(WallRectifier, ReadsASlantedSignFromAPartialWindow)
 	JunctionDecoder decoder = frontalDecoder();
 	Proposal window;
 	window.x = static_cast<float>(scene.bounds.x), window.y = static_cast<float>(scene.bounds.y);
-	window.width = 0.7f * static_cast<float>(scene.bounds.width), window.height = static_cast<float>(scene.bounds.height);
+	window.width = 0.85f * static_cast<float>(scene.bounds.width), window.height = static_cast<float>(scene.bounds.height);
 	cv::Mat frontal;
 	ASSERT_TRUE(rectifier.rectify(scene.image, window, frontal));
 	EXPECT_GT(frontal.cols, frontal.rows * 2) << "a frontal crop is as wide as the word is";

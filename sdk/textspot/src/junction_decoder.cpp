@@ -430,11 +430,28 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 	const std::size_t n = mean.size();
 	/* The word's width at the crop's height: text about three quarters of it, as in the models' renderings. */
 	const float nominal = static_cast<float>(config_.height) * (0.75f * aspect_[static_cast<std::size_t>(word)] + 0.25f);
+	auto junctions = [this](int a, int b) {
+		a = std::clamp(a, 0, width_), b = std::clamp(b, 0, width_);
+		int count = 0;
+		for (std::size_t band = 0; band < 3; ++band)
+			count += columnSums_[static_cast<std::size_t>(b) * kColumnFeatures + band] - columnSums_[static_cast<std::size_t>(a) * kColumnFeatures + band];
+		return count;
+	};
+	const int letters = std::max(1, static_cast<int>(lexicon_[static_cast<std::size_t>(word)].size()));
 	float best = -1.0f;
 	for (const float scale : {0.8f, 1.0f, 1.25f}) {
 		const int span = std::clamp(static_cast<int>(std::lround(nominal * scale)), 8, width_);
 		const int step = std::max(2, span / 16);
+		/* A word ends where the ink does: a placement with letters just beside it is part of a longer word (OUR in FOUR). */
+		const int beside = std::max(2, static_cast<int>(std::lround(config_.search_boundary * static_cast<float>(span) / static_cast<float>(letters))));
 		for (int x = 0; x + span <= width_ || x == 0; x += step) {
+			const float inside = static_cast<float>(junctions(x, x + span)) / static_cast<float>(span);
+			const float outside = static_cast<float>(std::max(junctions(x - beside, x), junctions(x + span, x + span + beside))) / static_cast<float>(beside);
+			if (outside > config_.search_boundary_density * inside) {
+				if (x + span >= width_)
+					break;
+				continue;
+			}
 			describeRange(word, x, x + span, meanScratch_.data());
 			const float norm = std::sqrt(dot(meanScratch_.data(), meanScratch_.data(), n));
 			const float score = norm > 0.0f ? dot(meanScratch_.data(), mean.data(), n) / norm : 0.0f;

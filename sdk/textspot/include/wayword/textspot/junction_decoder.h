@@ -38,6 +38,14 @@ struct DecoderConfig {
 	float rectify_min_stretch = 1.3f;
 	/* A crop narrower than 1 / rectify_max_stretch of a word is not read as it (0: no limit). */
 	float rectify_max_stretch = 3.5f;
+	/*
+	 * Word search in frontal crops (decode(crop, true)): a placement is refused when the
+	 * search_boundary x letter width of columns beside it hold more than
+	 * search_boundary_density of the junctions per column inside it (ink there means a
+	 * longer word: OUR inside FOUR).
+	 */
+	float search_boundary = 0.35f;
+	float search_boundary_density = 0.3f;
 	/* Models learned per word at most (learn() beyond it is refused): decoding cost grows with them. */
 	int max_models_per_word = 256;
 	JunctionParams jbp = {16, 3, 5, 128, 4, true}; /* on the binarised crop: any change is an edge */

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <cstddef>
+
+#include <opencv2/core.hpp>
+
+#include "wayword/hal/replay_dataset.h"
+#include "wayword/textspot/wall_rectifier.h"
+
+namespace wayword::pipeline {
+
+/*
+ * ReplayRectifier: the spotter's wall rectifier fed with the depth frame nearest each
+ * RGB frame of a replay (within 100 ms), as the pipeline's source pairs them, for
+ * tools that walk a replay's frames themselves (`wayword spot`, `wayword train`,
+ * benchmarks) instead of running the pipeline.
+ *
+ * Thread contract: thread-bound. Ownership: borrows the dataset (which must outlive
+ * it); owns the rectifier and the current depth image. Reading a depth PNG allocates:
+ * this is a tool path, not the fixed-memory pipeline.
+ */
+class ReplayRectifier
+{
+public:
+	ReplayRectifier(const hal::ReplayDataset &dataset, bool enabled);
+
+	/* The rectifier holding the depth frame of the RGB frame at t; null when disabled or without depth frames. */
+	textspot::WallRectifier *at(Timestamp t);
+
+private:
+	const hal::ReplayDataset &dataset_;
+	bool enabled_;
+	textspot::WallRectifier rectifier_;
+	std::size_t next_ = 0;
+	cv::Mat depth_;
+};
+
+} /* namespace wayword::pipeline */
