@@ -323,7 +323,7 @@ int runCommand(const std::vector<std::string> &args)
 		{"loop_closures", ms.loop_closures}, {"rejected_associations", ms.rejected_associations},
 		{"duplicate_in_frame", ms.duplicate_in_frame}, {"candidates_created", ms.candidates_created},
 		{"candidates_promoted", ms.candidates_promoted}, {"candidates_expired", ms.candidates_expired},
-		{"candidates_evicted", ms.candidates_evicted}, {"landmarks", mapper.landmarks().size()}, {"vio_jumps", ms.vio_jumps},
+		{"candidates_evicted", ms.candidates_evicted}, {"candidates_excluded", ms.candidates_excluded}, {"landmarks", mapper.landmarks().size()}, {"vio_jumps", ms.vio_jumps},
 		{"frames_over_capacity", ms.frames_over_capacity}, {"landmarks_over_capacity", ms.landmarks_over_capacity},
 		{"log_over_capacity", ms.log_over_capacity}, {"smoother_errors", ms.smoother_errors},
 		{"smoother_rejected_factors", mapper.smoother().stats().rejected_factors},
@@ -425,7 +425,7 @@ int runCommand(const std::vector<std::string> &args)
 		     "Map\n  signs of the lexicon   %d, mapped %d, duplicate landmarks %d, spurious landmarks %d\n"
 		     "  landmark error         median %.3f m, max %.3f m\n"
 		     "  loop closures          %d (wrong: %d), associations rejected by the gate: %llu\n"
-		     "  candidates             %llu started, %llu mapped, %llu expired unconfirmed\n\n"
+		     "  candidates             %llu started, %llu mapped, %llu expired unconfirmed, %llu misreadings of a mapped sign\n\n"
 		     "Spotter\n  words accepted         %llu in %llu frames; %llu without depth, %llu on depth edges\n\n"
 		     "Timing (ms: median / p99 / max)\n"
 		     "  spot a frame           %.2f / %.2f / %.2f\n"
@@ -439,7 +439,7 @@ int runCommand(const std::vector<std::string> &args)
 		     me.mapped_signs, me.duplicates, me.spurious, me.median_error, me.max_error, me.loop_closures, me.wrong_loop_closures,
 		     static_cast<unsigned long long>(ms.rejected_associations), static_cast<unsigned long long>(ms.candidates_created),
 		     static_cast<unsigned long long>(ms.candidates_promoted), static_cast<unsigned long long>(ms.candidates_expired),
-		     static_cast<unsigned long long>(s.detections), static_cast<unsigned long long>(s.spotted_frames),
+		     static_cast<unsigned long long>(ms.candidates_excluded), static_cast<unsigned long long>(s.detections), static_cast<unsigned long long>(s.spotted_frames),
 		     static_cast<unsigned long long>(s.words_no_depth), static_cast<unsigned long long>(s.words_depth_edge), spot.median_ms,
 		     spot.p99_ms, spot.max_ms, map.median_ms, map.p99_ms, map.max_ms, latency.median_ms, latency.p99_ms, latency.max_ms,
 		     static_cast<unsigned long long>(s.frames_dropped_spotter), static_cast<unsigned long long>(s.words_dropped),

@@ -193,6 +193,52 @@ TEST(TextMapper, WrongPlaceIsRejectedNotMerged)
 	EXPECT_GT(last.mahalanobis2, 11.34f);
 }
 
+/*
+ * Another word read again and again on a mapped sign (OUR inside FOUR) is a misreading
+ * of that sign: with the exclusion radius it is not mapped, without it it would be.
+ */
+TEST(TextMapper, AnotherWordOnAMappedSignIsAMisreading)
+{
+	for (const double radius : {0.1, 0.0}) {
+		LoopWalk walk(4);
+		MapperConfig config = smallConfig();
+		config.exclusion_radius = radius;
+		TextMapper mapper(config);
+		int k = 0;
+		for (; k < 60; ++k) {
+			ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+			ASSERT_TRUE(mapper.addObservations(walk.observe(k, timeOf(k))));
+		}
+		ASSERT_TRUE(mapper.update());
+		const std::size_t before = mapper.landmarks().size();
+		/* FOUR is mapped; now OUR is read on it in consecutive frames. */
+		int four = -1;
+		for (const TextLandmark &l : mapper.landmarks())
+			if (l.text.view() == "FOUR")
+				four = l.id;
+		ASSERT_GE(four, 0);
+		for (int i = 0; i < config.confirm_observations + 1; ++i, ++k) {
+			ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+			const Eigen::Isometry3d pose = mapper.framePose(static_cast<int>(mapper.frames().size()) - 1);
+			WordObservation o;
+			o.timestamp = timeOf(k);
+			o.word = 5;
+			o.text.assign("OUR");
+			o.has_point = true;
+			o.point_camera = pose.inverse() * mapper.landmarkPosition(four) + Eigen::Vector3d(0.02, 0.0, 0.0);
+			o.covariance = Eigen::Matrix3d::Identity() * 0.02 * 0.02;
+			ASSERT_TRUE(mapper.addObservations({&o, 1}));
+		}
+		if (radius > 0.0) {
+			EXPECT_EQ(mapper.landmarks().size(), before);
+			EXPECT_GE(mapper.stats().candidates_excluded, 1u);
+		} else {
+			EXPECT_EQ(mapper.landmarks().size(), before + 1);
+			EXPECT_EQ(mapper.stats().candidates_excluded, 0u);
+		}
+	}
+}
+
 TEST(TextMapper, LateAndUnknownObservations)
 {
 	LoopWalk walk(5);

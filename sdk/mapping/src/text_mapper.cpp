@@ -320,12 +320,18 @@ Status TextMapper::addMeasurement(int landmarkId, const Measurement &measurement
 Status TextMapper::promote(Candidate &candidate)
 {
 	candidate.live = false;
+	const Eigen::Vector3d at = candidate.sum_world / candidate.count;
+	for (const TextLandmark &landmark : landmarks_)
+		if (landmark.observations > candidate.count && !sameText(candidate.word, candidate.text.view(), landmark.word, landmark.text.view()) &&
+		    (landmarkPosition(landmark.id) - at).norm() < config_.exclusion_radius) {
+			++stats_.candidates_excluded;
+			return Status::ok();
+		}
 	if (landmarks_.full()) {
 		++stats_.landmarks_over_capacity;
 		return makeError(StatusCode::kResourceExhausted, "mapper.max_landmarks (", config_.max_landmarks, ") is full");
 	}
-	Expected<int> variable = smoother_->addVariable(smoother::VariableType::kPoint3,
-							 smoother::point3Value(candidate.sum_world / candidate.count));
+	Expected<int> variable = smoother_->addVariable(smoother::VariableType::kPoint3, smoother::point3Value(at));
 	if (!variable)
 		return variable.status();
 	TextLandmark landmark;

@@ -41,6 +41,12 @@ struct MapperConfig {
 	double gate_chi2 = 11.34;          /* Mahalanobis gate: chi2 with 3 dof at 99 % */
 	double max_association_distance = 5.0; /* m: candidates further away are not even tested */
 	double candidate_radius = 0.5;     /* m: a repeated reading of a new word within this joins it */
+	/*
+	 * m: two signs are never this close, so a candidate of another text this near a
+	 * landmark read more often is a misreading of that sign (OUR read inside FOUR) and
+	 * is not mapped. 0: off.
+	 */
+	double exclusion_radius = 0.1;
 	double candidate_timeout = 10.0;   /* s: a candidate not seen again for this long is dropped */
 	int confirm_observations = 3;      /* readings (in distinct frames) before a word is mapped */
 	double loop_closure_gap = 20.0;    /* s: re-reading a landmark unseen this long closes a loop */
@@ -108,6 +114,7 @@ struct MapperStats {
 	std::uint64_t candidates_promoted = 0;
 	std::uint64_t candidates_expired = 0;    /* never confirmed: false positives, mostly */
 	std::uint64_t candidates_evicted = 0;    /* pushed out by a full candidate pool */
+	std::uint64_t candidates_excluded = 0;   /* on a landmark of another text read more often: a misreading */
 	std::uint64_t vio_jumps = 0;             /* steps or gaps beyond the noise model's limits */
 	std::uint64_t frames_over_capacity = 0;
 	std::uint64_t landmarks_over_capacity = 0;

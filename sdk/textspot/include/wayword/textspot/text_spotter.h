@@ -40,10 +40,14 @@ struct SpotterConfig {
 /*
  * TextSpotter: one frame in, accepted lexicon words out, by the junction path of the
  * first paper: junctions on the pyramid, word windows, the junction decoder on each
- * window. Timing of each stage is kept (median, p99, max).
+ * window. Given a WallRectifier (holding the frame's depth), each window is first
+ * rectified onto its wall and the word searched for in the frontal crop; a detection's
+ * quad is then where the word was found, a perspective quad in the image. Timing of
+ * each stage is kept (median, p99, max).
  *
  * Thread contract: thread-bound (the spotter thread). Ownership: owns its stages;
- * detections() is valid until the next spot().
+ * borrows the rectifier for the length of spot(); detections() is valid until the
+ * next spot().
  */
 class TextSpotter
 {
