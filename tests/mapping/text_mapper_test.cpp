@@ -104,6 +104,16 @@ private:
 
 Timestamp timeOf(int k) { return 1'000 * kNanosecondsPerSecond + k * kFrame; }
 
+/* Frames [0, n) of the walk into the mapper, each with its VIO pose and its readings. */
+void walkInto(TextMapper &mapper, LoopWalk &walk, int n)
+{
+	for (int k = 0; k < n; ++k) {
+		ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+		ASSERT_TRUE(mapper.addObservations(walk.observe(k, timeOf(k))));
+	}
+	ASSERT_TRUE(mapper.update());
+}
+
 MapperConfig smallConfig()
 {
 	MapperConfig config;
@@ -164,12 +174,8 @@ TEST(TextMapper, WrongPlaceIsRejectedNotMerged)
 {
 	LoopWalk walk(3);
 	TextMapper mapper(smallConfig());
-	int k = 0;
-	for (; k < 60; ++k) {
-		ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
-		ASSERT_TRUE(mapper.addObservations(walk.observe(k, timeOf(k))));
-		ASSERT_TRUE(mapper.update());
-	}
+	int k = 60;
+	walkInto(mapper, walk, k);
 	const std::size_t before = mapper.landmarks().size();
 	ASSERT_GE(before, 1u);
 	/* A reading of FOUR three metres from the mapped FOUR: outside the gate, a new candidate. */
@@ -204,12 +210,8 @@ TEST(TextMapper, AnotherWordOnAMappedSignIsAMisreading)
 		MapperConfig config = smallConfig();
 		config.exclusion_radius = radius;
 		TextMapper mapper(config);
-		int k = 0;
-		for (; k < 60; ++k) {
-			ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
-			ASSERT_TRUE(mapper.addObservations(walk.observe(k, timeOf(k))));
-		}
-		ASSERT_TRUE(mapper.update());
+		int k = 60;
+		walkInto(mapper, walk, k);
 		const std::size_t before = mapper.landmarks().size();
 		/* FOUR is mapped; now OUR is read on it in consecutive frames. */
 		int four = -1;
