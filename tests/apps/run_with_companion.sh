@@ -10,11 +10,11 @@ rm -rf "$work" && mkdir -p "$work"
 export CYCLONEDDS_URI="file://$data/cyclonedds_loopback.xml"
 export ROS_DOMAIN_ID=$(( 20 + $$ % 60 ))
 prefix="rt/wayword_test_$$"
-"$wayword" companion --duration 120 --prefix "$prefix" --map-out "$work/received.txt" >"$work/companion.out" 2>"$work/companion.err" &
+"$wayword" companion --duration 900 --prefix "$prefix" --map-out "$work/received.txt" >"$work/companion.out" 2>"$work/companion.err" &
 companion=$!
 trap 'kill $companion 2>/dev/null || true' EXIT
 # A second companion that dies mid-run (SIGKILL): the run must not notice.
-"$wayword" companion --duration 120 --prefix "$prefix" >/dev/null 2>&1 &
+"$wayword" companion --duration 900 --prefix "$prefix" >/dev/null 2>&1 &
 victim=$!
 sleep 1
 "$wayword" run sim:duration=30 --out "$work/run" --prefix "$prefix" --quiet >"$work/run.out" 2>&1 &
@@ -25,7 +25,7 @@ kill -KILL $victim 2>/dev/null || true
 late=""
 for _ in $(seq 1 600); do
   if grep -q '^+ 0 ' "$work/companion.out" 2>/dev/null; then
-    "$wayword" companion --duration 120 --prefix "$prefix" --map-out "$work/late.txt" >"$work/late.out" 2>"$work/late.err" &
+    "$wayword" companion --duration 900 --prefix "$prefix" --map-out "$work/late.txt" >"$work/late.out" 2>"$work/late.err" &
     late=$!
     break
   fi
@@ -35,9 +35,9 @@ done
 trap 'kill $companion $late 2>/dev/null || true' EXIT
 wait $run
 sleep 2
-kill -TERM $companion
+kill -TERM $companion 2>/dev/null || true   # killed here, not by --duration: sanitizer builds run slowly
 wait $companion
-[[ -n $late ]] && { kill -TERM $late; wait $late; }
+[[ -n $late ]] && { kill -TERM $late 2>/dev/null || true; wait $late; }
 trap - EXIT
 maps=$(sed -n 's/.*"maps": \([0-9]*\).*/\1/p' "$work/run/stats.json")
 received=$(sed -n 's/^companion: \([0-9]*\) maps.*/\1/p' "$work/companion.err")
