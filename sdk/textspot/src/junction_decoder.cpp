@@ -141,7 +141,6 @@ void JunctionDecoder::prepareAt(int width)
 		std::memset(padded_.ptr(y), 0, static_cast<std::size_t>(padded_.cols));
 	binary.copyTo(padded_(cv::Rect(margin, margin, width_, config_.height)));
 	encoder_.setStride(static_cast<int>(padded_.step));
-	junctionPixels_ = 0;
 	for (int y = 0; y < config_.height; ++y)
 		for (int x = 0; x < width_; ++x) {
 			JunctionCode &code = codes_[static_cast<std::size_t>(y * config_.max_width + x)];
@@ -149,7 +148,6 @@ void JunctionDecoder::prepareAt(int width)
 			const std::uint8_t *p = padded_.ptr<std::uint8_t>(y + margin) + x + margin;
 			if (*p == 0 || !encoder_.encode(p, code))
 				code = JunctionCode{};
-			junctionPixels_ += code.segments != 0;
 		}
 	buildColumnSums();
 }
@@ -329,7 +327,6 @@ Status JunctionDecoder::learn(const cv::Mat &crop, int word, bool search)
 		return makeError(StatusCode::kResourceExhausted, "junction decoder: '", lexicon_[static_cast<std::size_t>(word)], "' has ",
 				 config_.max_models_per_word, " models already (max_models_per_word)");
 	if (search && !means_[static_cast<std::size_t>(word)].empty()) {
-		prepareAt(nativeWidth_);
 		int from = 0, to = width_;
 		if (!placeWord(word, from, to))
 			return makeError(StatusCode::kInvalidArgument, "junction decoder: no place for '", lexicon_[static_cast<std::size_t>(word)], "' in the crop");
@@ -422,6 +419,27 @@ void JunctionDecoder::updateMean(int word)
 	normalise(mean);
 }
 
+int JunctionDecoder::junctionsIn(int from, int to) const
+{
+	from = std::clamp(from, 0, width_), to = std::clamp(to, 0, width_);
+	int count = 0;
+	for (std::size_t band = 0; band < 3; ++band)
+		count += columnSums_[static_cast<std::size_t>(to) * kColumnFeatures + band] - columnSums_[static_cast<std::size_t>(from) * kColumnFeatures + band];
+	return count;
+}
+
+float JunctionDecoder::scoreScratch(std::size_t word) const
+{
+	const std::size_t n = std::max<std::size_t>(1, lexicon_[word].size()) * kCellFeatures;
+	const float norm = std::sqrt(dot(scratch_.data(), scratch_.data(), n));
+	if (norm <= 0.0f)
+		return -1.0f;
+	float bestDot = 0.0f;
+	for (const Descriptor &model : models_[word])
+		bestDot = std::max(bestDot, dot(scratch_.data(), model.data(), n));
+	return bestDot / norm;
+}
+
 bool JunctionDecoder::placeWord(int word, int &from, int &to)
 {
 	const Descriptor &mean = means_[static_cast<std::size_t>(word)];
@@ -430,13 +448,6 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 	const std::size_t n = mean.size();
 	/* The word's width at the crop's height: text about three quarters of it, as in the models' renderings. */
 	const float nominal = static_cast<float>(config_.height) * (0.75f * aspect_[static_cast<std::size_t>(word)] + 0.25f);
-	auto junctions = [this](int a, int b) {
-		a = std::clamp(a, 0, width_), b = std::clamp(b, 0, width_);
-		int count = 0;
-		for (std::size_t band = 0; band < 3; ++band)
-			count += columnSums_[static_cast<std::size_t>(b) * kColumnFeatures + band] - columnSums_[static_cast<std::size_t>(a) * kColumnFeatures + band];
-		return count;
-	};
 	const int letters = std::max(1, static_cast<int>(lexicon_[static_cast<std::size_t>(word)].size()));
 	float best = -1.0f;
 	for (const float scale : {0.8f, 1.0f, 1.25f}) {
@@ -445,8 +456,8 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 		/* A word ends where the ink does: a placement with letters just beside it is part of a longer word (OUR in FOUR). */
 		const int beside = std::max(2, static_cast<int>(std::lround(config_.search_boundary * static_cast<float>(span) / static_cast<float>(letters))));
 		for (int x = 0; x + span <= width_ || x == 0; x += step) {
-			const float inside = static_cast<float>(junctions(x, x + span)) / static_cast<float>(span);
-			const float outside = static_cast<float>(std::max(junctions(x - beside, x), junctions(x + span, x + span + beside))) / static_cast<float>(beside);
+			const float inside = static_cast<float>(junctionsIn(x, x + span)) / static_cast<float>(span);
+			const float outside = static_cast<float>(std::max(junctionsIn(x - beside, x), junctionsIn(x + span, x + span + beside))) / static_cast<float>(beside);
 			if (outside > config_.search_boundary_density * inside) {
 				if (x + span >= width_)
 					break;
@@ -492,20 +503,12 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop, bool search)
 				continue;
 			/* Into scratch: decoding allocates nothing. */
 			describeInto(static_cast<int>(w), scratch_.data());
-			const std::size_t n = std::max<std::size_t>(1, lexicon_[w].size()) * kCellFeatures;
-			const float norm = std::sqrt(dot(scratch_.data(), scratch_.data(), n));
-			float score = 0.0f;
-			if (norm > 0.0f) {
-				float best_dot = 0.0f;
-				for (const Descriptor &model : models_[w])
-					best_dot = std::max(best_dot, dot(scratch_.data(), model.data(), n));
-				score = best_dot / norm;
-			}
+			const float score = std::max(0.0f, scoreScratch(w));
 			if (score > best) {
 				second = best;
 				best = score;
 				bestWord = static_cast<int>(w);
-				bestJunctions = junctionPixels_;
+				bestJunctions = junctionsIn(0, width_);
 			} else if (score > second) {
 				second = score;
 			}
@@ -540,23 +543,15 @@ Decoded JunctionDecoder::decodeSearching()
 		if (models_[w].empty() || !placeWord(static_cast<int>(w), from, to))
 			continue;
 		describeRange(static_cast<int>(w), from, to, scratch_.data());
-		const std::size_t n = std::max<std::size_t>(1, lexicon_[w].size()) * kCellFeatures;
-		const float norm = std::sqrt(dot(scratch_.data(), scratch_.data(), n));
-		if (norm <= 0.0f)
+		const float score = scoreScratch(w);
+		if (score < 0.0f) /* no junction in the placed cells */
 			continue;
-		float bestDot = 0.0f;
-		for (const Descriptor &model : models_[w])
-			bestDot = std::max(bestDot, dot(scratch_.data(), model.data(), n));
-		const float score = bestDot / norm;
 		if (score > best) {
 			second = best;
 			best = score;
 			bestWord = static_cast<int>(w);
 			bestFrom = from, bestTo = to;
-			bestJunctions = 0;
-			for (std::size_t band = 0; band < 3; ++band)
-				bestJunctions += columnSums_[static_cast<std::size_t>(to) * kColumnFeatures + band] -
-						 columnSums_[static_cast<std::size_t>(from) * kColumnFeatures + band];
+			bestJunctions = junctionsIn(from, to);
 		} else if (score > second) {
 			second = score;
 		}

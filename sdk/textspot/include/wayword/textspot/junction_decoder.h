@@ -138,6 +138,10 @@ private:
 	void updateMean(int word);
 	/* Where along the prepared crop the word fits its mean model best: [from, to). */
 	bool placeWord(int word, int &from, int &to);
+	/* Junction pixels of the prepared crop in columns [from, to) (clamped). */
+	int junctionsIn(int from, int to) const;
+	/* The best cosine of the descriptor in scratch_ with the word's models; -1 when it holds no junction. */
+	float scoreScratch(std::size_t word) const;
 	Decoded decodeSearching();
 	/* Acceptance: score, margin, short-word threshold, enough junctions. */
 	Decoded verdict(int bestWord, float best, float second, int junctions) const;
@@ -166,7 +170,6 @@ private:
 	std::vector<float> rows_;    /* the crop resampled vertically (height x kMaxCropWidth), before the horizontal pass */
 	int sourceWidth_ = 0;
 	int width_ = 0;
-	int junctionPixels_ = 0; /* of the last prepared crop */
 };
 
 } /* namespace wayword::textspot */
