@@ -3,7 +3,9 @@
 // ground-truth word quads (words.txt). Usage:
 //   bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR]
 // It prints a Table I of our own (time and counts per stage) and the recall at 50 %
-// overlap for lexicon words at least 24 px tall.
+// overlap for lexicon words at least 24 px tall. `--why 1` (with --rectify 1) adds
+// where each true word seen at more than half its width was lost, and lists the false
+// detections; with BENCH_WHY_DIR=DIR set it also writes the crops of both there.
 
 #include <algorithm>
 #include <cmath>
@@ -56,7 +58,7 @@ Proposal boundsOf(const Detection &d)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--oracle 1] [--rectify 1] [--decoder junction|tesseract] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -117,9 +119,16 @@ int main(int argc, char **argv)
 			return 2;
 #endif
 		}
-	bool rectify = false;
-	for (int i = 2; i + 1 < argc; i += 2)
+	bool rectify = false, why = false;
+	for (int i = 2; i + 1 < argc; i += 2) {
 		rectify = rectify || (std::string(argv[i]) == "--rectify" && std::string(argv[i + 1]) == "1");
+		why = why || (std::string(argv[i]) == "--why" && std::string(argv[i + 1]) == "1");
+	}
+	/* Where each true word >= 24 px seen at >= half its width was lost (--why 1). */
+	enum Loss { kNoWindow, kNotRectified, kWrongWord, kBelowAccept, kMisplaced, kRead, kLosses };
+	const char *lossNames[kLosses] = {"no window overlaps it by half", "window not rectified (no wall)", "decoded as another word or nothing placed",
+					  "its word best but rejected (score, margin, evidence)", "read, but the found quad overlaps it by less than half", "read"};
+	int losses[kLosses] = {};
 #ifdef WAYWORD_BENCH_RECTIFY
 	/* Windows rectified onto their wall from the depth frames, as the pipeline decodes them. */
 	std::optional<wayword::hal::ReplayDataset> dataset;
@@ -142,6 +151,7 @@ int main(int argc, char **argv)
 	const JunctionDetector &detector = spotter.junctions();
 	const WordProposer &proposer = spotter.proposer();
 	int detections = 0, correctDetections = 0, wordTruths = 0, wordsFound = 0, readableTruths = 0, readableFound = 0;
+	std::vector<double> centreAcross, centreUp;
 	std::vector<double> nJunctions, nProposals, nWindows, nCandidates, nKeypoints;
 	int truths = 0, found = 0, processed = 0;
 	for (std::size_t f = 0; f < rgb.size() && processed < frames; f += static_cast<std::size_t>(every)) {
@@ -152,8 +162,9 @@ int main(int argc, char **argv)
 		const GrayView view{gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
 		(void)view;
 #ifdef WAYWORD_BENCH_RECTIFY
-		if (walls)
-			spotter.spot(gray, walls->at(dataset->rgb()[f].timestamp));
+		WallRectifier *wall = walls ? walls->at(dataset->rgb()[f].timestamp) : nullptr;
+		if (wall)
+			spotter.spot(gray, wall);
 		else
 			spotter.spot(gray);
 #else
@@ -170,8 +181,28 @@ int main(int argc, char **argv)
 			const Proposal box = boundsOf(d);
 			bool right = false;
 			for (const Truth &t : truth[rgb[f].first])
-				right = right || (t.text == lexicon[static_cast<std::size_t>(d.word)] && iou(box, t) >= 0.5f);
+				if (!right && t.text == lexicon[static_cast<std::size_t>(d.word)] && iou(box, t) >= 0.5f) {
+					right = true;
+					/* Where the detection's centre lies in the true word, in its widths (heights). */
+					centreAcross.push_back(static_cast<double>((box.x + 0.5f * box.width - 0.5f * (t.x0 + t.x1)) / std::max(1.0f, t.x1 - t.x0)));
+					centreUp.push_back(static_cast<double>((box.y + 0.5f * box.height - 0.5f * (t.y0 + t.y1)) / std::max(1.0f, t.y1 - t.y0)));
+				}
 			correctDetections += right;
+			if (!right && why) {
+				std::string near = "-";
+				float best = 0.0f;
+				for (const Truth &t : truth[rgb[f].first])
+					if (iou(box, t) > best)
+						best = iou(box, t), near = t.text;
+				std::printf("false %s %s %.3f box %.0f %.0f %.0fx%.0f near %s IoU %.2f\n", rgb[f].first.c_str(), lexicon[static_cast<std::size_t>(d.word)].c_str(),
+					    static_cast<double>(d.score), static_cast<double>(box.x), static_cast<double>(box.y), static_cast<double>(box.width),
+					    static_cast<double>(box.height), near.c_str(), static_cast<double>(best));
+				if (std::getenv("BENCH_WHY_DIR")) {
+					const cv::Rect around = cv::Rect(static_cast<int>(box.x - box.height), static_cast<int>(box.y - box.height / 2), static_cast<int>(box.width + 2 * box.height),
+									 static_cast<int>(2 * box.height)) & cv::Rect(0, 0, gray.cols, gray.rows);
+					cv::imwrite(std::string(std::getenv("BENCH_WHY_DIR")) + "/false_" + rgb[f].first + "_" + lexicon[static_cast<std::size_t>(d.word)] + ".png", gray(around));
+				}
+			}
 		}
 		for (const Truth &t : truth[rgb[f].first]) {
 			if (t.height < 24.0f)
@@ -188,6 +219,36 @@ int main(int argc, char **argv)
 				readableFound += read;
 			}
 		}
+#ifdef WAYWORD_BENCH_RECTIFY
+		/* Each window overlapping the word by half decoded again, the best outcome kept. */
+		for (const Truth &t : why ? truth[rgb[f].first] : std::vector<Truth>{}) {
+			const auto word = std::find(lexicon.begin(), lexicon.end(), t.text);
+			if (t.height < 24.0f || session.widthShown(t) < 0.5f || word == lexicon.end())
+				continue;
+			const int index = static_cast<int>(word - lexicon.begin());
+			bool read = false;
+			for (const Detection &d : spotter.detections())
+				read = read || (d.word == index && iou(boundsOf(d), t) >= 0.5f);
+			int outcome = kNoWindow;
+			for (const Proposal &p : read ? std::vector<Proposal>{} : proposer.proposals()) {
+				if (iou(p, t) < 0.5f)
+					continue;
+				bool rectified = false;
+				const cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
+				const Decoded d = spotter.decoder().decode(crop, rectified);
+				int here = !rectified && wall ? kNotRectified : d.best != index ? kWrongWord : d.word != index ? kBelowAccept : kMisplaced;
+				outcome = std::max(outcome, here);
+				if (std::getenv("BENCH_WHY_DIR")) {
+					char name[256];
+					std::snprintf(name, sizeof name, "%s/%s_%s_%d_w%.2f_h%.0f_%s_%.3f_%.3f_iou%.2f.png", std::getenv("BENCH_WHY_DIR"), rgb[f].first.c_str(), t.text.c_str(), here,
+						      static_cast<double>(session.widthShown(t)), static_cast<double>(t.height), d.best >= 0 ? lexicon[static_cast<std::size_t>(d.best)].c_str() : "-",
+						      static_cast<double>(d.score), static_cast<double>(d.margin), static_cast<double>(iou(p, t)));
+					cv::imwrite(name, crop);
+				}
+			}
+			++losses[read ? kRead : outcome];
+		}
+#endif
 		for (const Truth &t : truth[rgb[f].first]) {
 			if (t.height < 24.0f)
 				continue;
@@ -265,6 +326,7 @@ int main(int argc, char **argv)
 	std::printf("end to end: precision %d / %d = %.3f, recall (words >= 24 px) %d / %d = %.3f\n", correctDetections, detections,
 		    detections ? static_cast<double>(correctDetections) / detections : 0.0, wordsFound, wordTruths,
 		    wordTruths ? static_cast<double>(wordsFound) / wordTruths : 0.0);
+	std::printf("right detections' centres off their word's: median %+.3f of its width across, %+.3f of its height up\n", median(centreAcross), median(centreUp));
 	std::printf("recall of words >= 24 px seen at >= half their width (at most 60 degrees off): %d / %d = %.3f\n", readableFound,
 		    readableTruths, readableTruths ? static_cast<double>(readableFound) / readableTruths : 0.0);
 	if (oracle) {
@@ -273,6 +335,11 @@ int main(int argc, char **argv)
 			if (oracleWords[b])
 				std::printf("| %.1f-%.1f | %d | %.2f | %.2f |\n", b / 10.0, (b + 1) / 10.0, oracleWords[b],
 					    static_cast<double>(oracleBox[b]) / oracleWords[b], static_cast<double>(oracleQuad[b]) / oracleWords[b]);
+	}
+	if (why) {
+		std::printf("| where true words >= 24 px seen at >= half their width went (best window outcome) | words |\n|---|---|\n");
+		for (int l = 0; l < kLosses; ++l)
+			std::printf("| %s | %d |\n", lossNames[l], losses[l]);
 	}
 	std::printf("proposal recall at IoU >= 0.5, words >= 24 px: %d / %d = %.3f\n", found, truths,
 		    truths ? static_cast<double>(found) / truths : 0.0);

@@ -43,9 +43,9 @@ struct SlantedSign {
 	std::vector<std::uint16_t> depthPixels;
 	cv::Rect bounds; /* the sign's word in the image */
 
-	SlantedSign(const std::string &text, double angle)
+	SlantedSign(const std::string &text, double angle, int plate = 1)
 	{
-		const cv::Mat sign = render(text, 1); /* bounds then frame the letters, as word windows do */
+		const cv::Mat sign = render(text, plate); /* 1: bounds frame the letters, as word windows do */
 		const Eigen::Vector3d centre(0.0, 0.0, 2.0);
 		const Eigen::Vector3d right(std::cos(angle), 0.0, std::sin(angle)), down(0.0, 1.0, 0.0);
 		const double metresPerPixel = 0.5 / sign.cols;
@@ -136,6 +136,41 @@ TEST(WallRectifier, ReadsASlantedSignFromAPartialWindow)
 	for (int i = 0; i < 3; ++i)
 		(void)decoder.decode(again, true);
 	EXPECT_EQ(scope.allocations(), 0u) << "decode";
+}
+
+/*
+ * A window framing a whole plate, the word small inside it, at 45 degrees: the
+ * frontal crop is brought to the word's line, its letters three quarters of the
+ * crop's height as the decoder's models have them.
+ */
+TEST(WallRectifier, FramesTheTextLineOfALooseWindow)
+{
+	const SlantedSign scene("SEVEN", 45.0 * M_PI / 180.0, 18);
+	WallRectifier rectifier(scene.rgb, scene.depth, Eigen::Isometry3d::Identity());
+	rectifier.setDepth(scene.depthView());
+	Proposal window;
+	window.x = static_cast<float>(scene.bounds.x), window.y = static_cast<float>(scene.bounds.y);
+	window.width = static_cast<float>(scene.bounds.width), window.height = static_cast<float>(scene.bounds.height);
+	cv::Mat frontal;
+	ASSERT_TRUE(rectifier.rectify(scene.image, window, frontal));
+	EXPECT_EQ(rectifier.framed(), 1u);
+	TextLineFinder lines(480, 64);
+	TextLine line;
+	ASSERT_TRUE(lines.find(frontal, line));
+	const RectifierConfig config;
+	EXPECT_NEAR(line.height, config.text_fraction * static_cast<float>(frontal.rows), 0.2f * static_cast<float>(frontal.rows));
+	EXPECT_NEAR(line.centre, 0.5f * static_cast<float>(frontal.rows - 1), 2.5f);
+	EXPECT_NEAR(line.slope, 0.0f, 0.03f);
+
+	/* Without framing the same window's crop holds the whole plate: the letters take far less of it. */
+	RectifierConfig loose;
+	loose.frame_text_line = false;
+	WallRectifier plain(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, loose);
+	plain.setDepth(scene.depthView());
+	ASSERT_TRUE(plain.rectify(scene.image, window, frontal));
+	ASSERT_TRUE(lines.find(frontal, line));
+	EXPECT_LT(line.height, 0.5f * static_cast<float>(frontal.rows));
+	EXPECT_EQ(plain.framed(), 0u);
 }
 
 TEST(WallRectifier, LeavesWindowsWithoutAWallAlone)

@@ -450,22 +450,31 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 	const float nominal = static_cast<float>(config_.height) * (0.75f * aspect_[static_cast<std::size_t>(word)] + 0.25f);
 	const int letters = std::max(1, static_cast<int>(lexicon_[static_cast<std::size_t>(word)].size()));
 	float best = -1.0f;
-	for (const float scale : {0.8f, 1.0f, 1.25f}) {
-		const int span = std::clamp(static_cast<int>(std::lround(nominal * scale)), 8, width_);
-		const int step = std::max(2, span / 16);
+	/* The mean model's cosine with the placement [x, x + span), or -1 where ink just beside it refuses the placement. */
+	auto scoreAt = [&](int x, int span, int beside) {
 		/* A word ends where the ink does: a placement with letters just beside it is part of a longer word (OUR in FOUR). */
+		const int junctions = junctionsIn(x, x + span);
+		/* Too little ink for the word: verdict() would refuse it anyway. */
+		if (static_cast<float>(junctions) < config_.min_junctions_per_letter * static_cast<float>(letters))
+			return -1.0f;
+		const float inside = static_cast<float>(junctions) / static_cast<float>(span);
+		const float outside = static_cast<float>(std::max(junctionsIn(x - beside, x), junctionsIn(x + span, x + span + beside))) / static_cast<float>(beside);
+		if (outside > config_.search_boundary_density * inside)
+			return -1.0f;
+		describeRange(word, x, x + span, meanScratch_.data());
+		const float norm = std::sqrt(dot(meanScratch_.data(), meanScratch_.data(), n));
+		return norm > 0.0f ? dot(meanScratch_.data(), mean.data(), n) / norm : 0.0f;
+	};
+	for (const float scale : config_.search_scales) {
+		/* A word wider than the crop is not all in it: squeezed, it would read as anything. */
+		if (nominal * scale > static_cast<float>(width_))
+			continue;
+		const int span = std::max(8, static_cast<int>(std::lround(nominal * scale)));
+		/* Steps of a sixteenth of the word: coarser ones refined around their best let textures find better placements. */
+		const int step = std::max(2, span / 16);
 		const int beside = std::max(2, static_cast<int>(std::lround(config_.search_boundary * static_cast<float>(span) / static_cast<float>(letters))));
 		for (int x = 0; x + span <= width_ || x == 0; x += step) {
-			const float inside = static_cast<float>(junctionsIn(x, x + span)) / static_cast<float>(span);
-			const float outside = static_cast<float>(std::max(junctionsIn(x - beside, x), junctionsIn(x + span, x + span + beside))) / static_cast<float>(beside);
-			if (outside > config_.search_boundary_density * inside) {
-				if (x + span >= width_)
-					break;
-				continue;
-			}
-			describeRange(word, x, x + span, meanScratch_.data());
-			const float norm = std::sqrt(dot(meanScratch_.data(), meanScratch_.data(), n));
-			const float score = norm > 0.0f ? dot(meanScratch_.data(), mean.data(), n) / norm : 0.0f;
+			const float score = scoreAt(x, span, beside);
 			if (score > best)
 				best = score, from = x, to = x + span;
 			if (x + span >= width_)
@@ -533,6 +542,39 @@ Decoded JunctionDecoder::verdict(int bestWord, float best, float second, int jun
 	return result;
 }
 
+void JunctionDecoder::snapToInk(int letters, int &from, int &to) const
+{
+	/*
+	 * The search places a word at one of a few widths and steps, so its ends miss the
+	 * word's by up to a letter; the quad (and the landmark's position along the wall)
+	 * should be the word's. Grow each end over ink no further than a letter-gap away,
+	 * then trim empty columns.
+	 */
+	const int gap = std::max(2, (to - from) / std::max(1, 4 * letters));
+	const int reach = std::max(2, (to - from) / std::max(1, letters));
+	const int left = from, right = to;
+	while (from > 0 && left - from < reach) {
+		int ink = -1;
+		for (int x = from - 1; x >= std::max(0, from - gap) && ink < 0; --x)
+			ink = junctionsIn(x, x + 1) > 0 ? x : -1;
+		if (ink < 0)
+			break;
+		from = ink;
+	}
+	while (to < width_ && to - right < reach) {
+		int ink = -1;
+		for (int x = to; x < std::min(width_, to + gap) && ink < 0; ++x)
+			ink = junctionsIn(x, x + 1) > 0 ? x : -1;
+		if (ink < 0)
+			break;
+		to = ink + 1;
+	}
+	while (from < to - 1 && junctionsIn(from, from + 1) == 0)
+		++from;
+	while (to > from + 1 && junctionsIn(to - 1, to) == 0)
+		--to;
+}
+
 Decoded JunctionDecoder::decodeSearching()
 {
 	prepareAt(nativeWidth_);
@@ -557,6 +599,8 @@ Decoded JunctionDecoder::decodeSearching()
 		}
 	}
 	Decoded result = verdict(bestWord, best, second, bestJunctions);
+	if (bestWord >= 0)
+		snapToInk(static_cast<int>(lexicon_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo);
 	result.from = static_cast<float>(bestFrom) / static_cast<float>(width_);
 	result.to = static_cast<float>(bestTo) / static_cast<float>(width_);
 	return result;

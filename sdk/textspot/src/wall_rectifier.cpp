@@ -6,17 +6,34 @@
 
 namespace wayword::textspot {
 
+namespace {
+
+/*
+ * The wall is fitted over more than the word: a window of 30 px is about 8 depth pixels
+ * tall, and at 3 m the depth noise (a few cm) is as large as its extent, so its
+ * readings alone rarely span a plane. Over the support region the depth of a wall
+ * seen at a grazing angle varies widely, which is no depth edge.
+ */
+geometry::WordPointConfig planeConfig(geometry::WordPointConfig points, const RectifierConfig &config)
+{
+	points.max_relative_spread = std::max(points.max_relative_spread, static_cast<double>(config.plane_max_relative_spread));
+	return points;
+}
+
+} /* namespace */
+
 WallRectifier::WallRectifier(const geometry::PinholeCamera &rgb, const geometry::PinholeCamera &depth, const Eigen::Isometry3d &T_rgb_depth,
 			     const geometry::WordPointConfig &points, const RectifierConfig &config)
-	: rgb_(rgb), points_(rgb, depth, T_rgb_depth, points), config_(config)
+	: rgb_(rgb), points_(rgb, depth, T_rgb_depth, planeConfig(points, config)), config_(config), lines_(config.max_width, config.height)
 {
 	buffer_.create(config_.height, config_.max_width, CV_8UC1);
 }
 
 bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat &out)
 {
-	const float quad[8] = {window.x, window.y, window.x + window.width, window.y, window.x + window.width, window.y + window.height,
-			       window.x, window.y + window.height};
+	const float sx0 = std::max(0.0f, window.x - config_.grow * window.height), sx1 = std::min(static_cast<float>(gray.cols - 1), window.x + window.width + config_.grow * window.height);
+	const float sy0 = std::max(0.0f, window.y - config_.plane_support * window.height), sy1 = std::min(static_cast<float>(gray.rows - 1), window.y + window.height + config_.plane_support * window.height);
+	const float quad[8] = {sx0, sy0, sx1, sy0, sx1, sy1, sx0, sy1};
 	geometry::WordPoint point;
 	if (!depth_.pixels || points_.estimate(quad, depth_, point) != geometry::WordPointOutcome::kOk || point.normal_camera.isZero()) {
 		++unrectified_;
@@ -73,8 +90,29 @@ bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat
 	for (int r = 0; r < 3; ++r)
 		for (int c = 0; c < 3; ++c)
 			map(r, c) = H(r, c);
-	toImage_ = map;
 	out = buffer_(cv::Rect(0, 0, width, config_.height));
+	sample(gray, map, out);
+	toImage_ = map;
+	/* The text line framed: its band brought to text_fraction of the height, level, in a second pass from the image. */
+	TextLine line;
+	if (config_.frame_text_line && lines_.find(out, line)) {
+		const double k = static_cast<double>(line.height) / (static_cast<double>(config_.text_fraction) * config_.height); /* old pixels per new */
+		const int framed = std::clamp(static_cast<int>(std::lround(width / k)), 8, config_.max_width);
+		const double xc = 0.5 * (width - 1), half = 0.5 * (framed - 1) * k, s = static_cast<double>(line.slope);
+		/* New pixel -> pixel of the first crop: columns scaled about the middle, rows along the line. */
+		const cv::Matx33d A(k, 0.0, xc - half, s * k, k, static_cast<double>(line.centre) - s * half - 0.5 * (config_.height - 1) * k, 0.0, 0.0, 1.0);
+		map = map * A;
+		out = buffer_(cv::Rect(0, 0, framed, config_.height));
+		sample(gray, map, out);
+		toImage_ = map;
+		++framed_;
+	}
+	++rectified_;
+	return true;
+}
+
+void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat &out) const
+{
 	/* Bilinear sampling through the homography, edges replicated; cv::warpPerspective allocates per call. */
 	const int lastX = gray.cols - 1, lastY = gray.rows - 1;
 	for (int y = 0; y < out.rows; ++y) {
@@ -91,8 +129,6 @@ bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat
 			row[x] = static_cast<std::uint8_t>(value + 0.5);
 		}
 	}
-	++rectified_;
-	return true;
 }
 
 void WallRectifier::toImage(float x, float y, float &u, float &v) const

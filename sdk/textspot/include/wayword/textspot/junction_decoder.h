@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,15 @@ struct DecoderConfig {
 	 */
 	float search_boundary = 0.35f;
 	float search_boundary_density = 0.3f;
+	/*
+	 * Widths a word is slid along a frontal crop at, in multiples of its nominal width
+	 * (the letter metrics' advances at the text's height). The advances are about em
+	 * units while the crop's text height is the cap height (0.72 em), so words run
+	 * about 1.4 times the nominal width, less in condensed faces, more in bold ones:
+	 * on the simulated corridor these three scales read 0.75 of the words seen at
+	 * more than half their width, {0.88, 1, 1.14} 0.43 and {1.2, 1.4, 1.65} 0.68.
+	 */
+	std::vector<float> search_scales = {1.0f, 1.25f, 1.56f};
 	/* Models learned per word at most (learn() beyond it is refused): decoding cost grows with them. */
 	int max_models_per_word = 256;
 	JunctionParams jbp = {16, 3, 5, 128, 4, true}; /* on the binarised crop: any change is an edge */
@@ -143,6 +153,8 @@ private:
 	/* The best cosine of the descriptor in scratch_ with the word's models; -1 when it holds no junction. */
 	float scoreScratch(std::size_t word) const;
 	Decoded decodeSearching();
+	/* A placed word's columns [from, to) moved onto the ink of the word it covers (at most a letter further). */
+	void snapToInk(int letters, int &from, int &to) const;
 	/* Acceptance: score, margin, short-word threshold, enough junctions. */
 	Decoded verdict(int bestWord, float best, float second, int junctions) const;
 	/* Area/linear resampling to the normalised height (once per crop), then to a width. */
@@ -167,6 +179,9 @@ private:
 	std::vector<std::int32_t> columnSums_; /* (max_width + 1) x kColumnFeatures prefix sums over columns */
 	std::vector<Descriptor> means_;        /* per word */
 	std::vector<float> meanScratch_;
+	static constexpr std::uint8_t kExtendsLeft = 1, kExtendsRight = 2;
+	std::vector<std::uint8_t> extends_;
+ /* per word: the sides a longer lexicon word holding it goes on */
 	std::vector<float> rows_;    /* the crop resampled vertically (height x kMaxCropWidth), before the horizontal pass */
 	int sourceWidth_ = 0;
 	int width_ = 0;

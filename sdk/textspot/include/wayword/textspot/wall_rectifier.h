@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "wayword/geometry/word_point.h"
+#include "wayword/textspot/text_line.h"
 #include "wayword/textspot/word_proposals.h"
 
 namespace wayword::textspot {
@@ -21,6 +22,20 @@ struct RectifierConfig {
 	 */
 	float grow = 0.6f;
 	float grow_vertical = 0.15f;
+	/*
+	 * The wall's plane is fitted to the depth readings of the widened window grown by
+	 * plane_support x its height above and below, with readings spread over at most
+	 * plane_max_relative_spread of their depth (a grazing wall's depth varies a lot).
+	 */
+	float plane_support = 1.0f;
+	float plane_max_relative_spread = 0.25f;
+	/*
+	 * The text line found in the frontal crop (TextLineFinder) is brought level and to
+	 * text_fraction of the crop's height, as the decoder's models are rendered: windows
+	 * often frame a sign's border or the wall around its word.
+	 */
+	bool frame_text_line = true;
+	float text_fraction = 0.75f;
 };
 
 /*
@@ -54,15 +69,20 @@ public:
 
 	std::uint64_t rectified() const { return rectified_; }
 	std::uint64_t unrectified() const { return unrectified_; }
+	std::uint64_t framed() const { return framed_; } /* rectified crops whose text line was framed */
 
 private:
+	/* Resamples `gray` through `map` (out pixel -> image pixel) into `out`. */
+	void sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat &out) const;
+
 	geometry::PinholeCamera rgb_;
 	geometry::WordPointEstimator points_;
 	RectifierConfig config_;
+	TextLineFinder lines_;
 	geometry::DepthImageView depth_;
 	cv::Mat buffer_;
 	cv::Matx33d toImage_ = cv::Matx33d::eye(); /* the last crop's homography, crop -> image */
-	std::uint64_t rectified_ = 0, unrectified_ = 0;
+	std::uint64_t rectified_ = 0, unrectified_ = 0, framed_ = 0;
 };
 
 } /* namespace wayword::textspot */
