@@ -241,6 +241,76 @@ TEST(TextMapper, AnotherWordOnAMappedSignIsAMisreading)
 	}
 }
 
+/*
+ * OUR and FOUR read on one new sign in the same frames: neither is mapped while they
+ * are tied; FOUR, read once more, is, and OUR is then a misreading of it.
+ */
+TEST(TextMapper, TwoTextsOnOneNewSignRaceToTheConfirmation)
+{
+	LoopWalk walk(4);
+	MapperConfig config = smallConfig();
+	TextMapper mapper(config);
+	int k = 60;
+	walkInto(mapper, walk, k);
+	const std::size_t before = mapper.landmarks().size();
+	const Eigen::Vector3d sign(9.0, -0.6, 1.5); /* no sign of the walk there */
+	/* One frame's readings, as the pipeline hands them over: one batch. */
+	auto read = [&](std::initializer_list<std::pair<const char *, int>> words) {
+		const Eigen::Isometry3d pose = mapper.framePose(static_cast<int>(mapper.frames().size()) - 1);
+		std::vector<WordObservation> batch;
+		for (const auto &[text, word] : words) {
+			WordObservation o;
+			o.timestamp = timeOf(k);
+			o.word = word;
+			o.text.assign(text);
+			o.has_point = true;
+			o.point_camera = pose.inverse() * sign + Eigen::Vector3d(word == 5 ? 0.02 : 0.0, 0.0, 0.0);
+			o.covariance = Eigen::Matrix3d::Identity() * 0.02 * 0.02;
+			batch.push_back(o);
+		}
+		ASSERT_TRUE(mapper.addObservations(batch));
+	};
+	for (int i = 0; i < config.confirm_observations + 1; ++i, ++k) {
+		ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+		read({{"FOUR", 1}, {"OUR", 5}});
+	}
+	EXPECT_EQ(mapper.landmarks().size(), before) << "tied: neither is mapped";
+	EXPECT_GE(mapper.stats().promotions_deferred, 4u);
+	ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+	read({{"FOUR", 1}});
+	++k;
+	ASSERT_EQ(mapper.landmarks().size(), before + 1);
+	EXPECT_EQ(mapper.landmarks().back().text.view(), "FOUR");
+	ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+	read({{"OUR", 5}});
+	EXPECT_EQ(mapper.landmarks().size(), before + 1) << "OUR on the mapped FOUR is a misreading";
+	EXPECT_GE(mapper.stats().candidates_excluded, 1u);
+
+	/* Without the radius both are mapped as they are confirmed. */
+	config.exclusion_radius = 0.0;
+	TextMapper open(config);
+	k = 60;
+	walkInto(open, walk, k);
+	ASSERT_TRUE(open.addFrame(timeOf(k), walk.vio(k)));
+	for (int i = 0; i < config.confirm_observations; ++i, ++k) {
+		if (i > 0) {
+			ASSERT_TRUE(open.addFrame(timeOf(k), walk.vio(k)));
+		}
+		std::vector<WordObservation> batch(2);
+		for (int w = 0; w < 2; ++w) {
+			batch[static_cast<std::size_t>(w)].timestamp = timeOf(k);
+			batch[static_cast<std::size_t>(w)].word = w == 0 ? 1 : 5;
+			batch[static_cast<std::size_t>(w)].text.assign(w == 0 ? "FOUR" : "OUR");
+			batch[static_cast<std::size_t>(w)].has_point = true;
+			batch[static_cast<std::size_t>(w)].point_camera = open.framePose(static_cast<int>(open.frames().size()) - 1).inverse() * sign;
+			batch[static_cast<std::size_t>(w)].covariance = Eigen::Matrix3d::Identity() * 0.02 * 0.02;
+		}
+		ASSERT_TRUE(open.addObservations(batch));
+	}
+	EXPECT_EQ(open.landmarks().size(), before + 2);
+	EXPECT_EQ(open.stats().promotions_deferred, 0u);
+}
+
 TEST(TextMapper, LateAndUnknownObservations)
 {
 	LoopWalk walk(5);

@@ -159,7 +159,42 @@ Status TextMapper::addObservations(std::span<const WordObservation> observations
 		if (!status && first)
 			first = std::move(status);
 	}
+	Status promoted = promoteConfirmed();
+	if (!promoted && first)
+		first = std::move(promoted);
 	return first;
+}
+
+Status TextMapper::promoteConfirmed()
+{
+	/*
+	 * After a whole frame's readings: two texts read on one sign (OUR inside FOUR, often
+	 * in the same frames) race to the confirmation. Neither is mapped while another
+	 * text has been read at least as often at the same place; the one that pulls ahead
+	 * is, and the other is then a misreading of a mapped sign (promote() excludes it).
+	 */
+	for (Candidate &candidate : candidates_)
+		candidate.deferred = false;
+	for (;;) {
+		Candidate *next = nullptr;
+		for (Candidate &candidate : candidates_)
+			if (candidate.live && !candidate.deferred && candidate.count >= config_.confirm_observations && (!next || candidate.count > next->count))
+				next = &candidate;
+		if (!next)
+			return Status::ok();
+		const Eigen::Vector3d at = next->sum_world / next->count;
+		bool tied = false;
+		for (const Candidate &other : candidates_)
+			tied = tied || (&other != next && other.live && other.count >= next->count &&
+					!sameText(other.word, other.text.view(), next->word, next->text.view()) &&
+					(other.sum_world / other.count - at).norm() < config_.exclusion_radius);
+		if (tied) {
+			next->deferred = true; /* until the next frame's readings */
+			++stats_.promotions_deferred;
+			continue;
+		}
+		WAYWORD_RETURN_IF_ERROR(promote(*next));
+	}
 }
 
 Status TextMapper::observe(const WordObservation &observation)
@@ -262,8 +297,6 @@ Status TextMapper::observe(const WordObservation &observation)
 	++join->count;
 	join->last_seen = observation.timestamp;
 	join->last_frame = observation.timestamp;
-	if (join->count >= config_.confirm_observations)
-		return promote(*join);
 	return Status::ok();
 }
 
@@ -321,12 +354,22 @@ Status TextMapper::promote(Candidate &candidate)
 {
 	candidate.live = false;
 	const Eigen::Vector3d at = candidate.sum_world / candidate.count;
-	for (const TextLandmark &landmark : landmarks_)
-		if (landmark.observations > candidate.count && !sameText(candidate.word, candidate.text.view(), landmark.word, landmark.text.view()) &&
-		    (landmarkPosition(landmark.id) - at).norm() < config_.exclusion_radius) {
+	/*
+	 * Near a landmark of another text read more often: within exclusion_radius of it, or
+	 * (a sign passed again before the loop is closed, the pose drifted) its latest
+	 * reading inside that landmark's gate, which holds the drift.
+	 */
+	const Measurement &latest = candidate.pending[std::min(candidate.count, kMaxPending) - 1];
+	for (const TextLandmark &landmark : landmarks_) {
+		if (landmark.observations <= candidate.count || sameText(candidate.word, candidate.text.view(), landmark.word, landmark.text.view()))
+			continue;
+		double mahalanobis2 = 0.0;
+		if ((landmarkPosition(landmark.id) - at).norm() < config_.exclusion_radius ||
+		    (config_.exclusion_radius > 0.0 && gate(landmark.id, latest, mahalanobis2))) {
 			++stats_.candidates_excluded;
 			return Status::ok();
 		}
+	}
 	if (landmarks_.full()) {
 		++stats_.landmarks_over_capacity;
 		return makeError(StatusCode::kResourceExhausted, "mapper.max_landmarks (", config_.max_landmarks, ") is full");

@@ -115,6 +115,7 @@ struct MapperStats {
 	std::uint64_t candidates_expired = 0;    /* never confirmed: false positives, mostly */
 	std::uint64_t candidates_evicted = 0;    /* pushed out by a full candidate pool */
 	std::uint64_t candidates_excluded = 0;   /* on a landmark of another text read more often: a misreading */
+	std::uint64_t promotions_deferred = 0;   /* confirmed, but another text read as often at the same place */
 	std::uint64_t vio_jumps = 0;             /* steps or gaps beyond the noise model's limits */
 	std::uint64_t frames_over_capacity = 0;
 	std::uint64_t landmarks_over_capacity = 0;
@@ -199,6 +200,7 @@ private:
 		int count = 0;
 		Timestamp last_seen = 0;
 		Timestamp last_frame = -1;
+		bool deferred = false; /* tied with another text at its place in this round of promotions */
 		Measurement pending[kMaxPending];
 	};
 
@@ -208,6 +210,8 @@ private:
 	Status addMeasurement(int landmark, const Measurement &measurement);
 	bool gate(int landmark, const Measurement &measurement, double &mahalanobis2) const;
 	Status promote(Candidate &candidate);
+	/* Maps the confirmed candidates of the frame's readings, the most read first. */
+	Status promoteConfirmed();
 	void log(const Measurement &measurement, int landmark, AssociationOutcome outcome, double mahalanobis2);
 	void markChanged(int landmark);
 
