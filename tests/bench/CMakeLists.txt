@@ -42,6 +42,10 @@ if(TARGET opencv_text AND WAYWORD_BENCH_TESSERACT_FOUND)
   add_executable(bench_textspot_peers bench_textspot_peers.cpp)
   target_link_libraries(bench_textspot_peers PRIVATE wayword::textspot opencv_core opencv_imgproc opencv_imgcodecs opencv_text
                         PkgConfig::WAYWORD_BENCH_TESSERACT)
+  if(TARGET wayword::pipeline)
+    target_link_libraries(bench_textspot_peers PRIVATE wayword::pipeline)
+    target_compile_definitions(bench_textspot_peers PRIVATE WAYWORD_BENCH_RECTIFY)
+  endif()
   wayword_set_warnings(bench_textspot_peers)
 endif()
 

@@ -321,8 +321,9 @@ int main(int argc, char **argv)
 		    spotter.junctionTimer().summary().median_ms, median(nKeypoints), median(nJunctions));
 	std::printf("| word windows (C1, C2, C3, ring) + NMS | %.2f | %.0f windows, %.0f candidates, %.0f proposals |\n",
 		    spotter.proposalTimer().summary().median_ms, median(nWindows), median(nCandidates), median(nProposals));
-	std::printf("| decoder on every proposal | %.2f | %.1f accepted words per frame |\n",
-		    spotter.decodeTimer().summary().median_ms, processed ? static_cast<double>(detections) / processed : 0.0);
+	std::printf("| decoder on every proposal | %.2f | %.1f accepted words per frame (%.1f rectified windows a frame not decoded: no text line) |\n",
+		    spotter.decodeTimer().summary().median_ms, processed ? static_cast<double>(detections) / processed : 0.0,
+		    processed ? static_cast<double>(spotter.windowsWithoutLine()) / processed : 0.0);
 	std::printf("end to end: precision %d / %d = %.3f, recall (words >= 24 px) %d / %d = %.3f\n", correctDetections, detections,
 		    detections ? static_cast<double>(correctDetections) / detections : 0.0, wordsFound, wordTruths,
 		    wordTruths ? static_cast<double>(wordsFound) / wordTruths : 0.0);

@@ -9,7 +9,7 @@
 // The peers are slow (seconds a frame), so the default is a handful of frames spread
 // over the session. Usage:
 //   bench_textspot_peers SESSION_DIR --classifiers DIR [--frames N] [--every K]
-//                        [--models FILE] [--accept S] [--short S]
+//                        [--models FILE] [--accept S] [--short S] [--rectify 0|1]
 // DIR holds trained_classifierNM1.xml and trained_classifierNM2.xml
 // (../shared/data/scenetext/opencv_contrib_text_samples).
 
@@ -28,6 +28,11 @@
 #include <tesseract/baseapi.h>
 
 #include "session_truth.h"
+#ifdef WAYWORD_BENCH_RECTIFY
+#include <optional>
+
+#include "wayword/pipeline/replay_rectifier.h"
+#endif
 #include "wayword/textspot/tesseract_decoder.h"
 #include "wayword/textspot/text_spotter.h"
 
@@ -100,7 +105,7 @@ int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
 		std::fprintf(stderr, "usage: bench_textspot_peers SESSION_DIR --classifiers DIR [--frames N] [--every K] [--models FILE] "
-				     "[--accept S] [--short S]\n");
+				     "[--accept S] [--short S] [--rectify 0|1]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -130,6 +135,22 @@ int main(int argc, char **argv)
 			std::fprintf(stderr, "bench_textspot_peers: %s\n", loaded.toString().c_str());
 			return 1;
 		}
+#ifdef WAYWORD_BENCH_RECTIFY
+	/* Our spotter as the pipeline runs it: windows rectified onto their wall from the depth frames (--rectify 0: as they are). */
+	const char *rectifyArg = argument(argc, argv, "--rectify");
+	const bool rectify = !rectifyArg || std::string(rectifyArg) != "0";
+	std::optional<hal::ReplayDataset> dataset;
+	std::unique_ptr<pipeline::ReplayRectifier> walls;
+	if (rectify) {
+		Expected<hal::ReplayDataset> opened = hal::ReplayDataset::open(dir);
+		if (!opened || opened->rgb().size() != session.rgb.size()) {
+			std::fprintf(stderr, "bench_textspot_peers: %s\n", opened ? "rgb.txt lists differ" : opened.status().toString().c_str());
+			return 1;
+		}
+		dataset.emplace(std::move(*opened));
+		walls = std::make_unique<pipeline::ReplayRectifier>(*dataset, true);
+	}
+#endif
 	Expected<std::unique_ptr<TesseractDecoder>> boxReader = TesseractDecoder::create(lexicon);
 	tesseract::TessBaseAPI page;
 	if (!boxReader || page.Init(nullptr, "eng", tesseract::OEM_LSTM_ONLY) != 0) {
@@ -157,12 +178,27 @@ int main(int argc, char **argv)
 		cv::Mat gray;
 		cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
 
+#ifdef WAYWORD_BENCH_RECTIFY
+		/* The depth frame is read before the clock starts, as the pipeline has it in memory. */
+		textspot::WallRectifier *wall = walls ? walls->at(dataset->rgb()[f].timestamp) : nullptr;
+		auto start = std::chrono::steady_clock::now();
+		if (wall)
+			spotter.spot(gray, wall);
+		else
+			spotter.spot(gray);
+#else
 		auto start = std::chrono::steady_clock::now();
 		spotter.spot(gray);
+#endif
 		ours.ms.push_back(millisecondsSince(start));
 		std::vector<Word> words;
-		for (const Detection &d : spotter.detections())
-			words.push_back({d.word, {d.quad[0], d.quad[1], d.quad[2] - d.quad[0], d.quad[7] - d.quad[1]}});
+		for (const Detection &d : spotter.detections()) {
+			/* The quad's bounds (a perspective quad where the word was searched on its wall). */
+			const auto &q = d.quad;
+			const float x0 = std::min({q[0], q[2], q[4], q[6]}), x1 = std::max({q[0], q[2], q[4], q[6]});
+			const float y0 = std::min({q[1], q[3], q[5], q[7]}), y1 = std::max({q[1], q[3], q[5], q[7]});
+			words.push_back({d.word, {x0, y0, x1 - x0, y1 - y0}});
+		}
 		ours.score(words, truth, lexicon);
 
 		/* OpenCV's text-detection sample: NM channels and their inverses, NM1 then NM2 on each, grouped. */

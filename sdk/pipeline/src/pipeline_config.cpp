@@ -70,7 +70,7 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"mapper", "gate_chi2", &m.gate_chi2, 1e-6, kInf, "Mahalanobis gate of an association (chi2, 3 dof)"},
 		{"mapper", "max_association_distance", &m.max_association_distance, 0, kInf, "m: landmarks further away are not tested"},
 		{"mapper", "candidate_radius", &m.candidate_radius, 0, kInf, "m: repeated readings of a new word within this join it"},
-		{"mapper", "exclusion_radius", &m.exclusion_radius, 0, kInf, "m: a new word this near a landmark of another text read more often is a misreading"},
+		{"mapper", "exclusion_radius", &m.exclusion_radius, 0, kInf, "m: a new word this near (or in the gate of) a landmark of another text read more often is a misreading; 0: off"},
 		{"mapper", "candidate_timeout", &m.candidate_timeout, 0, kInf, "s: an unconfirmed word not seen again is dropped"},
 		{"mapper", "confirm_observations", &m.confirm_observations, 1, 8, "readings before a word becomes a landmark"},
 		{"mapper", "loop_closure_gap", &m.loop_closure_gap, 0, kInf, "s unseen after which a re-reading counts as a loop closure"},

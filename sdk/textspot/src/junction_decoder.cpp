@@ -452,11 +452,11 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 	float best = -1.0f;
 	/* The mean model's cosine with the placement [x, x + span), or -1 where ink just beside it refuses the placement. */
 	auto scoreAt = [&](int x, int span, int beside) {
-		/* A word ends where the ink does: a placement with letters just beside it is part of a longer word (OUR in FOUR). */
 		const int junctions = junctionsIn(x, x + span);
 		/* Too little ink for the word: verdict() would refuse it anyway. */
 		if (static_cast<float>(junctions) < config_.min_junctions_per_letter * static_cast<float>(letters))
 			return -1.0f;
+		/* A word ends where the ink does: a placement with letters just beside it is part of a longer word (OUR in FOUR). */
 		const float inside = static_cast<float>(junctions) / static_cast<float>(span);
 		const float outside = static_cast<float>(std::max(junctionsIn(x - beside, x), junctionsIn(x + span, x + span + beside))) / static_cast<float>(beside);
 		if (outside > config_.search_boundary_density * inside)

@@ -93,6 +93,7 @@ bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat
 	out = buffer_(cv::Rect(0, 0, width, config_.height));
 	sample(gray, map, out);
 	toImage_ = map;
+	lastWithoutLine_ = config_.frame_text_line;
 	/* The text line framed: its band brought to text_fraction of the height, level, in a second pass from the image. */
 	TextLine line;
 	if (config_.frame_text_line && lines_.find(out, line)) {
@@ -106,6 +107,7 @@ bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat
 		sample(gray, map, out);
 		toImage_ = map;
 		++framed_;
+		lastWithoutLine_ = false;
 	}
 	++rectified_;
 	return true;

@@ -43,8 +43,10 @@ struct MapperConfig {
 	double candidate_radius = 0.5;     /* m: a repeated reading of a new word within this joins it */
 	/*
 	 * m: two signs are never this close, so a candidate of another text this near a
-	 * landmark read more often is a misreading of that sign (OUR read inside FOUR) and
-	 * is not mapped. 0: off.
+	 * landmark read more often, or with its latest reading inside that landmark's gate
+	 * (the pose drifted since), is a misreading of that sign (OUR read inside FOUR) and
+	 * is not mapped; two texts confirmed this close in one frame wait until one is read
+	 * more often. 0: all of it off.
 	 */
 	double exclusion_radius = 0.1;
 	double candidate_timeout = 10.0;   /* s: a candidate not seen again for this long is dropped */

@@ -179,9 +179,6 @@ private:
 	std::vector<std::int32_t> columnSums_; /* (max_width + 1) x kColumnFeatures prefix sums over columns */
 	std::vector<Descriptor> means_;        /* per word */
 	std::vector<float> meanScratch_;
-	static constexpr std::uint8_t kExtendsLeft = 1, kExtendsRight = 2;
-	std::vector<std::uint8_t> extends_;
- /* per word: the sides a longer lexicon word holding it goes on */
 	std::vector<float> rows_;    /* the crop resampled vertically (height x kMaxCropWidth), before the horizontal pass */
 	int sourceWidth_ = 0;
 	int width_ = 0;

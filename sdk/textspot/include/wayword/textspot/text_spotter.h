@@ -35,6 +35,8 @@ struct SpotterConfig {
 	ProposalConfig proposals;
 	DecoderConfig decoder;
 	int max_detections = 32;
+	/* Rectified windows whose frontal crop holds no text line (WallRectifier) are not decoded. */
+	bool skip_without_text_line = true;
 };
 
 /*
@@ -84,6 +86,7 @@ public:
 	const StageTimer &proposalTimer() const { return proposalTimer_; }
 	const StageTimer &decodeTimer() const { return decodeTimer_; }
 	std::uint64_t dropped() const { return dropped_; } /* accepted words over max_detections */
+	std::uint64_t windowsWithoutLine() const { return withoutLine_; } /* rectified windows not decoded: no text line */
 
 private:
 	SpotterConfig config_;
@@ -100,6 +103,7 @@ private:
 	std::vector<Detection> detections_;
 	std::size_t count_ = 0;
 	std::uint64_t dropped_ = 0;
+	std::uint64_t withoutLine_ = 0;
 	StageTimer junctionTimer_{"junctions", 4096}, proposalTimer_{"proposals", 4096}, decodeTimer_{"decode", 4096};
 };
 

@@ -70,6 +70,8 @@ public:
 	std::uint64_t rectified() const { return rectified_; }
 	std::uint64_t unrectified() const { return unrectified_; }
 	std::uint64_t framed() const { return framed_; } /* rectified crops whose text line was framed */
+	/* The last rectified crop was looked at for a text line and held none (framing on). */
+	bool lastWithoutLine() const { return lastWithoutLine_; }
 
 private:
 	/* Resamples `gray` through `map` (out pixel -> image pixel) into `out`. */
@@ -83,6 +85,7 @@ private:
 	cv::Mat buffer_;
 	cv::Matx33d toImage_ = cv::Matx33d::eye(); /* the last crop's homography, crop -> image */
 	std::uint64_t rectified_ = 0, unrectified_ = 0, framed_ = 0;
+	bool lastWithoutLine_ = false;
 };
 
 } /* namespace wayword::textspot */
