@@ -4,7 +4,7 @@
 //   bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR]
 // It prints a Table I of our own (time and counts per stage) and the recall at 50 %
 // overlap for lexicon words at least 24 px tall. `--why 1` (with --rectify 1) adds
-// where each true word seen at more than half its width was lost, and lists the false
+// where each true word was lost (seen at half its width or more, and at less), and lists the false
 // detections; with BENCH_WHY_DIR=DIR set it also writes the crops of both there.
 
 #include <algorithm>
@@ -124,11 +124,11 @@ int main(int argc, char **argv)
 		rectify = rectify || (std::string(argv[i]) == "--rectify" && std::string(argv[i + 1]) == "1");
 		why = why || (std::string(argv[i]) == "--why" && std::string(argv[i + 1]) == "1");
 	}
-	/* Where each true word >= 24 px seen at >= half its width was lost (--why 1). */
+	/* Where each true word >= 24 px was lost (--why 1), seen at half its width or more and at less. */
 	enum Loss { kNoWindow, kNotRectified, kWrongWord, kBelowAccept, kMisplaced, kRead, kLosses };
 	const char *lossNames[kLosses] = {"no window overlaps it by half", "window not rectified (no wall)", "decoded as another word or nothing placed",
 					  "its word best but rejected (score, margin, evidence)", "read, but the found quad overlaps it by less than half", "read"};
-	int losses[kLosses] = {};
+	int losses[2][kLosses] = {}; /* [0]: seen at >= half their width, [1]: less */
 #ifdef WAYWORD_BENCH_RECTIFY
 	/* Windows rectified onto their wall from the depth frames, as the pipeline decodes them. */
 	std::optional<wayword::hal::ReplayDataset> dataset;
@@ -223,7 +223,7 @@ int main(int argc, char **argv)
 		/* Each window overlapping the word by half decoded again, the best outcome kept. */
 		for (const Truth &t : why ? truth[rgb[f].first] : std::vector<Truth>{}) {
 			const auto word = std::find(lexicon.begin(), lexicon.end(), t.text);
-			if (t.height < 24.0f || session.widthShown(t) < 0.5f || word == lexicon.end())
+			if (t.height < 24.0f || word == lexicon.end())
 				continue;
 			const int index = static_cast<int>(word - lexicon.begin());
 			bool read = false;
@@ -246,7 +246,7 @@ int main(int argc, char **argv)
 					cv::imwrite(name, crop);
 				}
 			}
-			++losses[read ? kRead : outcome];
+			++losses[session.widthShown(t) < 0.5f][read ? kRead : outcome];
 		}
 #endif
 		for (const Truth &t : truth[rgb[f].first]) {
@@ -338,9 +338,9 @@ int main(int argc, char **argv)
 					    static_cast<double>(oracleBox[b]) / oracleWords[b], static_cast<double>(oracleQuad[b]) / oracleWords[b]);
 	}
 	if (why) {
-		std::printf("| where true words >= 24 px seen at >= half their width went (best window outcome) | words |\n|---|---|\n");
+		std::printf("| where true words >= 24 px went (best window outcome) | seen at >= half their width | at less |\n|---|---|---|\n");
 		for (int l = 0; l < kLosses; ++l)
-			std::printf("| %s | %d |\n", lossNames[l], losses[l]);
+			std::printf("| %s | %d | %d |\n", lossNames[l], losses[0][l], losses[1][l]);
 	}
 	std::printf("proposal recall at IoU >= 0.5, words >= 24 px: %d / %d = %.3f\n", found, truths,
 		    truths ? static_cast<double>(found) / truths : 0.0);
