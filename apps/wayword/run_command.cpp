@@ -323,7 +323,7 @@ int runCommand(const std::vector<std::string> &args)
 		{"loop_closures", ms.loop_closures}, {"rejected_associations", ms.rejected_associations},
 		{"duplicate_in_frame", ms.duplicate_in_frame}, {"candidates_created", ms.candidates_created},
 		{"candidates_promoted", ms.candidates_promoted}, {"candidates_expired", ms.candidates_expired},
-		{"candidates_evicted", ms.candidates_evicted}, {"candidates_excluded", ms.candidates_excluded}, {"promotions_deferred", ms.promotions_deferred}, {"landmarks", mapper.landmarks().size()}, {"vio_jumps", ms.vio_jumps},
+		{"candidates_evicted", ms.candidates_evicted}, {"candidates_excluded", ms.candidates_excluded}, {"promotions_deferred", ms.promotions_deferred}, {"candidate_readings_dropped", ms.candidate_readings_dropped}, {"landmarks", mapper.landmarks().size()}, {"vio_jumps", ms.vio_jumps},
 		{"frames_over_capacity", ms.frames_over_capacity}, {"landmarks_over_capacity", ms.landmarks_over_capacity},
 		{"log_over_capacity", ms.log_over_capacity}, {"smoother_errors", ms.smoother_errors},
 		{"smoother_rejected_factors", mapper.smoother().stats().rejected_factors},

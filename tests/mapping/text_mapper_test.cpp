@@ -270,7 +270,8 @@ TEST(TextMapper, TwoTextsOnOneNewSignRaceToTheConfirmation)
 		}
 		ASSERT_TRUE(mapper.addObservations(batch));
 	};
-	for (int i = 0; i < config.confirm_observations + 1; ++i, ++k) {
+	/* Tied for ten frames: more readings than a candidate keeps (8). */
+	for (int i = 0; i < 10; ++i, ++k) {
 		ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
 		read({{"FOUR", 1}, {"OUR", 5}});
 	}
@@ -281,6 +282,8 @@ TEST(TextMapper, TwoTextsOnOneNewSignRaceToTheConfirmation)
 	++k;
 	ASSERT_EQ(mapper.landmarks().size(), before + 1);
 	EXPECT_EQ(mapper.landmarks().back().text.view(), "FOUR");
+	EXPECT_EQ(mapper.landmarks().back().observations, 11) << "every reading counts, though 8 are kept";
+	EXPECT_EQ(mapper.stats().candidate_readings_dropped, 3u) << "the 3 not kept are counted";
 	ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
 	read({{"OUR", 5}});
 	EXPECT_EQ(mapper.landmarks().size(), before + 1) << "OUR on the mapped FOUR is a misreading";

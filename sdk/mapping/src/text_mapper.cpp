@@ -386,10 +386,14 @@ Status TextMapper::promote(Candidate &candidate)
 	(void)landmarks_.push_back(landmark);
 	++stats_.candidates_promoted;
 	const int pending = std::min(candidate.count, kMaxPending);
+	/* A candidate deferred for long (tied with another text) was read more often than it keeps readings. */
+	stats_.candidate_readings_dropped += static_cast<std::uint64_t>(candidate.count - pending);
 	for (int i = 0; i < pending; ++i) {
 		WAYWORD_RETURN_IF_ERROR(addMeasurement(landmark.id, candidate.pending[i]));
 		log(candidate.pending[i], landmark.id, AssociationOutcome::kPromoted, 0.0);
 	}
+	/* The sign was read that often, whatever was kept: what "read more often" compares. */
+	landmarks_[static_cast<std::size_t>(landmark.id)].observations += candidate.count - pending;
 	return Status::ok();
 }
 

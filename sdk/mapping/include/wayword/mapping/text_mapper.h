@@ -65,7 +65,7 @@ struct TextLandmark {
 	int word = -1;
 	WordText text;
 	int variable = -1;            /* the Point3 in the smoother */
-	int observations = 0;
+	int observations = 0;         /* times read (a candidate keeps at most its first 8 readings as factors) */
 	Timestamp first_seen = 0;
 	Timestamp last_seen = 0;
 	int loop_closures = 0;
@@ -118,6 +118,7 @@ struct MapperStats {
 	std::uint64_t candidates_evicted = 0;    /* pushed out by a full candidate pool */
 	std::uint64_t candidates_excluded = 0;   /* on a landmark of another text read more often: a misreading */
 	std::uint64_t promotions_deferred = 0;   /* confirmed, but another text read as often at the same place */
+	std::uint64_t candidate_readings_dropped = 0; /* readings of a promoted candidate beyond the ones it keeps (kMaxPending) */
 	std::uint64_t vio_jumps = 0;             /* steps or gaps beyond the noise model's limits */
 	std::uint64_t frames_over_capacity = 0;
 	std::uint64_t landmarks_over_capacity = 0;

@@ -45,12 +45,15 @@ struct RectifierConfig {
  * corners are cast onto it, and the footprint's bounding rectangle in the wall's own
  * axes (vertical: the image's up, projected onto the wall) is resampled by one
  * homography. A sign seen at 60 degrees then reads like one seen head-on: no
- * foreshortening, no perspective taper. Where no wall is found (no depth, an edge,
- * a strip of readings) the window is used as it is.
+ * foreshortening, no perspective taper. The frontal crop is then framed on the line
+ * of text in it (TextLineFinder): a second homography from the image makes the line
+ * level and three quarters of the crop's height, whatever border or wall the window
+ * took in and however the phone was rolled. Where no wall is found (no depth, an
+ * edge, a strip of readings) the window is used as it is.
  *
- * Memory: the estimator's scratch and one crop buffer, allocated in the constructor;
+ * Memory: the estimator's and line finder's scratch and one crop buffer, allocated in the constructor;
  * rectify() allocates nothing. Thread contract: thread-bound (the spotter thread).
- * Ownership: owns its estimator and buffer; the depth frame is borrowed per frame
+ * Ownership: owns its estimator, line finder and buffer; the depth frame is borrowed per frame
  * (setDepth) and must outlive the spot() that uses it.
  */
 class WallRectifier
