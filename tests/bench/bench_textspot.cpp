@@ -23,10 +23,7 @@
 
 #include "session_truth.h"
 #ifdef WAYWORD_BENCH_RECTIFY
-#include <memory>
-#include <optional>
-
-#include "wayword/pipeline/replay_rectifier.h"
+#include "session_walls.h"
 #endif
 #include "wayword/textspot/junction_detector.h"
 #include "wayword/textspot/text_spotter.h"
@@ -47,10 +44,8 @@ float iou(const Proposal &p, const Truth &t)
 /* A detection's quad (a perspective quad where the word was searched on its wall) as its bounding box. */
 Proposal boundsOf(const Detection &d)
 {
-	const auto &q = d.quad;
-	const float x0 = std::min({q[0], q[2], q[4], q[6]}), x1 = std::max({q[0], q[2], q[4], q[6]});
-	const float y0 = std::min({q[1], q[3], q[5], q[7]}), y1 = std::max({q[1], q[3], q[5], q[7]});
-	return Proposal{x0, y0, x1 - x0, y1 - y0, d.word, d.score};
+	const wayword::bench::Box b = wayword::bench::quadBounds(d.quad);
+	return Proposal{b.x, b.y, b.width, b.height, d.word, d.score};
 }
 
 } /* namespace */
@@ -131,17 +126,12 @@ int main(int argc, char **argv)
 	int losses[2][kLosses] = {}; /* [0]: seen at >= half their width, [1]: less */
 #ifdef WAYWORD_BENCH_RECTIFY
 	/* Windows rectified onto their wall from the depth frames, as the pipeline decodes them. */
-	std::optional<wayword::hal::ReplayDataset> dataset;
-	std::unique_ptr<wayword::pipeline::ReplayRectifier> walls;
-	if (rectify) {
-		wayword::Expected<wayword::hal::ReplayDataset> opened = wayword::hal::ReplayDataset::open(dir);
-		if (!opened || opened->rgb().size() != rgb.size()) {
-			std::fprintf(stderr, "bench_textspot: --rectify: %s\n", opened ? "rgb.txt lists differ" : opened.status().toString().c_str());
+	wayword::bench::SessionWalls walls;
+	if (rectify)
+		if (const std::string failed = walls.open(dir, rgb.size()); !failed.empty()) {
+			std::fprintf(stderr, "bench_textspot: --rectify: %s\n", failed.c_str());
 			return 1;
 		}
-		dataset.emplace(std::move(*opened));
-		walls = std::make_unique<wayword::pipeline::ReplayRectifier>(*dataset, true);
-	}
 #else
 	if (rectify) {
 		std::fprintf(stderr, "bench_textspot: --rectify needs the pipeline library in this build\n");
@@ -162,7 +152,7 @@ int main(int argc, char **argv)
 		const GrayView view{gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
 		(void)view;
 #ifdef WAYWORD_BENCH_RECTIFY
-		WallRectifier *wall = walls ? walls->at(dataset->rgb()[f].timestamp) : nullptr;
+		WallRectifier *wall = walls.at(f);
 		if (wall)
 			spotter.spot(gray, wall);
 		else

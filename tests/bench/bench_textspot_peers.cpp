@@ -29,9 +29,7 @@
 
 #include "session_truth.h"
 #ifdef WAYWORD_BENCH_RECTIFY
-#include <optional>
-
-#include "wayword/pipeline/replay_rectifier.h"
+#include "session_walls.h"
 #endif
 #include "wayword/textspot/tesseract_decoder.h"
 #include "wayword/textspot/text_spotter.h"
@@ -139,17 +137,12 @@ int main(int argc, char **argv)
 	/* Our spotter as the pipeline runs it: windows rectified onto their wall from the depth frames (--rectify 0: as they are). */
 	const char *rectifyArg = argument(argc, argv, "--rectify");
 	const bool rectify = !rectifyArg || std::string(rectifyArg) != "0";
-	std::optional<hal::ReplayDataset> dataset;
-	std::unique_ptr<pipeline::ReplayRectifier> walls;
-	if (rectify) {
-		Expected<hal::ReplayDataset> opened = hal::ReplayDataset::open(dir);
-		if (!opened || opened->rgb().size() != session.rgb.size()) {
-			std::fprintf(stderr, "bench_textspot_peers: %s\n", opened ? "rgb.txt lists differ" : opened.status().toString().c_str());
+	bench::SessionWalls walls;
+	if (rectify)
+		if (const std::string failed = walls.open(dir, session.rgb.size()); !failed.empty()) {
+			std::fprintf(stderr, "bench_textspot_peers: %s\n", failed.c_str());
 			return 1;
 		}
-		dataset.emplace(std::move(*opened));
-		walls = std::make_unique<pipeline::ReplayRectifier>(*dataset, true);
-	}
 #endif
 	Expected<std::unique_ptr<TesseractDecoder>> boxReader = TesseractDecoder::create(lexicon);
 	tesseract::TessBaseAPI page;
@@ -180,7 +173,7 @@ int main(int argc, char **argv)
 
 #ifdef WAYWORD_BENCH_RECTIFY
 		/* The depth frame is read before the clock starts, as the pipeline has it in memory. */
-		textspot::WallRectifier *wall = walls ? walls->at(dataset->rgb()[f].timestamp) : nullptr;
+		textspot::WallRectifier *wall = walls.at(f);
 		auto start = std::chrono::steady_clock::now();
 		if (wall)
 			spotter.spot(gray, wall);
@@ -192,13 +185,8 @@ int main(int argc, char **argv)
 #endif
 		ours.ms.push_back(millisecondsSince(start));
 		std::vector<Word> words;
-		for (const Detection &d : spotter.detections()) {
-			/* The quad's bounds (a perspective quad where the word was searched on its wall). */
-			const auto &q = d.quad;
-			const float x0 = std::min({q[0], q[2], q[4], q[6]}), x1 = std::max({q[0], q[2], q[4], q[6]});
-			const float y0 = std::min({q[1], q[3], q[5], q[7]}), y1 = std::max({q[1], q[3], q[5], q[7]});
-			words.push_back({d.word, {x0, y0, x1 - x0, y1 - y0}});
-		}
+		for (const Detection &d : spotter.detections())
+			words.push_back({d.word, bench::quadBounds(d.quad)});
 		ours.score(words, truth, lexicon);
 
 		/* OpenCV's text-detection sample: NM channels and their inverses, NM1 then NM2 on each, grouped. */

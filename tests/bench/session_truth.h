@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -24,6 +25,14 @@ struct WordTruth {
 struct Box {
 	float x = 0, y = 0, width = 0, height = 0;
 };
+
+/* The bounding box of a detection's quad (u0 v0 .. u3 v3; a perspective quad where the word was searched on its wall). */
+inline Box quadBounds(const std::array<float, 8> &q)
+{
+	const float x0 = std::min({q[0], q[2], q[4], q[6]}), x1 = std::max({q[0], q[2], q[4], q[6]});
+	const float y0 = std::min({q[1], q[3], q[5], q[7]}), y1 = std::max({q[1], q[3], q[5], q[7]});
+	return {x0, y0, x1 - x0, y1 - y0};
+}
 
 struct SessionTruth {
 	std::vector<std::string> lexicon;

@@ -1,0 +1,42 @@
+// The walls of a recorded or simulated session for the text-spotter benchmarks: each
+// RGB frame's depth frame in a WallRectifier, so word windows are rectified onto their
+// wall as the pipeline decodes them. Needs the pipeline library (WAYWORD_BENCH_RECTIFY).
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "wayword/pipeline/replay_rectifier.h"
+
+namespace wayword::bench {
+
+class SessionWalls
+{
+public:
+	SessionWalls() = default;
+	SessionWalls(const SessionWalls &) = delete; /* the rectifier borrows the dataset */
+	SessionWalls &operator=(const SessionWalls &) = delete;
+
+	/* Opens `dir`, whose rgb.txt must list `rgbFrames` frames; an empty string when it did, else why not. */
+	std::string open(const std::string &dir, std::size_t rgbFrames)
+	{
+		Expected<hal::ReplayDataset> opened = hal::ReplayDataset::open(dir);
+		if (!opened)
+			return opened.status().toString();
+		if (opened->rgb().size() != rgbFrames)
+			return "rgb.txt lists differ";
+		dataset_.emplace(std::move(*opened));
+		walls_ = std::make_unique<pipeline::ReplayRectifier>(*dataset_, true);
+		return {};
+	}
+	/* The rectifier holding the depth frame of RGB frame `frame`; null when not opened. */
+	textspot::WallRectifier *at(std::size_t frame) { return walls_ ? walls_->at(dataset_->rgb()[frame].timestamp) : nullptr; }
+
+private:
+	std::optional<hal::ReplayDataset> dataset_;
+	std::unique_ptr<pipeline::ReplayRectifier> walls_;
+};
+
+} /* namespace wayword::bench */
