@@ -36,6 +36,7 @@ const std::vector<OptionSpec> kRunOptions = {
 	{"paced", nullptr, "replay at real time (as a live device would deliver) instead of as fast as possible"},
 	{"decoder", "NAME", "junction (default) or tesseract: overrides spotter.decoder"},
 	{"models", "FILE", "junction-decoder models from `wayword train`: overrides spotter.models"},
+	{"proposals", "SOURCE", "junctions (default), regions or both: word proposals from junction windows, extremal regions on the walls, or both; overrides spotter.proposals"},
 	{"no-publish", nullptr, "do not publish over DDS (default: pose, detections and map on rt/wayword/...)"},
 	{"prefix", "PREFIX", "DDS topic prefix (default rt/wayword)"},
 	{"quiet", nullptr, "no progress line"},
@@ -129,7 +130,7 @@ bool writeAssociations(const std::string &path, const mapping::TextMapper &mappe
 
 int runCommand(const std::vector<std::string> &args)
 {
-	static const char *kUsage = "SOURCE --out DIR [--config FILE] [--paced] [--decoder junction|tesseract]";
+	static const char *kUsage = "SOURCE --out DIR [--config FILE] [--paced] [--decoder junction|tesseract] [--proposals junctions|regions|both]";
 	static const char *kDescription =
 		"Runs text-SLAM on SOURCE, a replay directory or the simulated device ('sim:' or\n"
 		"'sim:seed=3,laps=2'): the spotter, mapper and publisher threads of the pipeline, the\n"
@@ -155,6 +156,8 @@ int runCommand(const std::vector<std::string> &args)
 		config.decoder = *decoder;
 	if (const auto models = line->value("models"))
 		config.models = *models;
+	if (const auto proposals = line->value("proposals"))
+		config.proposals = *proposals;
 	if (Status valid = pipeline::validatePipelineConfig(config); !valid) {
 		std::fprintf(stderr, "wayword run: %s\n", valid.toString().c_str());
 		return 2;
@@ -295,8 +298,8 @@ int runCommand(const std::vector<std::string> &args)
 		std::fprintf(stderr, "wayword run: cannot write into %s\n", out.c_str());
 		return 1;
 	}
-	std::fprintf(stats, "{\n  \"source\": \"%s\",\n  \"decoder\": \"%s\",\n  \"wall_seconds\": %.3f,\n  \"stream_seconds\": %.3f,\n",
-		     uri.c_str(), config.decoder.c_str(), s.wall_seconds, s.stream_seconds);
+	std::fprintf(stats, "{\n  \"source\": \"%s\",\n  \"decoder\": \"%s\",\n  \"proposals\": \"%s\",\n  \"wall_seconds\": %.3f,\n  \"stream_seconds\": %.3f,\n",
+		     uri.c_str(), config.decoder.c_str(), config.proposals.c_str(), s.wall_seconds, s.stream_seconds);
 	std::fprintf(stats, "  \"faster_than_real_time\": %.2f,\n  \"flow_control\": \"%s\",\n",
 		     s.wall_seconds > 0 ? s.stream_seconds / s.wall_seconds : 0.0, s.flow_blocking ? "block" : "drop");
 	std::fprintf(stats, "  \"stages\": {\n");

@@ -3,6 +3,7 @@
 # Eigen only; no OpenCV, no HAL.
 add_library(wayword_geometry
   src/pinhole_camera.cpp
+  src/surface_priors.cpp
   src/word_point.cpp)
 add_library(wayword::geometry ALIAS wayword_geometry)
 target_include_directories(wayword_geometry PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

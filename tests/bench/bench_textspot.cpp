@@ -53,7 +53,7 @@ Proposal boundsOf(const Detection &d)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -87,6 +87,19 @@ int main(int argc, char **argv)
 		if (key == "--accept") config.decoder.accept_score = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--margin") config.decoder.accept_margin = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--short") config.decoder.short_word_score = std::strtof(argv[i + 1], nullptr);
+		else if (key == "--proposals") {
+			const std::string v = argv[i + 1];
+			if (v != "junctions" && v != "regions" && v != "both") {
+				std::fprintf(stderr, "bench_textspot: --proposals: '%s' is not junctions, regions or both\n", v.c_str());
+				return 2;
+			}
+			config.source = v == "regions" ? ProposalSource::kRegions : v == "both" ? ProposalSource::kBoth : ProposalSource::kJunctions;
+		}
+#ifdef WAYWORD_HAVE_RECTIFIER
+		else if (key == "--regions-without-depth") config.regions.keep_without_depth = std::atoi(argv[i + 1]) != 0;
+		else if (key == "--regions-level") config.regions.level = std::atoi(argv[i + 1]);
+		else if (key == "--regions-contrast") config.regions.min_block_contrast = config.regions.regions.min_contrast = std::atoi(argv[i + 1]);
+#endif
 	}
 	TextSpotter spotter(lexicon, config);
 	bool oracle = false;
@@ -143,6 +156,7 @@ int main(int argc, char **argv)
 	int detections = 0, correctDetections = 0, wordTruths = 0, wordsFound = 0, readableTruths = 0, readableFound = 0;
 	std::vector<double> centreAcross, centreUp;
 	std::vector<double> nJunctions, nProposals, nWindows, nCandidates, nKeypoints;
+	std::vector<double> nRegionPixels, nRegions, nLetters, nRegionProposals, nPriorNormals;
 	int truths = 0, found = 0, processed = 0;
 	for (std::size_t f = 0; f < rgb.size() && processed < frames; f += static_cast<std::size_t>(every)) {
 		const cv::Mat gray = cv::imread(dir + "/" + rgb[f].second, cv::IMREAD_GRAYSCALE);
@@ -164,7 +178,15 @@ int main(int argc, char **argv)
 		nJunctions.push_back(static_cast<double>(detector.lastStats().junctions));
 		nWindows.push_back(static_cast<double>(proposer.lastStats().windows));
 		nCandidates.push_back(static_cast<double>(proposer.lastStats().candidates));
-		nProposals.push_back(static_cast<double>(proposer.proposals().size()));
+		nProposals.push_back(static_cast<double>(spotter.windows().size()));
+#ifdef WAYWORD_HAVE_RECTIFIER
+		if (const RegionProposer *regions = spotter.regions()) {
+			nRegionPixels.push_back(regions->lastStats().pixels);
+			nRegions.push_back(regions->lastStats().regions);
+			nLetters.push_back(regions->lastStats().on_surface);
+			nRegionProposals.push_back(regions->lastStats().proposals);
+		}
+#endif
 		/* End to end: a detection is right when it names a visible word it overlaps by half. */
 		for (const Detection &d : spotter.detections()) {
 			++detections;
@@ -220,7 +242,7 @@ int main(int argc, char **argv)
 			for (const Detection &d : spotter.detections())
 				read = read || (d.word == index && iou(boundsOf(d), t) >= 0.5f);
 			int outcome = kNoWindow;
-			for (const Proposal &p : read ? std::vector<Proposal>{} : proposer.proposals()) {
+			for (const Proposal &p : read ? std::span<const Proposal>{} : spotter.windows()) {
 				if (iou(p, t) < 0.5f)
 					continue;
 				bool rectified = false;
@@ -244,12 +266,12 @@ int main(int argc, char **argv)
 				continue;
 			++truths;
 			float best = 0.0f;
-			for (const Proposal &p : proposer.proposals())
+			for (const Proposal &p : spotter.windows())
 				best = std::max(best, iou(p, t));
 			found += best >= 0.5f;
 			/* Training data: the proposal windows that hit this word, as the decoder will see them. */
 			if (cropList.is_open())
-				for (const Proposal &p : proposer.proposals()) {
+				for (const Proposal &p : spotter.windows()) {
 					if (iou(p, t) < 0.5f)
 						continue;
 					const cv::Rect box = cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width),
@@ -296,11 +318,33 @@ int main(int argc, char **argv)
 			for (const Truth &t : truth[rgb[f].first])
 				cv::rectangle(out, cv::Rect(static_cast<int>(t.x0), static_cast<int>(t.y0), static_cast<int>(t.x1 - t.x0),
 							    static_cast<int>(t.y1 - t.y0)), cv::Scalar(0, 200, 255), 1);
-			for (const Proposal &p : proposer.proposals()) {
+#ifdef WAYWORD_HAVE_RECTIFIER
+			if (wall && spotter.regions()) {
+				/* Cells the depth frame shows as a floor, ceiling or slanted surface tinted red. */
+				const wayword::geometry::SurfacePriors &priors = wall->surfaces();
+				for (int y = 0; y < out.rows; ++y)
+					for (int x = 0; x < out.cols; ++x)
+						if (priors.at(static_cast<float>(x), static_cast<float>(y)).state == wayword::geometry::SurfaceCell::State::kOther)
+							out.at<cv::Vec3b>(y, x)[2] = static_cast<std::uint8_t>(std::min(255, out.at<cv::Vec3b>(y, x)[2] + 50));
+			}
+			if (const RegionProposer *regions = spotter.regions()) {
+				/* The searched pixels (walls with contrast) brightened in blue, the rest left grey. */
+				const GrayView mask = regions->mask();
+				const int k = 1 << regions->config().level;
+				for (int y = 0; y < out.rows; ++y)
+					for (int x = 0; x < out.cols; ++x)
+						if (x / k < mask.width && y / k < mask.height && mask.at(x / k, y / k))
+							out.at<cv::Vec3b>(y, x)[0] = static_cast<std::uint8_t>(std::min(255, out.at<cv::Vec3b>(y, x)[0] + 60));
+			}
+			if (const RegionProposer *regions = spotter.regions())
+				for (const ExtremalRegion &r : regions->letters())
+					cv::rectangle(out, cv::Rect(r.x0, r.y0, r.width(), r.height()), r.bright ? cv::Scalar(255, 255, 0) : cv::Scalar(255, 0, 255), 1);
+#endif
+			for (const Proposal &p : spotter.windows()) {
 				cv::rectangle(out, cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)),
 					      cv::Scalar(0, 255, 0), 2);
-				cv::putText(out, lexicon[static_cast<std::size_t>(p.word)], cv::Point(static_cast<int>(p.x), static_cast<int>(p.y) - 3),
-					    cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 255, 0), 1);
+				cv::putText(out, p.word >= 0 ? lexicon[static_cast<std::size_t>(p.word)] : std::string("region"),
+					    cv::Point(static_cast<int>(p.x), static_cast<int>(p.y) - 3), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 255, 0), 1);
 			}
 			cv::imwrite(debug + "/" + rgb[f].first + ".png", out);
 		}
@@ -311,6 +355,9 @@ int main(int argc, char **argv)
 		    spotter.junctionTimer().summary().median_ms, median(nKeypoints), median(nJunctions));
 	std::printf("| word windows (C1, C2, C3, ring) + NMS | %.2f | %.0f windows, %.0f candidates, %.0f proposals |\n",
 		    spotter.proposalTimer().summary().median_ms, median(nWindows), median(nCandidates), median(nProposals));
+	if (!nRegions.empty())
+		std::printf("| scene priors + extremal regions (both polarities) + fusion | %.2f | %.0f pixels on walls, %.0f letter-shaped regions, %.0f at a letter's size, %.0f proposals |\n",
+			    spotter.regionTimer().summary().median_ms, median(nRegionPixels), median(nRegions), median(nLetters), median(nRegionProposals));
 	std::printf("| decoder on every proposal | %.2f | %.1f accepted words per frame (%.1f rectified windows a frame not decoded: no text line) |\n",
 		    spotter.decodeTimer().summary().median_ms, processed ? static_cast<double>(detections) / processed : 0.0,
 		    processed ? static_cast<double>(spotter.windowsWithoutLine()) / processed : 0.0);

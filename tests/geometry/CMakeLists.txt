@@ -1,3 +1,3 @@
 wayword_add_gtest(geometry_test LABEL portable
-  SOURCES word_point_test.cpp
+  SOURCES surface_priors_test.cpp word_point_test.cpp
   LIBRARIES wayword::geometry)

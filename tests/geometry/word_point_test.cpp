@@ -6,34 +6,13 @@
 #include <Eigen/Eigenvalues>
 
 #include "allocation_counter.h"
+#include "test_cameras.h"
 #include "wayword/geometry/word_point.h"
 
 using namespace wayword::geometry;
+using namespace wayword::geometry::test_cameras;
 
 namespace {
-
-PinholeCamera rgbCamera()
-{
-	PinholeCamera c;
-	c.width = 1280, c.height = 720, c.fx = c.fy = 1040, c.cx = 639.5, c.cy = 359.5;
-	c.distortion = {0.04, -0.02, 0, 0, 0};
-	return c;
-}
-
-PinholeCamera depthCamera()
-{
-	PinholeCamera c;
-	c.width = 360, c.height = 180, c.fx = c.fy = 290, c.cx = 179.5, c.cy = 89.5;
-	return c;
-}
-
-/* The depth camera 3 cm to the left of the RGB camera. */
-Eigen::Isometry3d rgbFromDepth()
-{
-	Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-	T.translation() = Eigen::Vector3d(0.03, 0.0, 0.0);
-	return T;
-}
 
 /* A depth frame of the plane n.p = d (depth frame coordinates), 1 mm units. */
 std::vector<std::uint16_t> planeDepth(const Eigen::Vector3d &n, double d, const PinholeCamera &depth)

@@ -45,3 +45,33 @@ TEST(TextSpotter, RefusesFramesItWasNotSizedFor)
 	EXPECT_FALSE(spotter.spot(cv::Mat(800, 1400, CV_8UC1, cv::Scalar(128))));
 	EXPECT_FALSE(spotter.spot(cv::Mat(100, 100, CV_8UC3, cv::Scalar(128, 128, 128))));
 }
+
+#ifdef WAYWORD_HAVE_RECTIFIER
+/* Proposals from extremal regions (Algorithm 2) instead of junction windows: they find the signs and allocate nothing per frame. */
+TEST(TextSpotter, RegionProposalsFindSignsWithoutAllocating)
+{
+	std::vector<cv::Mat> frames;
+	cv::RNG rng(4);
+	for (int i = 0; i < 3; ++i) {
+		cv::Mat frame(720, 1280, CV_8UC1);
+		rng.fill(frame, cv::RNG::NORMAL, 190, 4);
+		cv::putText(frame, "SEVEN", cv::Point(200 + 9 * i, 300), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
+		cv::putText(frame, "YEARS", cv::Point(700, 520 - 5 * i), cv::FONT_HERSHEY_DUPLEX, 1.8, cv::Scalar(30), 4, cv::LINE_AA);
+		frames.push_back(frame);
+	}
+	textspot::SpotterConfig config;
+	config.source = textspot::ProposalSource::kRegions;
+	textspot::TextSpotter spotter({"SEVEN", "YEARS", "AGO"}, config);
+	ASSERT_NE(spotter.regions(), nullptr);
+	ASSERT_TRUE(spotter.spot(frames[0]));
+	std::uint64_t allocations = 0;
+	for (std::size_t i = 1; i < frames.size(); ++i) {
+		test::AllocationScope scope;
+		ASSERT_TRUE(spotter.spot(frames[i]));
+		allocations += scope.allocations();
+		EXPECT_GE(spotter.windows().size(), 2u);
+		EXPECT_EQ(spotter.junctions().lastStats().keypoints, 0u) << "no junctions on this path";
+	}
+	EXPECT_EQ(allocations, 0u);
+}
+#endif

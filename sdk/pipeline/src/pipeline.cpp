@@ -37,6 +37,8 @@ struct FrameJob {
 	hal::RgbFrame rgb;
 	hal::DepthFrame depth;
 	bool has_depth = false;
+	/* Gravity in the RGB camera frame from the latest VIO pose (the scene priors' vertical); the image's down before any. */
+	Eigen::Vector3d down_rgb = Eigen::Vector3d(0, 1, 0);
 	Timestamp entered = 0; /* wall clock when the source delivered it */
 };
 
@@ -124,7 +126,7 @@ struct Pipeline::Impl {
 	Status sourceError;
 
 	Impl(hal::Source &s, const PipelineConfig &config)
-		: source(s), spotter(s.info().lexicon, config.spotter),
+		: source(s), spotter(s.info().lexicon, spotterConfigOf(config)),
 		  points(cameraOf(s.info().calibration.rgb), cameraOf(s.info().calibration.depth),
 			 transformOf(s.info().calibration.T_rgb_depth), config.depth),
 		  rectifier(makeRectifier(s.info().calibration, config.depth)), rectify(config.rectify != 0), mapper(config.mapper), covariances(static_cast<std::size_t>(config.mapper.max_landmarks)),
@@ -279,6 +281,9 @@ Status Pipeline::run(Progress progress, void *context)
 					ticks[static_cast<std::size_t>(tickCount++)] = rgb->timestamp;
 				FrameJob job;
 				job.rgb = std::move(*rgb);
+				/* The VIO world is gravity-aligned, z up. */
+				if (haveVio)
+					job.down_rgb = vio.rotation().transpose() * Eigen::Vector3d(0, 0, -1);
 				job.entered = MonotonicClock::now();
 				pending = std::move(job);
 			} else if (auto *depth = std::get_if<hal::DepthFrame>(&sample)) {
@@ -330,6 +335,7 @@ Status Pipeline::run(Progress progress, void *context)
 					cv::Mat(rgb.height, rgb.width, CV_8UC1, rgb.buffer.data(), rgb.strideBytes()).copyTo(view);
 				StageTimer::Scope timed(spotTimer_);
 				m.rectifier.setDepth({job.has_depth ? job.depth.pixels() : nullptr, job.depth.width, job.depth.height, job.depth.scale});
+				m.rectifier.setDown(job.down_rgb);
 				ok = m.rectify ? m.spotter.spot(view, &m.rectifier) : m.spotter.spot(view);
 			}
 			if (!ok) {

@@ -42,6 +42,7 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"stages", "flow_control", &c.flow_control, 0, 0, "auto, block (replays wait for the spotter) or drop (oldest frame, counted)"},
 		{"spotter", "decoder", &c.decoder, 0, 0, "junction or tesseract"},
 		{"spotter", "models", &c.models, 0, 0, "junction-decoder models written by `wayword train` (empty: rendered faces only)"},
+		{"spotter", "proposals", &c.proposals, 0, 0, "junctions (windows, Algorithm 1), regions (extremal regions on walls, Algorithm 2) or both"},
 		{"spotter", "rectify", &c.rectify, 0, 1, "1: word windows rectified onto their wall (depth) before decoding"},
 		{"spotter", "max_detections", &t.max_detections, 1, 1024, "accepted words per frame at most"},
 		{"spotter", "max_proposals", &t.proposals.max_proposals, 1, 4096, "word windows decoded per frame at most"},
@@ -116,9 +117,20 @@ Status validatePipelineConfig(const PipelineConfig &config)
 	}
 	if (config.decoder != "junction" && config.decoder != "tesseract")
 		return makeError(StatusCode::kInvalidArgument, "spotter.decoder: '", config.decoder, "' is not junction or tesseract");
+	if (config.proposals != "junctions" && config.proposals != "regions" && config.proposals != "both")
+		return makeError(StatusCode::kInvalidArgument, "spotter.proposals: '", config.proposals, "' is not junctions, regions or both");
 	if (config.flow_control != "auto" && config.flow_control != "block" && config.flow_control != "drop")
 		return makeError(StatusCode::kInvalidArgument, "stages.flow_control: '", config.flow_control, "' is not auto, block or drop");
 	return Status::ok();
+}
+
+textspot::SpotterConfig spotterConfigOf(const PipelineConfig &config)
+{
+	textspot::SpotterConfig spotter = config.spotter;
+	spotter.source = config.proposals == "regions" ? textspot::ProposalSource::kRegions
+			 : config.proposals == "both"  ? textspot::ProposalSource::kBoth
+						       : textspot::ProposalSource::kJunctions;
+	return spotter;
 }
 
 Expected<PipelineConfig> readPipelineConfig(const std::string &path)

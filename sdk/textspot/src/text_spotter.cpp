@@ -17,12 +17,33 @@ cv::Rect boundsOf(const std::array<float, 8> &q)
 
 } /* namespace */
 
+const char *proposalSourceName(ProposalSource source)
+{
+	switch (source) {
+	case ProposalSource::kJunctions: return "junctions";
+	case ProposalSource::kRegions: return "regions";
+	case ProposalSource::kBoth: return "both";
+	}
+	return "?";
+}
+
 TextSpotter::TextSpotter(const std::vector<std::string> &lexicon, const SpotterConfig &config)
 	: config_(config), detector_(config.junctions),
 	  proposer_(config.proposals, lexicon, config.junctions.max_width, config.junctions.max_height, config.junctions.levels),
 	  decoder_(lexicon, config.decoder)
 {
 	detections_.resize(static_cast<std::size_t>(std::max(1, config.max_detections)));
+	std::size_t windows = static_cast<std::size_t>(std::max(0, config.proposals.max_proposals));
+#ifdef WAYWORD_HAVE_RECTIFIER
+	if (config.source != ProposalSource::kJunctions) {
+		regions_ = std::make_unique<RegionProposer>(config.regions, config.junctions.max_width, config.junctions.max_height);
+		windows += static_cast<std::size_t>(std::max(0, config.regions.max_proposals));
+		if (config.source == ProposalSource::kRegions || config.regions.level >= config.junctions.levels)
+			regionPyramid_ = std::make_unique<ImagePyramid>(config.junctions.max_width, config.junctions.max_height,
+									std::clamp(config.regions.level, 0, 4) + 1);
+	}
+#endif
+	windows_.resize(std::max<std::size_t>(1, windows));
 }
 
 #ifdef WAYWORD_HAVE_RECTIFIER
@@ -48,20 +69,52 @@ cv::Mat TextSpotter::cropFor(const cv::Mat &gray, const Proposal &p, WallRectifi
 bool TextSpotter::spot(const cv::Mat &gray)
 {
 	count_ = 0;
+	windowCount_ = 0;
 	if (gray.empty() || gray.type() != CV_8UC1)
 		return false;
 	const GrayView view{gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
-	{
-		StageTimer::Scope timed(junctionTimer_);
-		if (!detector_.detect(view))
-			return false;
-	}
-	{
+	if (gray.cols > config_.junctions.max_width || gray.rows > config_.junctions.max_height)
+		return false;
+	if (config_.source != ProposalSource::kRegions) {
+		{
+			StageTimer::Scope timed(junctionTimer_);
+			if (!detector_.detect(view))
+				return false;
+		}
 		StageTimer::Scope timed(proposalTimer_);
 		proposer_.propose(detector_.junctions(), gray.cols, gray.rows);
+		for (const Proposal &p : proposer_.proposals())
+			if (windowCount_ < windows_.size())
+				windows_[windowCount_++] = p;
 	}
+#ifdef WAYWORD_HAVE_RECTIFIER
+	if (regions_) {
+		StageTimer::Scope timed(regionTimer_);
+		const int level = std::clamp(config_.regions.level, 0, 4);
+		const GrayView *image = nullptr;
+		if (regionPyramid_) {
+			if (!regionPyramid_->build(view))
+				return false;
+			image = &regionPyramid_->level(level);
+		} else {
+			image = &detector_.pyramid().level(level);
+		}
+		/* Without depth there are no priors: every pixel is searched and no size is tested. */
+		const geometry::SurfacePriors *priors = rectifier_ ? &rectifier_->surfaces() : nullptr;
+		regions_->propose(*image, priors, rectifier_ ? rectifier_->roll() : 0.0f);
+		for (const Proposal &p : regions_->proposals())
+			if (windowCount_ < windows_.size())
+				windows_[windowCount_++] = p;
+	}
+#endif
 	StageTimer::Scope timed(decodeTimer_);
-	for (const Proposal &p : proposer_.proposals()) {
+	decodeWindows(gray);
+	return true;
+}
+
+void TextSpotter::decodeWindows(const cv::Mat &gray)
+{
+	for (const Proposal &p : windows()) {
 		const cv::Rect box = cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
 				     cv::Rect(0, 0, gray.cols, gray.rows);
 		if (box.width < 4 || box.height < 4)
@@ -122,7 +175,6 @@ bool TextSpotter::spot(const cv::Mat &gray)
 		det.score = d.score;
 		det.quad = quad;
 	}
-	return true;
 }
 
 #ifdef WAYWORD_HAVE_TESSERACT

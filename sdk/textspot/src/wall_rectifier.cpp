@@ -24,9 +24,25 @@ geometry::WordPointConfig planeConfig(geometry::WordPointConfig points, const Re
 
 WallRectifier::WallRectifier(const geometry::PinholeCamera &rgb, const geometry::PinholeCamera &depth, const Eigen::Isometry3d &T_rgb_depth,
 			     const geometry::WordPointConfig &points, const RectifierConfig &config)
-	: rgb_(rgb), points_(rgb, depth, T_rgb_depth, planeConfig(points, config)), config_(config), lines_(config.max_width, config.height)
+	: rgb_(rgb), points_(rgb, depth, T_rgb_depth, planeConfig(points, config)), config_(config), lines_(config.max_width, config.height),
+	  surfaces_(rgb, depth, T_rgb_depth, config.priors)
 {
 	buffer_.create(config_.height, config_.max_width, CV_8UC1);
+}
+
+const geometry::SurfacePriors &WallRectifier::surfaces()
+{
+	if (surfacesStale_) {
+		surfaces_.update(depth_, down_);
+		surfacesStale_ = false;
+	}
+	return surfaces_;
+}
+
+float WallRectifier::roll() const
+{
+	/* Gravity's image direction is (down.x, down.y); with no roll it points straight down the image. */
+	return static_cast<float>(std::atan2(-down_.x(), down_.y()));
 }
 
 bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat &out)

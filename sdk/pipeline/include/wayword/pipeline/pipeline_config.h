@@ -29,6 +29,7 @@ struct PipelineConfig {
 	StageConfig stages;
 	std::string decoder = "junction";    /* junction or tesseract */
 	std::string models;                  /* junction-decoder models (`wayword train`) added at start-up; "" none */
+	std::string proposals = "junctions"; /* word proposals: junctions (Algorithm 1), regions (Algorithm 2) or both */
 	int rectify = 1;                     /* 1: word windows rectified onto their wall from the depth frame before decoding */
 	/*
 	 * Stricter acceptance than the spotter's own defaults: a false word costs a
@@ -66,6 +67,8 @@ Expected<PipelineConfig> readPipelineConfig(const std::string &path);
 /* Writes every key with its current value (the documented defaults for {}). */
 Status writePipelineConfig(const std::string &path, const PipelineConfig &config);
 
+/* The spotter configuration a pipeline runs: config.spotter with the proposal source of spotter.proposals. */
+textspot::SpotterConfig spotterConfigOf(const PipelineConfig &config);
 /* Range checks of a configuration built in code. */
 Status validatePipelineConfig(const PipelineConfig &config);
 

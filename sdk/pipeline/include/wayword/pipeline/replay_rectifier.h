@@ -11,7 +11,8 @@ namespace wayword::pipeline {
 
 /*
  * ReplayRectifier: the spotter's wall rectifier fed with the depth frame nearest each
- * RGB frame of a replay (within 100 ms), as the pipeline's source pairs them, for
+ * RGB frame of a replay (within 100 ms), as the pipeline's source pairs them, and
+ * with gravity from the VIO pose nearest it (the scene priors' vertical), for
  * tools that walk a replay's frames themselves (`wayword spot`, `wayword train`,
  * benchmarks) instead of running the pipeline.
  *
@@ -31,7 +32,7 @@ private:
 	const hal::ReplayDataset &dataset_;
 	bool enabled_;
 	textspot::WallRectifier rectifier_;
-	std::size_t next_ = 0;
+	std::size_t next_ = 0, nextPose_ = 0;
 	cv::Mat depth_;
 };
 

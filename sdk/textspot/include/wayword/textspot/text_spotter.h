@@ -17,6 +17,7 @@
 #include "wayword/textspot/tesseract_decoder.h"
 #endif
 #ifdef WAYWORD_HAVE_RECTIFIER
+#include "wayword/textspot/region_proposals.h"
 #include "wayword/textspot/wall_rectifier.h"
 #endif
 #include "wayword/textspot/word_proposals.h"
@@ -30,9 +31,17 @@ struct Detection {
 	std::array<float, 8> quad{}; /* u0 v0 .. u3 v3: top-left, top-right, bottom-right, bottom-left */
 };
 
+/* Where word proposals come from: junction windows (Algorithm 1), extremal regions on the walls (Algorithm 2), or both. */
+enum class ProposalSource : std::uint8_t { kJunctions, kRegions, kBoth };
+const char *proposalSourceName(ProposalSource source);
+
 struct SpotterConfig {
 	JunctionDetectorConfig junctions;
 	ProposalConfig proposals;
+	ProposalSource source = ProposalSource::kJunctions;
+#ifdef WAYWORD_HAVE_RECTIFIER
+	RegionProposalConfig regions;
+#endif
 	DecoderConfig decoder;
 	int max_detections = 32;
 	/* Rectified windows whose frontal crop holds no text line (WallRectifier) are not decoded. */
@@ -40,9 +49,9 @@ struct SpotterConfig {
 };
 
 /*
- * TextSpotter: one frame in, accepted lexicon words out, by the junction path of the
- * first paper: junctions on the pyramid, word windows, the junction decoder on each
- * window. Given a WallRectifier (holding the frame's depth), each window is first
+ * TextSpotter: one frame in, accepted lexicon words out, by the first paper's
+ * pipeline: word proposals (junction windows on the pyramid, or extremal regions on
+ * the walls the depth frame shows, or both), then the junction decoder on each. Given a WallRectifier (holding the frame's depth), each window is first
  * rectified onto its wall and the word searched for in the frontal crop; a detection's
  * quad is then where the word was found, a perspective quad in the image. Timing of
  * each stage is kept (median, p99, max).
@@ -82,6 +91,13 @@ public:
 #endif
 	const JunctionDetector &junctions() const { return detector_; }
 	const WordProposer &proposer() const { return proposer_; }
+#ifdef WAYWORD_HAVE_RECTIFIER
+	/* The region proposer, when the configuration uses it (else null). */
+	const RegionProposer *regions() const { return regions_.get(); }
+#endif
+	/* Every proposal of the last frame, of both sources, in the order decoded. */
+	std::span<const Proposal> windows() const { return {windows_.data(), windowCount_}; }
+	const StageTimer &regionTimer() const { return regionTimer_; }
 	const StageTimer &junctionTimer() const { return junctionTimer_; }
 	const StageTimer &proposalTimer() const { return proposalTimer_; }
 	const StageTimer &decodeTimer() const { return decodeTimer_; }
@@ -89,6 +105,8 @@ public:
 	std::uint64_t windowsWithoutLine() const { return withoutLine_; } /* rectified windows not decoded: no text line */
 
 private:
+	void decodeWindows(const cv::Mat &gray);
+
 	SpotterConfig config_;
 	JunctionDetector detector_;
 	WordProposer proposer_;
@@ -98,13 +116,18 @@ private:
 #endif
 #ifdef WAYWORD_HAVE_RECTIFIER
 	WallRectifier *rectifier_ = nullptr; /* the current spot()'s, if any (borrowed) */
+	std::unique_ptr<RegionProposer> regions_;
+	std::unique_ptr<ImagePyramid> regionPyramid_; /* when junctions are off, the pyramid the regions come from */
 #endif
+	std::vector<Proposal> windows_;
+	std::size_t windowCount_ = 0;
 	cv::Mat rectified_;
 	std::vector<Detection> detections_;
 	std::size_t count_ = 0;
 	std::uint64_t dropped_ = 0;
 	std::uint64_t withoutLine_ = 0;
 	StageTimer junctionTimer_{"junctions", 4096}, proposalTimer_{"proposals", 4096}, decodeTimer_{"decode", 4096};
+	StageTimer regionTimer_{"regions", 4096};
 };
 
 /* Reads a lexicon file: one word or phrase a line, '#' comments; errors name the line. */

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "wayword/geometry/surface_priors.h"
 #include "wayword/geometry/word_point.h"
 #include "wayword/textspot/text_line.h"
 #include "wayword/textspot/word_proposals.h"
@@ -36,6 +37,7 @@ struct RectifierConfig {
 	 */
 	bool frame_text_line = true;
 	float text_fraction = 0.75f;
+	geometry::SurfacePriorConfig priors; /* the scene priors kept for region proposals */
 };
 
 /*
@@ -51,8 +53,11 @@ struct RectifierConfig {
  * took in and however the phone was rolled. Where no wall is found (no depth, an
  * edge, a strip of readings) the window is used as it is.
  *
- * Memory: the estimator's and line finder's scratch and one crop buffer, allocated in the constructor;
- * rectify() allocates nothing. Thread contract: thread-bound (the spotter thread).
+ * It also keeps the frame's scene priors (geometry::SurfacePriors: where the depth
+ * camera sees vertical surfaces) for the region proposals.
+ *
+ * Memory: the estimator's and line finder's scratch, the priors' grid and one crop
+ * buffer, allocated in the constructor; rectify() and surfaces() allocate nothing. Thread contract: thread-bound (the spotter thread).
  * Ownership: owns its estimator, line finder and buffer; the depth frame is borrowed per frame
  * (setDepth) and must outlive the spot() that uses it.
  */
@@ -63,7 +68,21 @@ public:
 		      const geometry::WordPointConfig &points = {}, const RectifierConfig &config = {});
 
 	/* The depth frame registered with the next frame spotted (pixels null: none). */
-	void setDepth(const geometry::DepthImageView &depth) { depth_ = depth; }
+	void setDepth(const geometry::DepthImageView &depth)
+	{
+		depth_ = depth;
+		surfacesStale_ = true;
+	}
+	/* Gravity's direction in the RGB camera frame for the next frame (from the VIO); default: the image's down. */
+	void setDown(const Eigen::Vector3d &down_rgb)
+	{
+		down_ = down_rgb;
+		surfacesStale_ = true;
+	}
+	/* The scene priors of the depth frame set (vertical surfaces, depth), computed on first use. */
+	const geometry::SurfacePriors &surfaces();
+	/* How far the horizon is rotated in the image (radians, clockwise positive), from the down direction. */
+	float roll() const;
 	/* `out` becomes a view of the frontal crop; false when the window has no wall under it. */
 	bool rectify(const cv::Mat &gray, const Proposal &window, cv::Mat &out);
 
@@ -85,6 +104,9 @@ private:
 	RectifierConfig config_;
 	TextLineFinder lines_;
 	geometry::DepthImageView depth_;
+	geometry::SurfacePriors surfaces_;
+	Eigen::Vector3d down_ = Eigen::Vector3d(0, 1, 0);
+	bool surfacesStale_ = true;
 	cv::Mat buffer_;
 	cv::Matx33d toImage_ = cv::Matx33d::eye(); /* the last crop's homography, crop -> image */
 	std::uint64_t rectified_ = 0, unrectified_ = 0, framed_ = 0;
