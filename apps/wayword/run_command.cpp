@@ -305,6 +305,7 @@ int runCommand(const std::vector<std::string> &args)
 	std::fprintf(stats, "  \"stages\": {\n");
 	writeStageTiming(stats, run.spotter().junctionTimer(), ",");
 	writeStageTiming(stats, run.spotter().proposalTimer(), ",");
+	writeStageTiming(stats, run.spotter().regionTimer(), ",");
 	writeStageTiming(stats, run.spotter().decodeTimer(), ",");
 	writeStageTiming(stats, run.spotTimer(), ",");
 	writeStageTiming(stats, run.depthTimer(), ",");
@@ -418,7 +419,7 @@ int runCommand(const std::vector<std::string> &args)
 	}
 	const TimingSummary latency = run.latencyTimer().summary(), spot = run.spotTimer().summary(), map = run.mapTimer().summary();
 	std::fprintf(report,
-		     "Wayword run report\n==================\nsource            %s\ndecoder           %s\n"
+		     "Wayword run report\n==================\nsource            %s\ndecoder           %s, proposals from %s\n"
 		     "session           %.1f s, %llu RGB frames, run in %.1f s (%.1fx real time)\n\n"
 		     "Trajectory (position error against ground truth, m)\n"
 		     "                  ATE (RMS)   last third   max      relative error (eq. 1)\n"
@@ -436,8 +437,8 @@ int runCommand(const std::vector<std::string> &args)
 		     "  frame to map published %.2f / %.2f / %.2f\n\n"
 		     "Drops: frames %llu, words %llu, events %llu, updates %llu, pool %llu\n"
 		     "Peak resident memory: %.1f MiB\n",
-		     uri.c_str(), config.decoder.c_str(), s.stream_seconds, static_cast<unsigned long long>(s.rgb_frames), s.wall_seconds,
-		     s.wall_seconds > 0 ? s.stream_seconds / s.wall_seconds : 0.0, te.ate_vio, te.late_vio, te.max_vio, te.relative_vio,
+		     uri.c_str(), config.decoder.c_str(), config.proposals.c_str(), s.stream_seconds, static_cast<unsigned long long>(s.rgb_frames),
+		     s.wall_seconds, s.wall_seconds > 0 ? s.stream_seconds / s.wall_seconds : 0.0, te.ate_vio, te.late_vio, te.max_vio, te.relative_vio,
 		     te.ate_slam, te.late_slam, te.max_slam, te.relative_slam, te.ate_vio > 0 ? te.ate_slam / te.ate_vio : 0.0, me.signs,
 		     me.mapped_signs, me.duplicates, me.spurious, me.median_error, me.max_error, me.loop_closures, me.wrong_loop_closures,
 		     static_cast<unsigned long long>(ms.rejected_associations), static_cast<unsigned long long>(ms.candidates_created),

@@ -35,7 +35,8 @@ const std::vector<OptionSpec> kSpotOptions = {
 	{"decoder", "NAME", "junction (default) or tesseract (the paper's comparison; where libtesseract is)"},
 	{"models", "FILE", "add junction-decoder models from a file `wayword train` wrote"},
 	{"no-rectify", nullptr, "replay mode: decode windows as they are, not rectified onto their wall (depth)"},
-	{"debug-dir", "DIR", "write each frame with junctions, proposals and decoded words drawn on it"},
+	{"proposals", "SOURCE", "junctions (default: junction windows, Algorithm 1), regions (extremal regions on the walls the depth shows, Algorithm 2) or both"},
+	{"debug-dir", "DIR", "write each frame with junctions, letter regions, proposals and decoded words drawn on it"},
 	{"help", nullptr, "show this help"},
 };
 
@@ -83,9 +84,16 @@ void drawDebug(const cv::Mat &gray, const textspot::TextSpotter &spotter, const 
 		cv::circle(out, cv::Point(static_cast<int>(j.x), static_cast<int>(j.y)), 2,
 			   j.code.pointsDownOnly() ? cv::Scalar(0, 0, 255) : j.code.pointsUpOnly() ? cv::Scalar(255, 0, 0) : cv::Scalar(0, 160, 0),
 			   cv::FILLED);
-	for (const textspot::Proposal &p : spotter.proposer().proposals())
+#ifdef WAYWORD_HAVE_RECTIFIER
+	/* Letter-shaped extremal regions on the walls: magenta dark, cyan light. */
+	if (const textspot::RegionProposer *regions = spotter.regions())
+		for (const textspot::ExtremalRegion &r : regions->letters())
+			cv::rectangle(out, cv::Rect(r.x0, r.y0, r.width(), r.height()), r.bright ? cv::Scalar(255, 255, 0) : cv::Scalar(255, 0, 255), 1);
+#endif
+	/* Proposals: junction windows orange, fused regions blue. */
+	for (const textspot::Proposal &p : spotter.windows())
 		cv::rectangle(out, cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)),
-			      cv::Scalar(0, 200, 255), 1);
+			      p.word >= 0 ? cv::Scalar(0, 200, 255) : cv::Scalar(255, 120, 0), 1);
 	for (const textspot::Detection &d : spotter.detections()) {
 		const cv::Rect box(static_cast<int>(d.quad[0]), static_cast<int>(d.quad[1]), static_cast<int>(d.quad[2] - d.quad[0]),
 				   static_cast<int>(d.quad[7] - d.quad[1]));
@@ -102,8 +110,9 @@ int spotCommand(const std::vector<std::string> &args)
 {
 	static const char *kUsage = "REPLAY_DIR --out DIR [--lexicon FILE]  |  --lexicon FILE IMAGE...";
 	static const char *kDescription =
-		"Spots the words of a task lexicon: junction binary patterns on a Gaussian pyramid, word\n"
-		"windows (the first paper's Algorithm 1) and the junction decoder. On a replay directory\n"
+		"Spots the words of a task lexicon: word proposals from junction windows (the first paper's\n"
+		"Algorithm 1) or from extremal regions on the walls the depth frames show (Algorithm 2,\n"
+		"--proposals regions), then the junction decoder. On a replay directory\n"
 		"it writes detections.txt ('t TEXT score u0 v0 .. u3 v3') and stats.json; on images it\n"
 		"prints one line per accepted word: 'IMAGE TEXT score u0 v0 u1 v1 u2 v2 u3 v3'.";
 	int exitCode = 0;
@@ -132,6 +141,14 @@ int spotCommand(const std::vector<std::string> &args)
 	}
 	/* Images: buffers sized for the largest one (a replay keeps the 1280x720 default). */
 	textspot::SpotterConfig config;
+	const std::string source = line->value("proposals").value_or("junctions");
+	if (source != "junctions" && source != "regions" && source != "both") {
+		std::fprintf(stderr, "wayword spot: --proposals '%s' is not junctions, regions or both\n", source.c_str());
+		return 2;
+	}
+	config.source = source == "regions" ? textspot::ProposalSource::kRegions
+			: source == "both"  ? textspot::ProposalSource::kBoth
+					    : textspot::ProposalSource::kJunctions;
 	if (!replay)
 		for (const std::string &path : line->positional()) {
 			const cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
@@ -224,7 +241,7 @@ int spotCommand(const std::vector<std::string> &args)
 			return 1;
 		}
 		++frames;
-		proposals += static_cast<long>(spotter.proposer().proposals().size());
+		proposals += static_cast<long>(spotter.windows().size());
 		for (const textspot::Detection &d : spotter.detections()) {
 			++accepted;
 			detections << hal::formatTimestamp(rgb[i].timestamp) << ' '
@@ -242,12 +259,13 @@ int spotCommand(const std::vector<std::string> &args)
 		std::fprintf(stderr, "wayword spot: cannot write into %s\n", out.c_str());
 		return 1;
 	}
-	std::fprintf(stats, "{\n  \"frames\": %ld,\n  \"detections\": %ld,\n  \"proposals_per_frame\": %.2f,\n  \"dropped_detections\": %llu,\n",
-		     frames, accepted, frames ? static_cast<double>(proposals) / static_cast<double>(frames) : 0.0,
+	std::fprintf(stats, "{\n  \"proposals\": \"%s\",\n  \"frames\": %ld,\n  \"detections\": %ld,\n  \"proposals_per_frame\": %.2f,\n  \"dropped_detections\": %llu,\n",
+		     source.c_str(), frames, accepted, frames ? static_cast<double>(proposals) / static_cast<double>(frames) : 0.0,
 		     static_cast<unsigned long long>(spotter.dropped()));
 	std::fprintf(stats, "  \"stages\": {\n");
 	writeStageTiming(stats, spotter.junctionTimer(), ",");
 	writeStageTiming(stats, spotter.proposalTimer(), ",");
+	writeStageTiming(stats, spotter.regionTimer(), ",");
 	writeStageTiming(stats, spotter.decodeTimer(), "");
 	std::fprintf(stats, "  },\n  \"peak_rss_kib\": %ld\n}\n", peakResidentKiB());
 	std::fclose(stats);

@@ -76,8 +76,14 @@ add_test(NAME wayword.decode.help COMMAND wayword decode --help)
 set_tests_properties(wayword.decode.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: wayword decode")
 add_test(NAME wayword.decode.missing_lexicon COMMAND wayword decode --lexicon /nonexistent/lexicon.txt crop.png)
 set_tests_properties(wayword.decode.missing_lexicon PROPERTIES WILL_FAIL TRUE)
+# Region proposals (Algorithm 2) on the tiny replay's walls; an unknown source is refused by name.
+add_test(NAME wayword.spot.regions COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_regions
+  --lexicon ${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt --proposals regions)
+set_tests_properties(wayword.spot.regions PROPERTIES PASS_REGULAR_EXPRESSION "spot: 10 frames, [0-9]+ words accepted, [0-9.]+ proposals per frame")
+add_test(NAME wayword.spot.bad_proposals COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_bad --proposals windows)
+set_tests_properties(wayword.spot.bad_proposals PROPERTIES PASS_REGULAR_EXPRESSION "--proposals 'windows' is not junctions, regions or both")
 set_tests_properties(wayword.spot.help wayword.spot.no_arguments wayword.spot.tiny_replay wayword.spot.replay_without_out
-  wayword.decode.help wayword.decode.missing_lexicon PROPERTIES LABELS "apps")
+  wayword.spot.regions wayword.spot.bad_proposals wayword.decode.help wayword.decode.missing_lexicon PROPERTIES LABELS "apps")
 
 if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
   add_test(NAME wayword.run.help COMMAND wayword run --help)
@@ -94,7 +100,13 @@ if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
   set_tests_properties(wayword.run.bad_config PROPERTIES PASS_REGULAR_EXPRESSION "bad_pipeline.yaml: unknown key 'mapper.gate'")
   add_test(NAME wayword.run.no_source COMMAND wayword run /nonexistent/replay --out ${CMAKE_CURRENT_BINARY_DIR}/run_none)
   set_tests_properties(wayword.run.no_source PROPERTIES WILL_FAIL TRUE)
-  set_tests_properties(wayword.run.help wayword.run.sim wayword.run.bad_config wayword.run.no_source PROPERTIES LABELS "apps")
+  # The pipeline on region proposals (VIO gravity to the scene priors); an unknown source refused by name.
+  add_test(NAME wayword.run.regions COMMAND wayword run sim:duration=4 --out ${CMAKE_CURRENT_BINARY_DIR}/run_regions --proposals regions)
+  set_tests_properties(wayword.run.regions PROPERTIES PASS_REGULAR_EXPRESSION "run: [0-9]+ frames in [0-9.]+ s")
+  add_test(NAME wayword.run.bad_proposals COMMAND wayword run sim:duration=1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_proposals --proposals windows)
+  set_tests_properties(wayword.run.bad_proposals PROPERTIES PASS_REGULAR_EXPRESSION "spotter.proposals: 'windows' is not junctions, regions or both")
+  set_tests_properties(wayword.run.help wayword.run.sim wayword.run.bad_config wayword.run.no_source wayword.run.regions
+    wayword.run.bad_proposals PROPERTIES LABELS "apps")
   set_tests_properties(wayword.run.dds_unavailable PROPERTIES LABELS "apps")
 endif()
 

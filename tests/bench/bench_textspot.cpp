@@ -97,6 +97,8 @@ int main(int argc, char **argv)
 		}
 #ifdef WAYWORD_HAVE_RECTIFIER
 		else if (key == "--regions-without-depth") config.regions.keep_without_depth = std::atoi(argv[i + 1]) != 0;
+		else if (key == "--regions-median") config.regions.median_line = std::atoi(argv[i + 1]) != 0;
+		else if (key == "--regions-margin") config.regions.margin = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--regions-level") config.regions.level = std::atoi(argv[i + 1]);
 		else if (key == "--regions-contrast") config.regions.min_block_contrast = config.regions.regions.min_contrast = std::atoi(argv[i + 1]);
 #endif
@@ -232,6 +234,21 @@ int main(int argc, char **argv)
 			}
 		}
 #ifdef WAYWORD_BENCH_RECTIFY
+		/* BENCH_WINDOWS_FRAME=<frame id> with BENCH_WHY_DIR: every window's decoder crop of that frame, named by its reading. */
+		if (const char *only = std::getenv("BENCH_WINDOWS_FRAME"); only && std::getenv("BENCH_WHY_DIR") && rgb[f].first == only) {
+			int k = 0;
+			for (const Proposal &p : spotter.windows()) {
+				bool rectified = false;
+				const cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
+				const Decoded d = spotter.decoder().decode(crop, rectified);
+				char name[256];
+				std::snprintf(name, sizeof name, "%s/window%02d_%.0f_%.0f_%.0fx%.0f_%s_%.3f_%.3f.png", std::getenv("BENCH_WHY_DIR"), k++,
+					      static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.width), static_cast<double>(p.height),
+					      d.best >= 0 ? lexicon[static_cast<std::size_t>(d.best)].c_str() : "-", static_cast<double>(d.score),
+					      static_cast<double>(d.margin));
+				cv::imwrite(name, crop);
+			}
+		}
 		/* Each window overlapping the word by half decoded again, the best outcome kept. */
 		for (const Truth &t : why ? truth[rgb[f].first] : std::vector<Truth>{}) {
 			const auto word = std::find(lexicon.begin(), lexicon.end(), t.text);

@@ -10,6 +10,7 @@
 // over the session. Usage:
 //   bench_textspot_peers SESSION_DIR --classifiers DIR [--frames N] [--every K]
 //                        [--models FILE] [--accept S] [--short S] [--rectify 0|1]
+//                        [--proposals junctions|regions|both]
 // DIR holds trained_classifierNM1.xml and trained_classifierNM2.xml
 // (../shared/data/scenetext/opencv_contrib_text_samples).
 
@@ -103,7 +104,7 @@ int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
 		std::fprintf(stderr, "usage: bench_textspot_peers SESSION_DIR --classifiers DIR [--frames N] [--every K] [--models FILE] "
-				     "[--accept S] [--short S] [--rectify 0|1]\n");
+				     "[--accept S] [--short S] [--rectify 0|1] [--proposals junctions|regions|both]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -127,6 +128,12 @@ int main(int argc, char **argv)
 		config.decoder.accept_score = std::strtof(s, nullptr);
 	if (const char *s = argument(argc, argv, "--short"))
 		config.decoder.short_word_score = std::strtof(s, nullptr);
+	const std::string proposals = argument(argc, argv, "--proposals") ? argument(argc, argv, "--proposals") : "junctions";
+	if (proposals != "junctions" && proposals != "regions" && proposals != "both") {
+		std::fprintf(stderr, "bench_textspot_peers: --proposals '%s' is not junctions, regions or both\n", proposals.c_str());
+		return 2;
+	}
+	config.source = proposals == "regions" ? ProposalSource::kRegions : proposals == "both" ? ProposalSource::kBoth : ProposalSource::kJunctions;
 	TextSpotter spotter(lexicon, config);
 	if (const char *models = argument(argc, argv, "--models"))
 		if (const Status loaded = spotter.decoder().loadModels(models); !loaded) {
@@ -156,7 +163,8 @@ int main(int argc, char **argv)
 								       0.00015f, 0.13f, 0.2f, true, 0.1f);
 	cv::Ptr<cv::text::ERFilter> nm2 = cv::text::createERFilterNM2(cv::text::loadClassifierNM2(cls + "/trained_classifierNM2.xml"), 0.5f);
 
-	Tally ours{"Wayword junction spotter (proposals + decoder)", {}};
+	const std::string oursName = "Wayword spotter, " + proposals + " proposals + junction decoder";
+	Tally ours{oursName.c_str(), {}};
 	Tally er{"cv::text NM1 + NM2 + erGrouping, Tesseract on each group", {}};
 	Tally erDetect{"  of which ER extraction and grouping", {}};
 	Tally whole{"Tesseract on the whole frame (sparse text), snapped", {}};

@@ -136,3 +136,25 @@ TEST(RegionProposals, ProposeAllocatesNothing)
 	EXPECT_EQ(scope.allocations(), 0u);
 	EXPECT_GT(proposer.proposals().size(), 0u);
 }
+
+TEST(RegionProposals, ATallerRegionFusedInDoesNotStretchTheWord)
+{
+	/* A post 1.6x the letters' height just after the word (a plate's edge, a door frame) fuses with it. */
+	cv::Mat page = wall();
+	const cv::Rect word = write(page, "SEVEN", {200, 200}, 1.2);
+	const int postHeight = word.height * 16 / 10;
+	cv::rectangle(page, cv::Rect(word.x + word.width + 4, word.y + word.height / 2 - postHeight / 2, 4, postHeight), cv::Scalar(35), cv::FILLED);
+	for (const bool median : {false, true}) {
+		RegionProposalConfig config;
+		config.median_line = median;
+		RegionProposer proposer(config, 1280, 720);
+		proposer.propose(viewOf(page), nullptr);
+		ASSERT_FALSE(proposer.proposals().empty());
+		const Proposal &p = proposer.proposals()[0];
+		const float height = 2.0f * static_cast<float>(word.height);
+		if (median)
+			EXPECT_NEAR(p.height, height, 0.2f * height) << "the letters' median line";
+		else
+			EXPECT_GT(p.height, 1.4f * height) << "the union takes the post in";
+	}
+}

@@ -43,6 +43,11 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"spotter", "decoder", &c.decoder, 0, 0, "junction or tesseract"},
 		{"spotter", "models", &c.models, 0, 0, "junction-decoder models written by `wayword train` (empty: rendered faces only)"},
 		{"spotter", "proposals", &c.proposals, 0, 0, "junctions (windows, Algorithm 1), regions (extremal regions on walls, Algorithm 2) or both"},
+		{"spotter", "regions_level", &t.regions.level, 0, 3, "regions: pyramid level they are extracted at (1: half the frame's size)"},
+		{"spotter", "regions_min_letter_height", &t.regions.min_letter_height, 0.001, 10, "regions: m, the shortest letter on a sign"},
+		{"spotter", "regions_max_letter_height", &t.regions.max_letter_height, 0.001, 10, "regions: m, the tallest letter on a sign"},
+		{"spotter", "regions_without_depth", &c.regions_without_depth, 0, 1, "regions: 1 also searches where the depth camera sees nothing (no size test)"},
+		{"spotter", "regions_max_proposals", &t.regions.max_proposals, 1, 1024, "regions: word proposals per frame at most"},
 		{"spotter", "rectify", &c.rectify, 0, 1, "1: word windows rectified onto their wall (depth) before decoding"},
 		{"spotter", "max_detections", &t.max_detections, 1, 1024, "accepted words per frame at most"},
 		{"spotter", "max_proposals", &t.proposals.max_proposals, 1, 4096, "word windows decoded per frame at most"},
@@ -117,6 +122,9 @@ Status validatePipelineConfig(const PipelineConfig &config)
 	}
 	if (config.decoder != "junction" && config.decoder != "tesseract")
 		return makeError(StatusCode::kInvalidArgument, "spotter.decoder: '", config.decoder, "' is not junction or tesseract");
+	if (config.spotter.regions.min_letter_height > config.spotter.regions.max_letter_height)
+		return makeError(StatusCode::kOutOfRange, "spotter.regions_min_letter_height: ", config.spotter.regions.min_letter_height,
+				 " is above spotter.regions_max_letter_height ", config.spotter.regions.max_letter_height);
 	if (config.proposals != "junctions" && config.proposals != "regions" && config.proposals != "both")
 		return makeError(StatusCode::kInvalidArgument, "spotter.proposals: '", config.proposals, "' is not junctions, regions or both");
 	if (config.flow_control != "auto" && config.flow_control != "block" && config.flow_control != "drop")
@@ -130,6 +138,7 @@ textspot::SpotterConfig spotterConfigOf(const PipelineConfig &config)
 	spotter.source = config.proposals == "regions" ? textspot::ProposalSource::kRegions
 			 : config.proposals == "both"  ? textspot::ProposalSource::kBoth
 						       : textspot::ProposalSource::kJunctions;
+	spotter.regions.keep_without_depth = config.regions_without_depth != 0;
 	return spotter;
 }
 

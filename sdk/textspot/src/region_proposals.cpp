@@ -167,6 +167,29 @@ void RegionProposer::fuse(float roll, float cx, float cy, int width, int height)
 		g.x = std::min(g.x, b.x0), g.y = std::min(g.y, b.y0), g.width = std::max(g.width, b.x1), g.height = std::max(g.height, b.y1);
 		g.score += 1.0f;
 	}
+	if (config_.median_line) {
+		/*
+		 * Vertically, a group is its letters' median line and height: one taller region
+		 * fused in (a plate's edge, a grid line's segment) would otherwise stretch it.
+		 */
+		for (int i = 0; i < n; ++i)
+			byLeft_[static_cast<std::size_t>(i)] = i;
+		std::sort(byLeft_.begin(), byLeft_.begin() + n, [&](int a, int b) {
+			const int ra = find(a), rb = find(b);
+			return ra != rb ? ra < rb : boxes_[static_cast<std::size_t>(a)].height < boxes_[static_cast<std::size_t>(b)].height;
+		});
+		for (int start = 0; start < n;) {
+			const int root = find(byLeft_[static_cast<std::size_t>(start)]);
+			int end = start;
+			while (end < n && find(byLeft_[static_cast<std::size_t>(end)]) == root)
+				++end;
+			const Letter &middle = boxes_[static_cast<std::size_t>(byLeft_[static_cast<std::size_t>((start + end) / 2)])];
+			Proposal &g = groups_[static_cast<std::size_t>(root)];
+			g.y = std::max(g.y, middle.cy - 0.5f * middle.height);
+			g.height = std::min(g.height, middle.cy + 0.5f * middle.height);
+			start = end;
+		}
+	}
 	/* Groups of enough letters and a word's shape, back in the image (their axis-aligned bounds), most letters first. */
 	const float c = std::cos(roll), s = std::sin(roll);
 	int kept = 0;
@@ -185,6 +208,8 @@ void RegionProposer::fuse(float roll, float cx, float cy, int width, int height)
 				const float px = c * rx - s * ry + cx, py = s * rx + c * ry + cy;
 				x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
 			}
+		const float grow = config_.margin * h;
+		x0 -= grow, y0 -= grow, x1 += grow, y1 += grow;
 		x0 = std::max(0.0f, x0), y0 = std::max(0.0f, y0);
 		x1 = std::min(static_cast<float>(width), x1), y1 = std::min(static_cast<float>(height), y1);
 		if (x1 - x0 < 4.0f || y1 - y0 < 4.0f)

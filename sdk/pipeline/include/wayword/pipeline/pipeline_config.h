@@ -30,6 +30,7 @@ struct PipelineConfig {
 	std::string decoder = "junction";    /* junction or tesseract */
 	std::string models;                  /* junction-decoder models (`wayword train`) added at start-up; "" none */
 	std::string proposals = "junctions"; /* word proposals: junctions (Algorithm 1), regions (Algorithm 2) or both */
+	int regions_without_depth = 0;       /* 1: region proposals also where the depth camera sees nothing */
 	int rectify = 1;                     /* 1: word windows rectified onto their wall from the depth frame before decoding */
 	/*
 	 * Stricter acceptance than the spotter's own defaults: a false word costs a
