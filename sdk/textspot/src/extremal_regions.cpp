@@ -142,7 +142,6 @@ bool ExtremalRegionExtractor::extract(const GrayView &image, const std::uint8_t 
 		return false;
 	bright_ = bright;
 	const int W = image.width + 2;
-	paddedWidth_ = W;
 	std::fill(parent_.begin(), parent_.begin() + static_cast<std::ptrdiff_t>(W) * (image.height + 2), -1);
 
 	/* Counting sort of the pixels that take part, by level (inverted for bright regions). */

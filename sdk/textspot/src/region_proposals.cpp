@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 namespace wayword::textspot {
 
@@ -172,16 +171,19 @@ void RegionProposer::fuse(float roll, float cx, float cy, int width, int height)
 		 * Vertically, a group is its letters' median line and height: one taller region
 		 * fused in (a plate's edge, a grid line's segment) would otherwise stretch it.
 		 */
-		for (int i = 0; i < n; ++i)
+		for (int i = 0; i < n; ++i) {
 			byLeft_[static_cast<std::size_t>(i)] = i;
+			parent_[static_cast<std::size_t>(i)] = find(i); /* flat: the sort below only reads roots */
+		}
+		auto rootOf = [&](int i) { return parent_[static_cast<std::size_t>(i)]; };
 		std::sort(byLeft_.begin(), byLeft_.begin() + n, [&](int a, int b) {
-			const int ra = find(a), rb = find(b);
-			return ra != rb ? ra < rb : boxes_[static_cast<std::size_t>(a)].height < boxes_[static_cast<std::size_t>(b)].height;
+			return rootOf(a) != rootOf(b) ? rootOf(a) < rootOf(b)
+						      : boxes_[static_cast<std::size_t>(a)].height < boxes_[static_cast<std::size_t>(b)].height;
 		});
 		for (int start = 0; start < n;) {
-			const int root = find(byLeft_[static_cast<std::size_t>(start)]);
+			const int root = rootOf(byLeft_[static_cast<std::size_t>(start)]);
 			int end = start;
-			while (end < n && find(byLeft_[static_cast<std::size_t>(end)]) == root)
+			while (end < n && rootOf(byLeft_[static_cast<std::size_t>(end)]) == root)
 				++end;
 			const Letter &middle = boxes_[static_cast<std::size_t>(byLeft_[static_cast<std::size_t>((start + end) / 2)])];
 			Proposal &g = groups_[static_cast<std::size_t>(root)];

@@ -99,7 +99,6 @@ private:
 
 	ExtremalRegionConfig config_;
 	int maxWidth_, maxHeight_;
-	int paddedWidth_ = 0;
 	bool bright_ = false;
 	std::vector<std::int32_t> parent_; /* one per padded pixel; < 0: not joined yet */
 	std::vector<Node> nodes_;          /* one per padded pixel, valid at roots */
