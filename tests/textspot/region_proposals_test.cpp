@@ -158,3 +158,15 @@ TEST(RegionProposals, ATallerRegionFusedInDoesNotStretchTheWord)
 			EXPECT_GT(p.height, 1.4f * height) << "the union takes the post in";
 	}
 }
+
+TEST(RegionProposals, RefusesImagesBeyondTheFrameItWasSizedFor)
+{
+	cv::Mat tall(400, 640, CV_8UC1, cv::Scalar(200)); /* level 1 of a 720p frame is 360 rows */
+	write(tall, "FOUR", {60, 380});
+	RegionProposer proposer({}, 1280, 720);
+	proposer.propose(viewOf(tall), nullptr);
+	EXPECT_TRUE(proposer.proposals().empty());
+	EXPECT_EQ(proposer.lastStats().pixels, 0);
+	proposer.propose(GrayView{}, nullptr);
+	EXPECT_TRUE(proposer.proposals().empty());
+}

@@ -241,7 +241,9 @@ void RegionProposer::propose(const GrayView &image, const geometry::SurfacePrior
 	stats_ = {};
 	letterCount_ = proposalCount_ = 0;
 	extractor_.clear();
-	if (!image.data || image.width <= 0 || image.height <= 0 || image.width > maskStride_)
+	/* Larger than the frame it was sized for: nothing proposed (the extractor would refuse it too). */
+	if (!image.data || image.width <= 0 || image.height <= 0 || image.width > maskStride_ ||
+	    static_cast<std::size_t>(image.height) * static_cast<std::size_t>(maskStride_) > mask_.size())
 		return;
 	buildMask(image, priors);
 	maskWidth_ = image.width, maskHeight_ = image.height;
