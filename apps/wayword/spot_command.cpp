@@ -142,13 +142,10 @@ int spotCommand(const std::vector<std::string> &args)
 	/* Images: buffers sized for the largest one (a replay keeps the 1280x720 default). */
 	textspot::SpotterConfig config;
 	const std::string source = line->value("proposals").value_or("junctions");
-	if (source != "junctions" && source != "regions" && source != "both") {
+	if (!textspot::parseProposalSource(source, config.source)) {
 		std::fprintf(stderr, "wayword spot: --proposals '%s' is not junctions, regions or both\n", source.c_str());
 		return 2;
 	}
-	config.source = source == "regions" ? textspot::ProposalSource::kRegions
-			: source == "both"  ? textspot::ProposalSource::kBoth
-					    : textspot::ProposalSource::kJunctions;
 	if (!replay)
 		for (const std::string &path : line->positional()) {
 			const cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);

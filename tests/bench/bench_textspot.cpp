@@ -88,12 +88,10 @@ int main(int argc, char **argv)
 		else if (key == "--margin") config.decoder.accept_margin = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--short") config.decoder.short_word_score = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--proposals") {
-			const std::string v = argv[i + 1];
-			if (v != "junctions" && v != "regions" && v != "both") {
-				std::fprintf(stderr, "bench_textspot: --proposals: '%s' is not junctions, regions or both\n", v.c_str());
+			if (!parseProposalSource(argv[i + 1], config.source)) {
+				std::fprintf(stderr, "bench_textspot: --proposals: '%s' is not junctions, regions or both\n", argv[i + 1]);
 				return 2;
 			}
-			config.source = v == "regions" ? ProposalSource::kRegions : v == "both" ? ProposalSource::kBoth : ProposalSource::kJunctions;
 		}
 #ifdef WAYWORD_HAVE_RECTIFIER
 		else if (key == "--regions-without-depth") config.regions.keep_without_depth = std::atoi(argv[i + 1]) != 0;

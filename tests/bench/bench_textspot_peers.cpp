@@ -129,11 +129,10 @@ int main(int argc, char **argv)
 	if (const char *s = argument(argc, argv, "--short"))
 		config.decoder.short_word_score = std::strtof(s, nullptr);
 	const std::string proposals = argument(argc, argv, "--proposals") ? argument(argc, argv, "--proposals") : "junctions";
-	if (proposals != "junctions" && proposals != "regions" && proposals != "both") {
+	if (!parseProposalSource(proposals, config.source)) {
 		std::fprintf(stderr, "bench_textspot_peers: --proposals '%s' is not junctions, regions or both\n", proposals.c_str());
 		return 2;
 	}
-	config.source = proposals == "regions" ? ProposalSource::kRegions : proposals == "both" ? ProposalSource::kBoth : ProposalSource::kJunctions;
 	TextSpotter spotter(lexicon, config);
 	if (const char *models = argument(argc, argv, "--models"))
 		if (const Status loaded = spotter.decoder().loadModels(models); !loaded) {

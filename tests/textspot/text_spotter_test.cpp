@@ -75,3 +75,15 @@ TEST(TextSpotter, RegionProposalsFindSignsWithoutAllocating)
 	EXPECT_EQ(allocations, 0u);
 }
 #endif
+
+TEST(TextSpotter, ProposalSourcesByName)
+{
+	textspot::ProposalSource source = textspot::ProposalSource::kJunctions;
+	for (const textspot::ProposalSource s : {textspot::ProposalSource::kRegions, textspot::ProposalSource::kBoth, textspot::ProposalSource::kJunctions}) {
+		EXPECT_TRUE(textspot::parseProposalSource(textspot::proposalSourceName(s), source));
+		EXPECT_EQ(source, s);
+	}
+	EXPECT_FALSE(textspot::parseProposalSource("windows", source));
+	EXPECT_FALSE(textspot::parseProposalSource("", source));
+	EXPECT_EQ(source, textspot::ProposalSource::kJunctions) << "untouched on failure";
+}

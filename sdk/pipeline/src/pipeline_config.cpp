@@ -125,7 +125,7 @@ Status validatePipelineConfig(const PipelineConfig &config)
 	if (config.spotter.regions.min_letter_height > config.spotter.regions.max_letter_height)
 		return makeError(StatusCode::kOutOfRange, "spotter.regions_min_letter_height: ", config.spotter.regions.min_letter_height,
 				 " is above spotter.regions_max_letter_height ", config.spotter.regions.max_letter_height);
-	if (config.proposals != "junctions" && config.proposals != "regions" && config.proposals != "both")
+	if (textspot::ProposalSource source; !textspot::parseProposalSource(config.proposals, source))
 		return makeError(StatusCode::kInvalidArgument, "spotter.proposals: '", config.proposals, "' is not junctions, regions or both");
 	if (config.flow_control != "auto" && config.flow_control != "block" && config.flow_control != "drop")
 		return makeError(StatusCode::kInvalidArgument, "stages.flow_control: '", config.flow_control, "' is not auto, block or drop");
@@ -135,9 +135,8 @@ Status validatePipelineConfig(const PipelineConfig &config)
 textspot::SpotterConfig spotterConfigOf(const PipelineConfig &config)
 {
 	textspot::SpotterConfig spotter = config.spotter;
-	spotter.source = config.proposals == "regions" ? textspot::ProposalSource::kRegions
-			 : config.proposals == "both"  ? textspot::ProposalSource::kBoth
-						       : textspot::ProposalSource::kJunctions;
+	if (!textspot::parseProposalSource(config.proposals, spotter.source)) /* validated before: junctions else */
+		spotter.source = textspot::ProposalSource::kJunctions;
 	spotter.regions.keep_without_depth = config.regions_without_depth != 0;
 	return spotter;
 }

@@ -27,6 +27,16 @@ const char *proposalSourceName(ProposalSource source)
 	return "?";
 }
 
+bool parseProposalSource(const std::string &name, ProposalSource &source)
+{
+	for (const ProposalSource s : {ProposalSource::kJunctions, ProposalSource::kRegions, ProposalSource::kBoth})
+		if (name == proposalSourceName(s)) {
+			source = s;
+			return true;
+		}
+	return false;
+}
+
 TextSpotter::TextSpotter(const std::vector<std::string> &lexicon, const SpotterConfig &config)
 	: config_(config), detector_(config.junctions),
 	  proposer_(config.proposals, lexicon, config.junctions.max_width, config.junctions.max_height, config.junctions.levels),

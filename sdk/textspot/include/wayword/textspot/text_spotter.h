@@ -34,6 +34,8 @@ struct Detection {
 /* Where word proposals come from: junction windows (Algorithm 1), extremal regions on the walls (Algorithm 2), or both. */
 enum class ProposalSource : std::uint8_t { kJunctions, kRegions, kBoth };
 const char *proposalSourceName(ProposalSource source);
+/* "junctions", "regions" or "both" into `source`; false (source untouched) for anything else. */
+bool parseProposalSource(const std::string &name, ProposalSource &source);
 
 struct SpotterConfig {
 	JunctionDetectorConfig junctions;
