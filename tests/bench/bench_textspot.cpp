@@ -96,7 +96,6 @@ int main(int argc, char **argv)
 #ifdef WAYWORD_HAVE_RECTIFIER
 		else if (key == "--regions-without-depth") config.regions.keep_without_depth = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--regions-median") config.regions.median_line = std::atoi(argv[i + 1]) != 0;
-		else if (key == "--regions-margin") config.regions.margin = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--regions-level") config.regions.level = std::atoi(argv[i + 1]);
 		else if (key == "--regions-contrast") config.regions.min_block_contrast = config.regions.regions.min_contrast = std::atoi(argv[i + 1]);
 #endif

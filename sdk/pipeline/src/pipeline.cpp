@@ -97,6 +97,11 @@ Eigen::Isometry3d toIsometry(const hal::Pose &pose)
 	return T;
 }
 
+Eigen::Vector3d gravityInCamera(const Eigen::Isometry3d &T_world_camera)
+{
+	return T_world_camera.rotation().transpose() * Eigen::Vector3d(0, 0, -1);
+}
+
 Eigen::Isometry3d interpolatePose(Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b, Timestamp t)
 {
 	if (tb <= ta)
@@ -281,9 +286,8 @@ Status Pipeline::run(Progress progress, void *context)
 					ticks[static_cast<std::size_t>(tickCount++)] = rgb->timestamp;
 				FrameJob job;
 				job.rgb = std::move(*rgb);
-				/* The VIO world is gravity-aligned, z up. */
 				if (haveVio)
-					job.down_rgb = vio.rotation().transpose() * Eigen::Vector3d(0, 0, -1);
+					job.down_rgb = gravityInCamera(vio);
 				job.entered = MonotonicClock::now();
 				pending = std::move(job);
 			} else if (auto *depth = std::get_if<hal::DepthFrame>(&sample)) {

@@ -24,15 +24,12 @@ textspot::WallRectifier *ReplayRectifier::at(Timestamp t)
 	depth_.release();
 	if (std::llabs(depths[next_].timestamp - t) <= 100'000'000) /* 100 ms, as the pipeline's pairing */
 		depth_ = cv::imread(dataset_.imagePath(depths[next_]), cv::IMREAD_UNCHANGED);
-	/* Gravity from the VIO pose nearest the frame (a gravity-aligned world, z up), for the scene priors. */
+	/* Gravity from the VIO pose nearest the frame, for the scene priors. */
 	const auto &poses = dataset_.odometry();
 	while (nextPose_ + 1 < poses.size() && std::llabs(poses[nextPose_ + 1].timestamp - t) <= std::llabs(poses[nextPose_].timestamp - t))
 		++nextPose_;
-	if (!poses.empty()) {
-		const auto &q = poses[nextPose_].T_world_camera.rotation;
-		const Eigen::Quaterniond R_world_camera(q[3], q[0], q[1], q[2]);
-		rectifier_.setDown(R_world_camera.normalized().conjugate() * Eigen::Vector3d(0, 0, -1));
-	}
+	if (!poses.empty())
+		rectifier_.setDown(gravityInCamera(toIsometry(poses[nextPose_].T_world_camera)));
 	const bool usable = depth_.type() == CV_16UC1 && depth_.isContinuous();
 	rectifier_.setDepth({usable ? depth_.ptr<std::uint16_t>() : nullptr, depth_.cols, depth_.rows, dataset_.calibration().depth_scale});
 	return &rectifier_;

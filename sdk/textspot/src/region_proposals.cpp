@@ -5,20 +5,6 @@
 
 namespace wayword::textspot {
 
-namespace {
-
-float overlap(const Proposal &a, const Proposal &b)
-{
-	const float w = std::min(a.x + a.width, b.x + b.width) - std::max(a.x, b.x);
-	const float h = std::min(a.y + a.height, b.y + b.height) - std::max(a.y, b.y);
-	if (w <= 0.0f || h <= 0.0f)
-		return 0.0f;
-	const float inter = w * h;
-	return inter / (a.width * a.height + b.width * b.height - inter);
-}
-
-} /* namespace */
-
 RegionProposer::RegionProposer(const RegionProposalConfig &config, int max_width, int max_height)
 	: config_(config), scale_(1 << std::clamp(config.level, 0, 4)),
 	  extractor_(std::max(1, max_width / scale_ + 1), std::max(1, max_height / scale_ + 1), config.regions)
@@ -210,8 +196,6 @@ void RegionProposer::fuse(float roll, float cx, float cy, int width, int height)
 				const float px = c * rx - s * ry + cx, py = s * rx + c * ry + cy;
 				x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
 			}
-		const float grow = config_.margin * h;
-		x0 -= grow, y0 -= grow, x1 += grow, y1 += grow;
 		x0 = std::max(0.0f, x0), y0 = std::max(0.0f, y0);
 		x1 = std::min(static_cast<float>(width), x1), y1 = std::min(static_cast<float>(height), y1);
 		if (x1 - x0 < 4.0f || y1 - y0 < 4.0f)
@@ -219,20 +203,9 @@ void RegionProposer::fuse(float roll, float cx, float cy, int width, int height)
 		groups_[static_cast<std::size_t>(kept++)] = Proposal{x0, y0, x1 - x0, y1 - y0, -1, g.score};
 	}
 	stats_.groups = kept;
-	std::sort(groups_.begin(), groups_.begin() + kept, [](const Proposal &a, const Proposal &b) { return a.score > b.score; });
-	for (int i = 0; i < kept; ++i) {
-		const Proposal &g = groups_[static_cast<std::size_t>(i)];
-		bool suppressed = false;
-		for (std::size_t k = 0; k < proposalCount_ && !suppressed; ++k)
-			suppressed = overlap(g, proposals_[k]) > config_.nms_overlap;
-		if (suppressed)
-			continue;
-		if (proposalCount_ == proposals_.size()) {
-			++stats_.dropped;
-			continue;
-		}
-		proposals_[proposalCount_++] = g;
-	}
+	std::size_t overflow = 0;
+	proposalCount_ = suppressNonMaxima({groups_.data(), static_cast<std::size_t>(kept)}, config_.nms_overlap, proposals_, overflow);
+	stats_.dropped += static_cast<int>(overflow);
 	stats_.proposals = static_cast<int>(proposalCount_);
 }
 

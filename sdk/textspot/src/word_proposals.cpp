@@ -13,7 +13,9 @@ namespace {
 constexpr int kWidthFactorCount = 6;
 constexpr float kWidthFactors[kWidthFactorCount] = {0.3f, 0.42f, 0.58f, 0.78f, 1.0f, 1.25f};
 
-float overlap(const Proposal &a, const Proposal &b)
+} /* namespace */
+
+float windowOverlap(const Proposal &a, const Proposal &b)
 {
 	const float x0 = std::max(a.x, b.x), y0 = std::max(a.y, b.y);
 	const float x1 = std::min(a.x + a.width, b.x + b.width), y1 = std::min(a.y + a.height, b.y + b.height);
@@ -23,7 +25,24 @@ float overlap(const Proposal &a, const Proposal &b)
 	return inter / (a.width * a.height + b.width * b.height - inter);
 }
 
-} /* namespace */
+std::size_t suppressNonMaxima(std::span<Proposal> candidates, float max_overlap, std::span<Proposal> kept, std::size_t &overflow)
+{
+	std::sort(candidates.begin(), candidates.end(), [](const Proposal &a, const Proposal &b) { return a.score > b.score; });
+	std::size_t count = 0;
+	overflow = 0;
+	for (const Proposal &c : candidates) {
+		bool suppressed = false;
+		for (std::size_t k = 0; k < count && !suppressed; ++k)
+			suppressed = windowOverlap(c, kept[k]) > max_overlap;
+		if (suppressed)
+			continue;
+		if (count == kept.size())
+			++overflow;
+		else
+			kept[count++] = c;
+	}
+	return count;
+}
 
 float WordProposer::aspectOf(const std::string &word)
 {
@@ -183,15 +202,8 @@ void WordProposer::propose(std::span<const Junction> junctions, int width, int h
 	stats_.candidates = candidateCount_;
 
 	/* Greedy non-maximum suppression across words: the best-supported window of a region wins. */
-	std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(candidateCount_),
-		  [](const Proposal &a, const Proposal &b) { return a.score > b.score; });
-	for (std::size_t i = 0; i < candidateCount_ && proposalCount_ < proposals_.size(); ++i) {
-		bool suppressed = false;
-		for (std::size_t k = 0; k < proposalCount_ && !suppressed; ++k)
-			suppressed = overlap(candidates_[i], proposals_[k]) > config_.nms_overlap;
-		if (!suppressed)
-			proposals_[proposalCount_++] = candidates_[i];
-	}
+	std::size_t overflow = 0;
+	proposalCount_ = suppressNonMaxima({candidates_.data(), candidateCount_}, config_.nms_overlap, proposals_, overflow);
 	stats_.proposals = proposalCount_;
 }
 

@@ -21,6 +21,8 @@ namespace wayword::pipeline {
 
 /* A HAL pose (translation, Hamilton quaternion x y z w) as an Eigen transform. */
 Eigen::Isometry3d toIsometry(const hal::Pose &pose);
+/* Gravity's direction in the camera frame of a VIO pose T_world_camera (the VIO world is gravity-aligned, z up). */
+Eigen::Vector3d gravityInCamera(const Eigen::Isometry3d &T_world_camera);
 
 /* The pose at t between a (at ta) and b (at tb): linear in translation, slerp in rotation; clamped to [ta, tb]. */
 Eigen::Isometry3d interpolatePose(Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b, Timestamp t);

@@ -33,7 +33,6 @@ struct RegionProposalConfig {
 	int min_regions = 2;             /* letters a proposal holds at least */
 	float min_aspect = 0.8f, max_aspect = 24.0f; /* a proposal's width / height */
 	bool median_line = true; /* a proposal's height: its letters' median line and height, not their union */
-	float margin = 0.0f; /* a proposal is grown by this x its height on each side (the ERs' union is tight on the ink) */
 	float nms_overlap = 0.6f;
 	int max_proposals = 24;
 };

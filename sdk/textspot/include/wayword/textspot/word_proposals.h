@@ -17,6 +17,17 @@ struct Proposal {
 	float score = 0.0f;
 };
 
+/* Intersection over union of two windows. */
+float windowOverlap(const Proposal &a, const Proposal &b);
+
+/*
+ * Greedy non-maximum suppression: the candidates are sorted best score first (in
+ * place) and each is kept unless it overlaps one already kept by more than
+ * max_overlap, until `kept` is full. Returns how many were kept; `overflow` counts the
+ * survivors that found no room.
+ */
+std::size_t suppressNonMaxima(std::span<Proposal> candidates, float max_overlap, std::span<Proposal> kept, std::size_t &overflow);
+
 struct ProposalConfig {
 	int min_height = 24, max_height = 120, height_step = 12; /* the paper's window heights */
 	float stride_fraction = 1.0f / 3.0f;                      /* the paper's stride: a third of the height */
