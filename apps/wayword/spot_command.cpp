@@ -36,6 +36,7 @@ const std::vector<OptionSpec> kSpotOptions = {
 	{"models", "FILE", "add junction-decoder models from a file `wayword train` wrote"},
 	{"no-rectify", nullptr, "replay mode: decode windows as they are, not rectified onto their wall (depth)"},
 	{"proposals", "SOURCE", "junctions (default: junction windows, Algorithm 1), regions (extremal regions on the walls the depth shows, Algorithm 2) or both"},
+	{"assume-walls", "LIST", "replay mode: degrees, e.g. 0 or 0,60,-60: walls assumed where the depth shows none under a window (default: none)"},
 	{"debug-dir", "DIR", "write each frame with junctions, letter regions, proposals and decoded words drawn on it"},
 	{"help", nullptr, "show this help"},
 };
@@ -146,6 +147,13 @@ int spotCommand(const std::vector<std::string> &args)
 		std::fprintf(stderr, "wayword spot: --proposals '%s' is not junctions, regions or both\n", source.c_str());
 		return 2;
 	}
+#ifdef WAYWORD_HAVE_PIPELINE
+	textspot::RectifierConfig wallConfig;
+	if (Status parsed = textspot::parseAssumedWalls(line->value("assume-walls").value_or(""), wallConfig.assumed_walls); !parsed) {
+		std::fprintf(stderr, "wayword spot: --assume-walls: %s\n", parsed.message().c_str());
+		return 2;
+	}
+#endif
 	if (!replay)
 		for (const std::string &path : line->positional()) {
 			const cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
@@ -223,7 +231,7 @@ int spotCommand(const std::vector<std::string> &args)
 	long frames = 0, accepted = 0, proposals = 0;
 	const auto &rgb = dataset->rgb();
 #ifdef WAYWORD_HAVE_PIPELINE
-	pipeline::ReplayRectifier walls(*dataset, !line->has("no-rectify"));
+	pipeline::ReplayRectifier walls(*dataset, !line->has("no-rectify"), wallConfig);
 #endif
 	for (std::size_t i = 0; i < rgb.size() && frames < limit; i += static_cast<std::size_t>(every)) {
 		const std::string path = first + "/" + rgb[i].path;

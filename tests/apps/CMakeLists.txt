@@ -84,6 +84,14 @@ add_test(NAME wayword.spot.bad_proposals COMMAND wayword spot ${tiny} --out ${CM
 set_tests_properties(wayword.spot.bad_proposals PROPERTIES PASS_REGULAR_EXPRESSION "--proposals 'windows' is not junctions, regions or both")
 set_tests_properties(wayword.spot.help wayword.spot.no_arguments wayword.spot.tiny_replay wayword.spot.replay_without_out
   wayword.spot.regions wayword.spot.bad_proposals wayword.decode.help wayword.decode.missing_lexicon PROPERTIES LABELS "apps")
+if(TARGET wayword::pipeline)
+  # Walls assumed where the depth shows none (the tiny replay's frames go through them); a bad list refused by item.
+  add_test(NAME wayword.spot.assumed_walls COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_assumed --assume-walls 0,60)
+  set_tests_properties(wayword.spot.assumed_walls PROPERTIES PASS_REGULAR_EXPRESSION "spot: 10 frames, [0-9]+ words accepted")
+  add_test(NAME wayword.spot.bad_assumed_walls COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_assumed_bad --assume-walls 95)
+  set_tests_properties(wayword.spot.bad_assumed_walls PROPERTIES PASS_REGULAR_EXPRESSION "--assume-walls: assumed walls '95': 95 is outside -80..80 degrees")
+  set_tests_properties(wayword.spot.assumed_walls wayword.spot.bad_assumed_walls PROPERTIES LABELS "apps")
+endif()
 
 if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
   add_test(NAME wayword.run.help COMMAND wayword run --help)
@@ -105,8 +113,10 @@ if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
   set_tests_properties(wayword.run.regions PROPERTIES PASS_REGULAR_EXPRESSION "run: [0-9]+ frames in [0-9.]+ s")
   add_test(NAME wayword.run.bad_proposals COMMAND wayword run sim:duration=1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_proposals --proposals windows)
   set_tests_properties(wayword.run.bad_proposals PROPERTIES PASS_REGULAR_EXPRESSION "spotter.proposals: 'windows' is not junctions, regions or both")
+  add_test(NAME wayword.run.bad_assumed_walls COMMAND wayword run sim:duration=1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad_walls --assume-walls 0,x)
+  set_tests_properties(wayword.run.bad_assumed_walls PROPERTIES PASS_REGULAR_EXPRESSION "spotter.assumed_walls: assumed walls '0,x': 'x' is not a number of degrees")
   set_tests_properties(wayword.run.help wayword.run.sim wayword.run.bad_config wayword.run.no_source wayword.run.regions
-    wayword.run.bad_proposals PROPERTIES LABELS "apps")
+    wayword.run.bad_proposals wayword.run.bad_assumed_walls PROPERTIES LABELS "apps")
   set_tests_properties(wayword.run.dds_unavailable PROPERTIES LABELS "apps")
 endif()
 

@@ -53,7 +53,7 @@ Proposal boundsOf(const Detection &d)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -82,6 +82,9 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	SpotterConfig config;
+#ifdef WAYWORD_BENCH_RECTIFY
+	wayword::textspot::RectifierConfig rectifierConfig;
+#endif
 	for (int i = 2; i + 1 < argc; i += 2) {
 		const std::string key = argv[i];
 		if (key == "--accept") config.decoder.accept_score = std::strtof(argv[i + 1], nullptr);
@@ -95,6 +98,14 @@ int main(int argc, char **argv)
 		}
 #ifdef WAYWORD_HAVE_RECTIFIER
 		else if (key == "--regions-without-depth") config.regions.keep_without_depth = std::atoi(argv[i + 1]) != 0;
+#ifdef WAYWORD_BENCH_RECTIFY
+		else if (key == "--assume-walls") {
+			if (const wayword::Status parsed = parseAssumedWalls(argv[i + 1], rectifierConfig.assumed_walls); !parsed) {
+				std::fprintf(stderr, "bench_textspot: --assume-walls: %s\n", parsed.message().c_str());
+				return 2;
+			}
+		}
+#endif
 		else if (key == "--regions-median") config.regions.median_line = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--regions-level") config.regions.level = std::atoi(argv[i + 1]);
 		else if (key == "--regions-contrast") config.regions.min_block_contrast = config.regions.regions.min_contrast = std::atoi(argv[i + 1]);
@@ -140,7 +151,7 @@ int main(int argc, char **argv)
 	/* Windows rectified onto their wall from the depth frames, as the pipeline decodes them. */
 	wayword::bench::SessionWalls walls;
 	if (rectify)
-		if (const std::string failed = walls.open(dir, rgb.size()); !failed.empty()) {
+		if (const std::string failed = walls.open(dir, rgb.size(), rectifierConfig); !failed.empty()) {
 			std::fprintf(stderr, "bench_textspot: --rectify: %s\n", failed.c_str());
 			return 1;
 		}

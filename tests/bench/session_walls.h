@@ -20,7 +20,7 @@ public:
 	SessionWalls &operator=(const SessionWalls &) = delete;
 
 	/* Opens `dir`, whose rgb.txt must list `rgbFrames` frames; an empty string when it did, else why not. */
-	std::string open(const std::string &dir, std::size_t rgbFrames)
+	std::string open(const std::string &dir, std::size_t rgbFrames, const textspot::RectifierConfig &config = {})
 	{
 		Expected<hal::ReplayDataset> opened = hal::ReplayDataset::open(dir);
 		if (!opened)
@@ -28,7 +28,7 @@ public:
 		if (opened->rgb().size() != rgbFrames)
 			return "rgb.txt lists differ";
 		dataset_.emplace(std::move(*opened));
-		walls_ = std::make_unique<pipeline::ReplayRectifier>(*dataset_, true);
+		walls_ = std::make_unique<pipeline::ReplayRectifier>(*dataset_, true, config);
 		return {};
 	}
 	/* The rectifier holding the depth frame of RGB frame `frame`; null when not opened. */

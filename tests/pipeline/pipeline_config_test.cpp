@@ -26,11 +26,15 @@ TEST(PipelineConfig, DefaultsAreValidAndRoundTrip)
 	test::TempDir dir;
 	defaults.mapper.gate_chi2 = 9.5;
 	defaults.decoder = "tesseract";
+	defaults.assumed_walls = "0,60";
 	ASSERT_TRUE(writePipelineConfig(dir.path() + "/all.yaml", defaults));
 	Expected<PipelineConfig> read = readPipelineConfig(dir.path() + "/all.yaml");
 	ASSERT_TRUE(read) << read.status().toString();
 	EXPECT_EQ(read->mapper.gate_chi2, 9.5);
 	EXPECT_EQ(read->decoder, "tesseract");
+	EXPECT_EQ(read->assumed_walls, "0,60");
+	EXPECT_EQ(rectifierConfigOf(*read).assumed_walls, (std::vector<float>{0.0f, 60.0f}));
+	EXPECT_TRUE(rectifierConfigOf(PipelineConfig{}).assumed_walls.empty()) << "no walls assumed by default";
 	EXPECT_EQ(read->mapper.max_landmarks, defaults.mapper.max_landmarks);
 	EXPECT_FLOAT_EQ(read->spotter.decoder.accept_score, defaults.spotter.decoder.accept_score);
 }
@@ -59,6 +63,8 @@ TEST(PipelineConfig, BadInputNamesTheKey)
 		{"%YAML:1.0\n---\nmapper:\n   gate_chi2: many\n", "expected a number"},
 		{"%YAML:1.0\n---\nspotter:\n   decoder: deep\n", "spotter.decoder"},
 		{"%YAML:1.0\n---\nstages:\n   flow_control: maybe\n", "flow_control"},
+		{"%YAML:1.0\n---\nspotter:\n   assumed_walls: \"0,x\"\n", "spotter.assumed_walls"},
+		{"%YAML:1.0\n---\nspotter:\n   assumed_walls: \"95\"\n", "outside -80..80"},
 		{"%YAML:1.0\n---\nstages: 3\n", "expected a map"},
 	};
 	for (const Case &c : cases) {

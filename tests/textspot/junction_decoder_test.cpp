@@ -102,6 +102,41 @@ TEST(JunctionDecoder, SearchesFrontalCropsForWholeWords)
 	EXPECT_GE(found, 9) << "of " << kLexicon.size();
 }
 
+/*
+ * A crop that ends where a longer lexicon word's other letters would be (FOUR whose F
+ * the window cut off): what it shows may be part of that word, so the word it holds
+ * is not placed against that edge. With plate on that side, or with no longer word in
+ * the lexicon, it is read.
+ */
+TEST(JunctionDecoder, DoesNotReadPartOfALongerWordAtTheCropEdge)
+{
+	const std::vector<std::string> withFour = {"FOUR", "OUR", "SEVEN"}, withoutFour = {"OUR", "SEVEN"};
+	JunctionDecoder both(withFour), alone(withoutFour);
+	both.clearModels();
+	alone.clearModels();
+	for (std::size_t w = 0; w < withFour.size(); ++w)
+		ASSERT_TRUE(both.learn(render(withFour[w], cv::FONT_HERSHEY_DUPLEX, 3), static_cast<int>(w)));
+	for (std::size_t w = 0; w < withoutFour.size(); ++w)
+		ASSERT_TRUE(alone.learn(render(withoutFour[w], cv::FONT_HERSHEY_DUPLEX, 3), static_cast<int>(w)));
+	const cv::Mat word = render("OUR", cv::FONT_HERSHEY_DUPLEX, 4);
+	/* The letters start at the crop's left edge; plate on the right. */
+	int first = 0;
+	while (first < word.cols && cv::countNonZero(word.col(first) < 128) == 0)
+		++first;
+	ASSERT_LT(first, word.cols / 2);
+	cv::Mat cut(word.rows, word.cols - first + word.rows, CV_8UC1, cv::Scalar(215));
+	word(cv::Rect(first, 0, word.cols - first, word.rows)).copyTo(cut(cv::Rect(0, 0, word.cols - first, word.rows)));
+	const Decoded inAlone = alone.decode(cut, true);
+	EXPECT_EQ(inAlone.best, 0) << "no longer word in the lexicon: OUR (score " << inAlone.score << ")";
+	const Decoded inBoth = both.decode(cut, true);
+	EXPECT_NE(inBoth.best, 1) << "OUR placed against the edge where FOUR's F would be (score " << inBoth.score << ")";
+	EXPECT_LT(inBoth.word, 0);
+	/* Plate on both sides: nothing cut off, OUR is read. */
+	cv::Mat plated(word.rows, word.cols + word.rows, CV_8UC1, cv::Scalar(215));
+	word.copyTo(plated(cv::Rect(word.rows / 2, 0, word.cols, word.rows)));
+	EXPECT_EQ(both.decode(plated, true).best, 1);
+}
+
 TEST(JunctionDecoder, RejectsWhatIsNotAWord)
 {
 	JunctionDecoder decoder(kLexicon);

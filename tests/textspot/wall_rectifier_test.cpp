@@ -83,6 +83,30 @@ struct SlantedSign {
 	geometry::DepthImageView depthView() const { return {depthPixels.data(), depth.width, depth.height, 1000.0}; }
 };
 
+/* Rows holding ink (darker than the plate) within columns [x0, x1) of a crop. */
+int inkRows(const cv::Mat &crop, int x0, int x1)
+{
+	int rows = 0;
+	for (int y = 0; y < crop.rows; ++y) {
+		double darkest = 255.0;
+		cv::minMaxLoc(crop(cv::Rect(x0, y, x1 - x0, 1)), &darkest);
+		rows += darkest < 110.0;
+	}
+	return rows;
+}
+
+/* Ink height at the crop's right end over that at its left end (1: no perspective taper left). */
+double taper(const cv::Mat &crop)
+{
+	int first = 0, last = crop.cols - 1;
+	while (first < last && inkRows(crop, first, first + 1) == 0)
+		++first;
+	while (last > first && inkRows(crop, last, last + 1) == 0)
+		--last;
+	const int quarter = std::max(1, (last - first) / 4);
+	return static_cast<double>(inkRows(crop, last - quarter, last + 1)) / std::max(1, inkRows(crop, first, first + quarter));
+}
+
 JunctionDecoder frontalDecoder()
 {
 	JunctionDecoder decoder(kLexicon);
@@ -190,4 +214,68 @@ TEST(WallRectifier, LeavesWindowsWithoutAWallAlone)
 	EXPECT_TRUE(rectifier.rectify(scene.image, window, frontal));
 	EXPECT_EQ(rectifier.rectified(), 1u);
 	EXPECT_EQ(rectifier.unrectified(), 2u);
+}
+
+/*
+ * The same sign at 60 degrees where the depth frame shows nothing (beyond its range):
+ * on a wall assumed at the sign's turn the window is rectified as from depth (a crop
+ * as wide as the depth-rectified one, its far letters as tall as its near ones) and
+ * read; on the wall turned the other way the perspective taper is doubled.
+ * Rectifying on an assumed wall allocates nothing.
+ */
+TEST(WallRectifier, RectifiesOntoAnAssumedWallWhereDepthShowsNone)
+{
+	const SlantedSign scene("FATHERS", 60.0 * M_PI / 180.0);
+	Proposal window;
+	window.x = static_cast<float>(scene.bounds.x), window.y = static_cast<float>(scene.bounds.y);
+	window.width = static_cast<float>(scene.bounds.width), window.height = static_cast<float>(scene.bounds.height);
+	WallRectifier fromDepth(scene.rgb, scene.depth, Eigen::Isometry3d::Identity());
+	fromDepth.setDepth(scene.depthView());
+	cv::Mat reference;
+	ASSERT_TRUE(fromDepth.rectify(scene.image, window, reference));
+	const int referenceWidth = reference.cols;
+
+	RectifierConfig config;
+	ASSERT_TRUE(parseAssumedWalls("60,-60", config.assumed_walls));
+	WallRectifier assumed(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
+	assumed.setDepth({nullptr, 0, 0, 1000.0});
+	ASSERT_EQ(assumed.assumedWalls(), 2);
+	cv::Mat frontal, turnedAway;
+	EXPECT_FALSE(assumed.rectify(scene.image, window, frontal)) << "no depth frame";
+	ASSERT_TRUE(assumed.rectifyAssumed(scene.image, window, 1, turnedAway));
+	const double wrongTaper = taper(turnedAway);
+	ASSERT_TRUE(assumed.rectifyAssumed(scene.image, window, 0, frontal));
+	EXPECT_NEAR(frontal.cols, referenceWidth, 0.15 * referenceWidth) << "as wide as rectified from depth";
+	EXPECT_NEAR(taper(frontal), 1.0, 0.06) << "far letters as tall as near ones";
+	EXPECT_NEAR(taper(reference), 1.0, 0.06) << "as from depth";
+	EXPECT_LT(wrongTaper, 0.9) << "the wall turned the wrong way leaves the far end smaller";
+	JunctionDecoder decoder = frontalDecoder();
+	const Decoded read = decoder.decode(frontal, true);
+	EXPECT_EQ(read.best, 7) << "score " << read.score;
+	EXPECT_FALSE(assumed.rectifyAssumed(scene.image, window, 2, frontal)) << "no third wall";
+	EXPECT_EQ(assumed.assumed(), 2u);
+	wayword::test::AllocationScope scope;
+	for (int i = 0; i < 3; ++i)
+		ASSERT_TRUE(assumed.rectifyAssumed(scene.image, window, 0, frontal));
+	EXPECT_EQ(scope.allocations(), 0u);
+}
+
+TEST(WallRectifier, AssumedWallListsNameTheBadItem)
+{
+	std::vector<float> turns = {1.0f};
+	ASSERT_TRUE(parseAssumedWalls("", turns));
+	EXPECT_TRUE(turns.empty());
+	ASSERT_TRUE(parseAssumedWalls("0, 60,-60", turns));
+	EXPECT_EQ(turns, (std::vector<float>{0.0f, 60.0f, -60.0f}));
+	const std::pair<const char *, const char *> bad[] = {
+		{"0,x", "'x' is not a number"}, {"0,,60", "'' is not a number"}, {"0,", "ends with a comma"},
+		{"90", "outside -80..80"}, {"nan", "not a number"}, {"60deg", "'60deg'"},
+	};
+	for (const auto &[text, expected] : bad) {
+		std::vector<float> kept = {5.0f};
+		const Status parsed = parseAssumedWalls(text, kept);
+		ASSERT_FALSE(parsed) << text;
+		EXPECT_NE(parsed.message().find(expected), std::string::npos) << parsed.message();
+		EXPECT_EQ(kept, std::vector<float>{5.0f}) << "left as it was";
+	}
 }

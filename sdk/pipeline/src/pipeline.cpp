@@ -84,9 +84,9 @@ Eigen::Isometry3d transformOf(const hal::Transform4 &m)
 	return T;
 }
 
-textspot::WallRectifier makeRectifier(const hal::Calibration &calibration, const geometry::WordPointConfig &depth)
+textspot::WallRectifier makeRectifier(const hal::Calibration &calibration, const geometry::WordPointConfig &depth, const textspot::RectifierConfig &config)
 {
-	return textspot::WallRectifier(cameraOf(calibration.rgb), cameraOf(calibration.depth), transformOf(calibration.T_rgb_depth), depth);
+	return textspot::WallRectifier(cameraOf(calibration.rgb), cameraOf(calibration.depth), transformOf(calibration.T_rgb_depth), depth, config);
 }
 
 Eigen::Isometry3d toIsometry(const hal::Pose &pose)
@@ -134,7 +134,7 @@ struct Pipeline::Impl {
 		: source(s), spotter(s.info().lexicon, spotterConfigOf(config)),
 		  points(cameraOf(s.info().calibration.rgb), cameraOf(s.info().calibration.depth),
 			 transformOf(s.info().calibration.T_rgb_depth), config.depth),
-		  rectifier(makeRectifier(s.info().calibration, config.depth)), rectify(config.rectify != 0), mapper(config.mapper), covariances(static_cast<std::size_t>(config.mapper.max_landmarks)),
+		  rectifier(makeRectifier(s.info().calibration, config.depth, rectifierConfigOf(config))), rectify(config.rectify != 0), mapper(config.mapper), covariances(static_cast<std::size_t>(config.mapper.max_landmarks)),
 		  gray(config.spotter.junctions.max_height, config.spotter.junctions.max_width, CV_8UC1)
 	{
 		for (int i = 0; i < config.mapper.max_landmarks; ++i)

@@ -49,6 +49,7 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"spotter", "regions_without_depth", &c.regions_without_depth, 0, 1, "regions: 1 also searches where the depth camera sees nothing (no size test)"},
 		{"spotter", "regions_max_proposals", &t.regions.max_proposals, 1, 1024, "regions: word proposals per frame at most"},
 		{"spotter", "rectify", &c.rectify, 0, 1, "1: word windows rectified onto their wall (depth) before decoding"},
+		{"spotter", "assumed_walls", &c.assumed_walls, 0, 0, "degrees, comma-separated: walls assumed (turned from facing the camera) where the depth shows none; empty: none"},
 		{"spotter", "max_detections", &t.max_detections, 1, 1024, "accepted words per frame at most"},
 		{"spotter", "max_proposals", &t.proposals.max_proposals, 1, 4096, "word windows decoded per frame at most"},
 		{"spotter", "accept_score", &t.decoder.accept_score, 0, 1, "junction decoder: cosine similarity a word must reach"},
@@ -127,6 +128,9 @@ Status validatePipelineConfig(const PipelineConfig &config)
 				 " is above spotter.regions_max_letter_height ", config.spotter.regions.max_letter_height);
 	if (textspot::ProposalSource source; !textspot::parseProposalSource(config.proposals, source))
 		return makeError(StatusCode::kInvalidArgument, "spotter.proposals: '", config.proposals, "' is not junctions, regions or both");
+	std::vector<float> turns;
+	if (Status parsed = textspot::parseAssumedWalls(config.assumed_walls, turns); !parsed)
+		return makeError(parsed.code(), "spotter.assumed_walls: ", parsed.message());
 	if (config.flow_control != "auto" && config.flow_control != "block" && config.flow_control != "drop")
 		return makeError(StatusCode::kInvalidArgument, "stages.flow_control: '", config.flow_control, "' is not auto, block or drop");
 	return Status::ok();
@@ -139,6 +143,13 @@ textspot::SpotterConfig spotterConfigOf(const PipelineConfig &config)
 		spotter.source = textspot::ProposalSource::kJunctions;
 	spotter.regions.keep_without_depth = config.regions_without_depth != 0;
 	return spotter;
+}
+
+textspot::RectifierConfig rectifierConfigOf(const PipelineConfig &config)
+{
+	textspot::RectifierConfig rectifier;
+	(void)textspot::parseAssumedWalls(config.assumed_walls, rectifier.assumed_walls); /* validated before: none else */
+	return rectifier;
 }
 
 Expected<PipelineConfig> readPipelineConfig(const std::string &path)

@@ -8,9 +8,9 @@
 
 namespace wayword::pipeline {
 
-ReplayRectifier::ReplayRectifier(const hal::ReplayDataset &dataset, bool enabled)
+ReplayRectifier::ReplayRectifier(const hal::ReplayDataset &dataset, bool enabled, const textspot::RectifierConfig &config)
 	: dataset_(dataset), enabled_(enabled && !dataset.depth().empty()),
-	  rectifier_(makeRectifier(dataset.calibration(), PipelineConfig{}.depth))
+	  rectifier_(makeRectifier(dataset.calibration(), PipelineConfig{}.depth, config))
 {
 }
 

@@ -87,6 +87,15 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 	means_.resize(lexicon_.size());
 	meanScratch_.resize(longest * kCellFeatures);
 	distinctWidths_.resize(lexicon_.size() + 1);
+	/* Where a longer lexicon word holds a word, its other letters lie before or after it (F before OUR in FOUR). */
+	continuesLeft_.resize(lexicon_.size());
+	continuesRight_.resize(lexicon_.size());
+	for (std::size_t w = 0; w < lexicon_.size(); ++w)
+		for (std::size_t v = 0; v < lexicon_.size(); ++v)
+			for (std::size_t at = lexicon_[v].find(lexicon_[w]); v != w && at != std::string::npos; at = lexicon_[v].find(lexicon_[w], at + 1)) {
+				continuesLeft_[w] = continuesLeft_[w] || at > 0;
+				continuesRight_[w] = continuesRight_[w] || at + lexicon_[w].size() < lexicon_[v].size();
+			}
 	for (std::size_t w = 0; w < lexicon_.size(); ++w)
 		learnRendered(static_cast<int>(w));
 }
@@ -460,6 +469,9 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 		const float inside = static_cast<float>(junctions) / static_cast<float>(span);
 		const float outside = static_cast<float>(std::max(junctionsIn(x - beside, x), junctionsIn(x + span, x + span + beside))) / static_cast<float>(beside);
 		if (outside > config_.search_boundary_density * inside)
+			return -1.0f;
+		/* Nor can it be told from one when the crop ends where the longer word's other letters would be. */
+		if ((continuesLeft_[static_cast<std::size_t>(word)] && x < beside) || (continuesRight_[static_cast<std::size_t>(word)] && x + span + beside > width_))
 			return -1.0f;
 		describeRange(word, x, x + span, meanScratch_.data());
 		const float norm = std::sqrt(dot(meanScratch_.data(), meanScratch_.data(), n));

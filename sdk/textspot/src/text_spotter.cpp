@@ -122,6 +122,34 @@ bool TextSpotter::spot(const cv::Mat &gray)
 	return true;
 }
 
+Decoded TextSpotter::decodeCrop(const cv::Mat &crop, bool rectified)
+{
+#ifdef WAYWORD_HAVE_TESSERACT
+	if (tesseract_)
+		return tesseract_->decode(crop);
+#endif
+	return decoder_.decode(crop, rectified);
+}
+
+void TextSpotter::quadOf(const Decoded &d, const cv::Rect &box, const cv::Mat &crop, bool rectified, std::array<float, 8> &quad) const
+{
+	/* The word's quad: the window, or where the search found the word on the wall, back in the image. */
+	quad = {static_cast<float>(box.x), static_cast<float>(box.y), static_cast<float>(box.x + box.width), static_cast<float>(box.y),
+		static_cast<float>(box.x + box.width), static_cast<float>(box.y + box.height), static_cast<float>(box.x), static_cast<float>(box.y + box.height)};
+#ifdef WAYWORD_HAVE_RECTIFIER
+	if (rectified) {
+		/* Text fills about three quarters of the crop's height, as in the models. */
+		const float x0 = d.from * static_cast<float>(crop.cols), x1 = d.to * static_cast<float>(crop.cols);
+		const float y0 = 0.125f * static_cast<float>(crop.rows), y1 = 0.875f * static_cast<float>(crop.rows);
+		const float corners[8] = {x0, y0, x1, y0, x1, y1, x0, y1};
+		for (std::size_t c = 0; c < 4; ++c)
+			rectifier_->toImage(corners[2 * c], corners[2 * c + 1], quad[2 * c], quad[2 * c + 1]);
+	}
+#else
+	(void)d, (void)crop, (void)rectified;
+#endif
+}
+
 void TextSpotter::decodeWindows(const cv::Mat &gray)
 {
 	for (const Proposal &p : windows()) {
@@ -140,27 +168,26 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 #else
 		const cv::Mat crop = gray(box);
 #endif
-#ifdef WAYWORD_HAVE_TESSERACT
-		const Decoded d = tesseract_ ? tesseract_->decode(crop) : decoder_.decode(crop, rectified);
-#else
-		const Decoded d = decoder_.decode(crop, rectified);
+		Decoded d = decodeCrop(crop, rectified);
+		std::array<float, 8> quad;
+		if (d.word >= 0)
+			quadOf(d, box, crop, rectified, quad);
+#ifdef WAYWORD_HAVE_RECTIFIER
+		/* No wall under the window in the depth frame: the walls assumed instead, the best read kept. */
+		if (!rectified && rectifier_)
+			for (int k = 0; k < rectifier_->assumedWalls(); ++k) {
+				cv::Mat assumed;
+				if (!rectifier_->rectifyAssumed(gray, p, k, assumed) || (config_.skip_without_text_line && rectifier_->lastWithoutLine()))
+					continue;
+				const Decoded a = decodeCrop(assumed, true);
+				if (a.word < 0 || (d.word >= 0 && a.score <= d.score))
+					continue;
+				d = a;
+				quadOf(d, box, assumed, true, quad);
+			}
 #endif
 		if (d.word < 0)
 			continue;
-		/* The word's quad: the window, or where the search found the word on the wall, back in the image. */
-		std::array<float, 8> quad = {static_cast<float>(box.x), static_cast<float>(box.y), static_cast<float>(box.x + box.width),
-					     static_cast<float>(box.y), static_cast<float>(box.x + box.width), static_cast<float>(box.y + box.height),
-					     static_cast<float>(box.x), static_cast<float>(box.y + box.height)};
-#ifdef WAYWORD_HAVE_RECTIFIER
-		if (rectified) {
-			/* Text fills about three quarters of the crop's height, as in the models. */
-			const float x0 = d.from * static_cast<float>(crop.cols), x1 = d.to * static_cast<float>(crop.cols);
-			const float y0 = 0.125f * static_cast<float>(crop.rows), y1 = 0.875f * static_cast<float>(crop.rows);
-			const float corners[8] = {x0, y0, x1, y0, x1, y1, x0, y1};
-			for (std::size_t c = 0; c < 4; ++c)
-				rectifier_->toImage(corners[2 * c], corners[2 * c + 1], quad[2 * c], quad[2 * c + 1]);
-		}
-#endif
 		const cv::Rect found = boundsOf(quad);
 		/* One detection per word and place: a better-scored overlapping one replaces it. */
 		bool merged = false;

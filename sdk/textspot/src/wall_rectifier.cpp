@@ -1,7 +1,9 @@
 #include "wayword/textspot/wall_rectifier.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 
 
 namespace wayword::textspot {
@@ -21,6 +23,31 @@ geometry::WordPointConfig planeConfig(geometry::WordPointConfig points, const Re
 }
 
 } /* namespace */
+
+Status parseAssumedWalls(const std::string &list, std::vector<float> &turns)
+{
+	std::vector<float> parsed;
+	std::size_t at = 0;
+	while (at < list.size()) {
+		const std::size_t comma = std::min(list.find(',', at), list.size());
+		const std::string item = list.substr(at, comma - at);
+		char *end = nullptr;
+		errno = 0;
+		const double degrees = std::strtod(item.c_str(), &end);
+		while (end && (*end == ' ' || *end == '\t'))
+			++end;
+		if (item.empty() || end == item.c_str() || *end != '\0' || errno != 0 || !std::isfinite(degrees))
+			return makeError(StatusCode::kParseError, "assumed walls '", list, "': '", item, "' is not a number of degrees");
+		if (degrees < -80.0 || degrees > 80.0)
+			return makeError(StatusCode::kOutOfRange, "assumed walls '", list, "': ", degrees, " is outside -80..80 degrees");
+		parsed.push_back(static_cast<float>(degrees));
+		at = comma + 1;
+		if (comma + 1 == list.size())
+			return makeError(StatusCode::kParseError, "assumed walls '", list, "': ends with a comma");
+	}
+	turns = std::move(parsed);
+	return Status::ok();
+}
 
 WallRectifier::WallRectifier(const geometry::PinholeCamera &rgb, const geometry::PinholeCamera &depth, const Eigen::Isometry3d &T_rgb_depth,
 			     const geometry::WordPointConfig &points, const RectifierConfig &config)
@@ -55,14 +82,42 @@ bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat
 		++unrectified_;
 		return false;
 	}
-	const Eigen::Vector3d n = point.normal_camera.normalized();
-	const double offset = n.dot(point.point_camera);
-	/* The wall's axes: vertical is the image's up laid onto the wall, horizontal points image-right. */
-	Eigen::Vector3d up = Eigen::Vector3d(0.0, -1.0, 0.0) - n * (-n.y());
-	if (up.norm() < 0.3) { /* a floor or ceiling seen from above or below: no upright text there */
+	if (!warpOnto(gray, window, point.normal_camera.normalized(), point.point_camera, out)) {
 		++unrectified_;
 		return false;
 	}
+	++rectified_;
+	return true;
+}
+
+bool WallRectifier::rectifyAssumed(const cv::Mat &gray, const Proposal &window, int k, cv::Mat &out)
+{
+	if (k < 0 || k >= assumedWalls() || down_.squaredNorm() < 1e-12)
+		return false;
+	/* The wall through the window's centre, one metre out (the crop's scale does not depend on it). */
+	const Eigen::Vector2d c = rgb_.undistortPixel({window.x + 0.5f * window.width, window.y + 0.5f * window.height});
+	const Eigen::Vector3d ray = Eigen::Vector3d(c.x(), c.y(), 1.0).normalized();
+	const Eigen::Vector3d down = down_.normalized();
+	Eigen::Vector3d facing = -(ray - ray.dot(down) * down);
+	if (facing.norm() < 0.3) /* looking straight up or down: no wall to assume */
+		return false;
+	facing.normalize();
+	const double turn = static_cast<double>(config_.assumed_walls[static_cast<std::size_t>(k)]) * M_PI / 180.0;
+	/* Turned about the vertical: down x facing points to the camera's left, so a positive turn sends the wall's right end away. */
+	const Eigen::Vector3d n = std::cos(turn) * facing - std::sin(turn) * down.cross(facing);
+	if (!warpOnto(gray, window, n, ray, out))
+		return false;
+	++assumed_;
+	return true;
+}
+
+bool WallRectifier::warpOnto(const cv::Mat &gray, const Proposal &window, const Eigen::Vector3d &n, const Eigen::Vector3d &centre, cv::Mat &out)
+{
+	const double offset = n.dot(centre);
+	/* The wall's axes: vertical is the image's up laid onto the wall, horizontal points image-right. */
+	Eigen::Vector3d up = Eigen::Vector3d(0.0, -1.0, 0.0) - n * (-n.y());
+	if (up.norm() < 0.3) /* a floor or ceiling seen from above or below: no upright text there */
+		return false;
 	up.normalize();
 	Eigen::Vector3d right = up.cross(n).normalized();
 	if (right.x() < 0.0)
@@ -77,24 +132,20 @@ bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat
 		const Eigen::Vector2d u = rgb_.undistortPixel({grown[2 * i], grown[2 * i + 1]});
 		const Eigen::Vector3d ray(u.x(), u.y(), 1.0);
 		const double along = n.dot(ray);
-		if (std::abs(along) < 1e-6 || offset / along <= 0.0) {
-			++unrectified_;
+		if (std::abs(along) < 1e-6 || offset / along <= 0.0)
 			return false;
-		}
-		const Eigen::Vector3d p = ray * (offset / along) - point.point_camera;
+		const Eigen::Vector3d p = ray * (offset / along) - centre;
 		a0 = std::min(a0, p.dot(right)), a1 = std::max(a1, p.dot(right));
 		b0 = std::min(b0, p.dot(up)), b1 = std::max(b1, p.dot(up));
 	}
 	const double metres = b1 - b0;
 	const double aspect = (a1 - a0) / std::max(metres, 1e-6);
-	if (!(metres > 0.0) || aspect > static_cast<double>(config_.max_aspect)) {
-		++unrectified_;
+	if (!(metres > 0.0) || aspect > static_cast<double>(config_.max_aspect))
 		return false;
-	}
 	const int width = std::clamp(static_cast<int>(std::lround(aspect * config_.height)), 8, config_.max_width);
 	/* Output pixel (x, y) -> wall point -> image pixel: one homography (the lens distortion is small at word scale). */
 	const double sx = (a1 - a0) / width, sy = metres / config_.height;
-	const Eigen::Vector3d origin = point.point_camera + right * a0 + up * b1;
+	const Eigen::Vector3d origin = centre + right * a0 + up * b1;
 	Eigen::Matrix3d M;
 	M.col(0) = right * sx;
 	M.col(1) = -up * sy;
@@ -125,7 +176,6 @@ bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat
 		++framed_;
 		lastWithoutLine_ = false;
 	}
-	++rectified_;
 	return true;
 }
 

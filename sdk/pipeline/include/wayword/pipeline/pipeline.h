@@ -32,7 +32,7 @@ geometry::PinholeCamera cameraOf(const hal::CameraIntrinsics &intrinsics);
 /* A HAL 4x4 row-major transform as an Eigen transform. */
 Eigen::Isometry3d transformOf(const hal::Transform4 &m);
 /* The spotter's wall rectifier for a device's calibration (RGB, depth, T_rgb_depth). */
-textspot::WallRectifier makeRectifier(const hal::Calibration &calibration, const geometry::WordPointConfig &depth);
+textspot::WallRectifier makeRectifier(const hal::Calibration &calibration, const geometry::WordPointConfig &depth, const textspot::RectifierConfig &config = {});
 
 /* A landmark as publishers see it. */
 struct LandmarkState {

@@ -33,6 +33,12 @@ struct PipelineConfig {
 	int regions_without_depth = 0;       /* 1: region proposals also where the depth camera sees nothing */
 	int rectify = 1;                     /* 1: word windows rectified onto their wall from the depth frame before decoding */
 	/*
+	 * Walls assumed where the depth frame shows none under a window: degrees each is
+	 * turned from facing the camera, comma-separated ("0": one, head-on); empty: such
+	 * windows are decoded as they are (docs/CONFIGURATION.md weighs the two).
+	 */
+	std::string assumed_walls;
+	/*
 	 * Stricter acceptance than the spotter's own defaults: a false word costs a
 	 * spurious landmark, a missed one only a later reading (measured in
 	 * docs/RESULTS.md: rectified and searched windows read at 0.88 / 0.95 with
@@ -70,6 +76,8 @@ Status writePipelineConfig(const std::string &path, const PipelineConfig &config
 
 /* The spotter configuration a pipeline runs: config.spotter with the proposal source of spotter.proposals. */
 textspot::SpotterConfig spotterConfigOf(const PipelineConfig &config);
+/* The rectifier configuration a pipeline runs: the defaults with the walls of spotter.assumed_walls. */
+textspot::RectifierConfig rectifierConfigOf(const PipelineConfig &config);
 /* Range checks of a configuration built in code. */
 Status validatePipelineConfig(const PipelineConfig &config);
 

@@ -23,7 +23,7 @@ namespace wayword::pipeline {
 class ReplayRectifier
 {
 public:
-	ReplayRectifier(const hal::ReplayDataset &dataset, bool enabled);
+	ReplayRectifier(const hal::ReplayDataset &dataset, bool enabled, const textspot::RectifierConfig &config = {});
 
 	/* The rectifier holding the depth frame of the RGB frame at t; null when disabled or without depth frames. */
 	textspot::WallRectifier *at(Timestamp t);

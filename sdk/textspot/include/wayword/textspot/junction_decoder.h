@@ -43,7 +43,9 @@ struct DecoderConfig {
 	 * Word search in frontal crops (decode(crop, true)): a placement is refused when the
 	 * search_boundary x letter width of columns beside it hold more than
 	 * search_boundary_density of the junctions per column inside it (ink there means a
-	 * longer word: OUR inside FOUR).
+	 * longer word: OUR inside FOUR). A word a longer lexicon word holds is also refused
+	 * where those columns fall outside the crop on the side of the longer word's other
+	 * letters.
 	 */
 	float search_boundary = 0.35f;
 	float search_boundary_density = 0.3f;
@@ -179,6 +181,7 @@ private:
 	std::vector<std::int32_t> columnSums_; /* (max_width + 1) x kColumnFeatures prefix sums over columns */
 	std::vector<Descriptor> means_;        /* per word */
 	std::vector<float> meanScratch_;
+	std::vector<bool> continuesLeft_, continuesRight_; /* per word: a longer lexicon word holds it with letters before / after it */
 	std::vector<float> rows_;    /* the crop resampled vertically (height x kMaxCropWidth), before the horizontal pass */
 	int sourceWidth_ = 0;
 	int width_ = 0;

@@ -108,6 +108,10 @@ public:
 
 private:
 	void decodeWindows(const cv::Mat &gray);
+	/* The configured decoder on one crop (searching the word when it is a frontal crop). */
+	Decoded decodeCrop(const cv::Mat &crop, bool rectified);
+	/* A decoded word's quad in the image: the window's box, or where it was found on the (rectified) crop just made. */
+	void quadOf(const Decoded &d, const cv::Rect &box, const cv::Mat &crop, bool rectified, std::array<float, 8> &quad) const;
 
 	SpotterConfig config_;
 	JunctionDetector detector_;

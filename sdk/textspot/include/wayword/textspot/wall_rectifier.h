@@ -1,10 +1,13 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "wayword/core/status.h"
 #include "wayword/geometry/surface_priors.h"
 #include "wayword/geometry/word_point.h"
 #include "wayword/textspot/text_line.h"
@@ -38,7 +41,18 @@ struct RectifierConfig {
 	bool frame_text_line = true;
 	float text_fraction = 0.75f;
 	geometry::SurfacePriorConfig priors; /* the scene priors kept for region proposals */
+	/*
+	 * Walls assumed where the depth frame shows none (beyond its range, past its angle
+	 * of incidence, outside its field of view): vertical against gravity, turned this
+	 * many degrees from facing the camera (0: head-on; positive: the wall's right end
+	 * further away). Each is tried and the best-read kept. Empty: such windows are
+	 * decoded as they are.
+	 */
+	std::vector<float> assumed_walls;
 };
+
+/* "0" or "0,60,-60" (degrees, each within -80..80) into `turns`; "" clears them. Errors name the item. */
+Status parseAssumedWalls(const std::string &list, std::vector<float> &turns);
 
 /*
  * WallRectifier: warps a word window to a frontal view of the wall it lies on, as the
@@ -85,17 +99,24 @@ public:
 	float roll() const;
 	/* `out` becomes a view of the frontal crop; false when the window has no wall under it. */
 	bool rectify(const cv::Mat &gray, const Proposal &window, cv::Mat &out);
+	/* How many walls are assumed where the depth frame shows none (RectifierConfig::assumed_walls). */
+	int assumedWalls() const { return static_cast<int>(config_.assumed_walls.size()); }
+	/* The frontal crop of the window on assumed wall k (gravity-vertical); false when the window does not fit on it. */
+	bool rectifyAssumed(const cv::Mat &gray, const Proposal &window, int k, cv::Mat &out);
 
 	/* A point of the last frontal crop (pixels) in the image it came from. */
 	void toImage(float x, float y, float &u, float &v) const;
 
 	std::uint64_t rectified() const { return rectified_; }
 	std::uint64_t unrectified() const { return unrectified_; }
+	std::uint64_t assumed() const { return assumed_; } /* crops made on assumed walls */
 	std::uint64_t framed() const { return framed_; } /* rectified crops whose text line was framed */
 	/* The last rectified crop was looked at for a text line and held none (framing on). */
 	bool lastWithoutLine() const { return lastWithoutLine_; }
 
 private:
+	/* The window's widened corners cast onto the plane n.x = n.point (camera frame), warped to a frontal crop and framed. */
+	bool warpOnto(const cv::Mat &gray, const Proposal &window, const Eigen::Vector3d &n, const Eigen::Vector3d &point, cv::Mat &out);
 	/* Resamples `gray` through `map` (out pixel -> image pixel) into `out`. */
 	void sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat &out) const;
 
@@ -109,7 +130,7 @@ private:
 	bool surfacesStale_ = true;
 	cv::Mat buffer_;
 	cv::Matx33d toImage_ = cv::Matx33d::eye(); /* the last crop's homography, crop -> image */
-	std::uint64_t rectified_ = 0, unrectified_ = 0, framed_ = 0;
+	std::uint64_t rectified_ = 0, unrectified_ = 0, framed_ = 0, assumed_ = 0;
 	bool lastWithoutLine_ = false;
 };
 
