@@ -80,6 +80,53 @@ TEST(JunctionEncoder, PolarityDoesNotMatter)
 	EXPECT_EQ(dark.pattern, light.pattern);
 }
 
+/*
+ * The lookup tables are a speed-up only: on text, noise and binary blobs, for the
+ * detector's and the decoder's parameters and variants of the early rejection, every
+ * pixel's code (or rejection) is the one computed without them.
+ */
+TEST(JunctionEncoder, LookupTablesGiveTheSameCodes)
+{
+	cv::Mat text(120, 400, CV_8UC1, cv::Scalar(220));
+	cv::putText(text, "FOUR SCORE", cv::Point(10, 80), cv::FONT_HERSHEY_DUPLEX, 2.0, cv::Scalar(30), 4, cv::LINE_AA);
+	cv::Mat noise(120, 400, CV_8UC1);
+	cv::randu(noise, 0, 256);
+	cv::Mat blobs;
+	cv::GaussianBlur(noise, blobs, cv::Size(0, 0), 3.0);
+	cv::threshold(blobs, blobs, 127, 255, cv::THRESH_BINARY);
+	JunctionParams decoderLike = {16, 3, 5, 128, 4, true};
+	JunctionParams noStraight;
+	noStraight.reject_straight = false;
+	noStraight.max_segment_directions = 3;
+	long compared = 0, junctions = 0;
+	for (JunctionParams params : {JunctionParams{}, decoderLike, noStraight}) {
+		JunctionParams plain = params;
+		plain.lookup_tables = false;
+		JunctionEncoder fast(params), slow(plain);
+		for (const cv::Mat *image : {&text, &noise, &blobs}) {
+			fast.setStride(static_cast<int>(image->step));
+			slow.setStride(static_cast<int>(image->step));
+			const int margin = fast.margin();
+			for (int y = margin; y < image->rows - margin; ++y)
+				for (int x = margin; x < image->cols - margin; ++x) {
+					const std::uint8_t *p = image->ptr<std::uint8_t>(y) + x;
+					JunctionCode a, b;
+					const bool isA = fast.encode(p, a), isB = slow.encode(p, b);
+					ASSERT_EQ(isA, isB) << "at " << x << "," << y;
+					++compared;
+					if (!isA)
+						continue;
+					++junctions;
+					ASSERT_EQ(a.pattern, b.pattern);
+					ASSERT_EQ(a.segments, b.segments);
+					ASSERT_EQ(a.vertical, b.vertical);
+					ASSERT_EQ(a.horizontal, b.horizontal);
+				}
+		}
+	}
+	EXPECT_GT(junctions, 1000) << "of " << compared << " pixels";
+}
+
 TEST(ImagePyramid, HalvesAndSmooths)
 {
 	cv::Mat image(101, 203, CV_8UC1, cv::Scalar(100));
@@ -103,6 +150,28 @@ cv::Mat word(const char *text, double scale)
 	cv::Mat image(200, 640, CV_8UC1, cv::Scalar(230));
 	cv::putText(image, text, cv::Point(20, 130), cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(25), 7, cv::LINE_AA);
 	return image;
+}
+
+/* Every level is the [1 4 6 4 1] filter at every other pixel with borders replicated, exactly, at any width. */
+TEST(ImagePyramid, LevelsAreTheBinomialFilterExactly)
+{
+	for (const int width : {1, 2, 3, 4, 5, 6, 7, 64, 203}) {
+		cv::Mat image(37, width, CV_8UC1);
+		cv::randu(image, 0, 256);
+		ImagePyramid pyramid(256, 64, 2);
+		ASSERT_TRUE(pyramid.build(view(image)));
+		const GrayView &half = pyramid.level(1);
+		auto at = [&](int x, int y) { return static_cast<int>(image.at<std::uint8_t>(std::clamp(y, 0, image.rows - 1), std::clamp(x, 0, width - 1))); };
+		const int taps[5] = {1, 4, 6, 4, 1};
+		for (int y = 0; y < half.height; ++y)
+			for (int x = 0; x < half.width; ++x) {
+				int sum = 0;
+				for (int j = 0; j < 5; ++j)
+					for (int i = 0; i < 5; ++i)
+						sum += taps[j] * taps[i] * at(2 * x + i - 2, 2 * y + j - 2);
+				ASSERT_EQ(half.at(x, y), (sum + 128) >> 8) << "width " << width << " at " << x << "," << y;
+			}
+	}
 }
 
 TEST(JunctionDetector, FindsLetterTopsPointingDownAndBottomsPointingUp)
@@ -134,6 +203,43 @@ TEST(JunctionDetector, FindsLetterTopsPointingDownAndBottomsPointingUp)
 	cv::Mat empty(200, 640, CV_8UC1, cv::Scalar(128));
 	ASSERT_TRUE(detector.detect(view(empty)));
 	EXPECT_EQ(detector.junctions().size(), 0u);
+}
+
+/*
+ * The vector compass test is a speed-up only: on text, noise and blur, at thresholds
+ * from 1 to 254 (and 300, which it leaves to the scalar test), every level's keypoints
+ * and so every junction are the ones the scalar test finds.
+ */
+TEST(JunctionDetector, VectorFastFindsTheSameJunctions)
+{
+	cv::Mat noise(300, 517, CV_8UC1); /* a width that leaves a partial block at each row's end */
+	cv::randu(noise, 0, 256);
+	cv::Mat blurred;
+	cv::GaussianBlur(noise, blurred, cv::Size(0, 0), 1.5);
+	cv::Mat text = word("FOUR SCORE AND SEVEN", 1.6);
+	std::size_t total = 0;
+	for (const cv::Mat *image : {&noise, &blurred, &text})
+		for (const int threshold : {1, 20, 60, 254, 300}) {
+			JunctionDetectorConfig config;
+			config.max_width = 1280, config.max_height = 400;
+			config.fast_threshold = threshold;
+			JunctionDetector fast(config);
+			config.vector_fast = false;
+			JunctionDetector scalar(config);
+			ASSERT_TRUE(fast.detect(view(*image)));
+			ASSERT_TRUE(scalar.detect(view(*image)));
+			ASSERT_EQ(fast.lastStats().keypoints, scalar.lastStats().keypoints) << "threshold " << threshold;
+			ASSERT_EQ(fast.junctions().size(), scalar.junctions().size());
+			for (std::size_t i = 0; i < fast.junctions().size(); ++i) {
+				const Junction &a = fast.junctions()[i], &b = scalar.junctions()[i];
+				ASSERT_EQ(a.x, b.x);
+				ASSERT_EQ(a.y, b.y);
+				ASSERT_EQ(a.level, b.level);
+				ASSERT_EQ(a.code.pattern, b.code.pattern);
+			}
+			total += fast.lastStats().keypoints;
+		}
+	EXPECT_GT(total, 10000u);
 }
 
 TEST(JunctionDetector, DetectAllocatesNothing)

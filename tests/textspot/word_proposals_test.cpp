@@ -38,8 +38,14 @@ float iou(const Proposal &p, const cv::Rect &r)
 struct Spotter {
 	JunctionDetector detector;
 	WordProposer proposer;
+	static JunctionDetectorConfig config()
+	{
+		JunctionDetectorConfig c;
+		c.max_width = 640, c.max_height = 360;
+		return c;
+	}
 	Spotter(const std::vector<std::string> &lexicon)
-		: detector(JunctionDetectorConfig{640, 360, 4, 20, 10, 40000, 20000, {}}),
+		: detector(config()),
 		  proposer(ProposalConfig{}, lexicon, 640, 360, 4)
 	{
 	}

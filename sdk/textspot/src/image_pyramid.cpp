@@ -24,10 +24,20 @@ namespace {
 void filterRow(const std::uint8_t *src, int width, int *out, int outWidth)
 {
 	auto at = [src, width](int x) { return static_cast<int>(src[std::clamp(x, 0, width - 1)]); };
-	for (int x = 0; x < outWidth; ++x) {
+	auto clamped = [&](int x) {
 		const int c = 2 * x;
 		out[x] = at(c - 2) + 4 * at(c - 1) + 6 * at(c) + 4 * at(c + 1) + at(c + 2);
+	};
+	/* Columns whose five taps lie inside the row need no clamping: all but a border or two. */
+	const int first = std::min(outWidth, 1), last = std::max(first, std::min(outWidth, (width - 3) / 2 + 1));
+	for (int x = 0; x < first; ++x)
+		clamped(x);
+	for (int x = first; x < last; ++x) {
+		const std::uint8_t *p = src + 2 * x;
+		out[x] = p[-2] + 4 * p[-1] + 6 * p[0] + 4 * p[1] + p[2];
 	}
+	for (int x = last; x < outWidth; ++x)
+		clamped(x);
 }
 
 } /* namespace */

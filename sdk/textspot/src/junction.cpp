@@ -23,6 +23,21 @@ JunctionEncoder::JunctionEncoder(const JunctionParams &params) : params_(params)
 		}
 	}
 	setStride(0);
+	if (n <= 16 && params_.lookup_tables) {
+		const std::size_t patterns = std::size_t{1} << n;
+		outerRejected_.resize(patterns);
+		classOf_.resize(patterns);
+		for (std::size_t bits = 0; bits < patterns; ++bits) {
+			const auto b = static_cast<std::uint32_t>(bits);
+			outerRejected_[bits] = outerRejects(b) ? 1 : 0;
+			JunctionCode code;
+			if (!classify(b, code)) {
+				classOf_[bits] = 0;
+				continue;
+			}
+			classOf_[bits] = static_cast<std::uint8_t>(0x80u | code.segments | static_cast<unsigned>(code.vertical) << 2u | static_cast<unsigned>(code.horizontal) << 4u);
+		}
+	}
 }
 
 void JunctionEncoder::setStride(int stride)
@@ -42,39 +57,25 @@ std::uint32_t rotateRight(std::uint32_t bits, int by, int n)
 
 } /* namespace */
 
-bool JunctionEncoder::encode(const std::uint8_t *p, JunctionCode &out) const
+bool JunctionEncoder::outerRejects(std::uint32_t bits) const
 {
-	const int n = params_.directions, m = params_.radii, t = params_.threshold;
-	const int nucleus = *p;
-	/* Outer ring first: the cheap rejection. */
-	std::uint32_t bits = 0;
-	for (int d = 0; d < n; ++d)
-		if (std::abs(p[offset_[static_cast<std::size_t>(d * 4 + m - 1)]] - nucleus) < t)
-			bits |= 1u << d;
-	if (bits == 0)
-		return false;
+	const int n = params_.directions;
 	const std::uint32_t all = n == 32 ? 0xffffffffu : ((1u << n) - 1u);
-	if (bits == all)
-		return false; /* fully uniform */
+	if (bits == 0 || bits == all)
+		return true; /* nothing on the stroke, or fully uniform */
 	/* A run of more than max_segment_directions consecutive 1s: an area. */
 	std::uint32_t run = bits;
 	for (int k = 1; k <= params_.max_segment_directions; ++k)
 		run &= rotateRight(bits, k, n);
-	if (run != 0)
-		return false;
-	/* Inner radii: every sample of a direction must be on the stroke. */
-	for (int d = 0; d < n; ++d) {
-		if (!(bits & (1u << d)))
-			continue;
-		for (int r = 0; r < m - 1; ++r)
-			if (std::abs(p[offset_[static_cast<std::size_t>(d * 4 + r)]] - nucleus) >= t) {
-				bits &= ~(1u << d);
-				break;
-			}
-	}
-	if (bits == 0)
-		return false;
+	return run != 0;
+}
 
+bool JunctionEncoder::classify(std::uint32_t bits, JunctionCode &out) const
+{
+	const int n = params_.directions;
+	const std::uint32_t all = n == 32 ? 0xffffffffu : ((1u << n) - 1u);
+	if (bits == 0 || bits == all)
+		return false;
 	/* Segments: circular runs of 1s; each has a centre direction. */
 	int start = 0;
 	while (bits & (1u << start)) /* begin the scan just after a 0 (bits is not all ones) */
@@ -120,6 +121,39 @@ bool JunctionEncoder::encode(const std::uint8_t *p, JunctionCode &out) const
 	out.segments = static_cast<std::uint8_t>(std::min(segments, 3));
 	out.vertical = vertical;
 	out.horizontal = horizontal;
+	return true;
+}
+
+bool JunctionEncoder::encode(const std::uint8_t *p, JunctionCode &out) const
+{
+	const int n = params_.directions, m = params_.radii, t = params_.threshold;
+	const int nucleus = *p;
+	/* Outer ring first: the cheap rejection. */
+	std::uint32_t bits = 0;
+	for (int d = 0; d < n; ++d)
+		if (std::abs(p[offset_[static_cast<std::size_t>(d * 4 + m - 1)]] - nucleus) < t)
+			bits |= 1u << d;
+	if (outerRejected_.empty() ? outerRejects(bits) : outerRejected_[bits] != 0)
+		return false;
+	/* Inner radii: every sample of a direction must be on the stroke. */
+	for (int d = 0; d < n; ++d) {
+		if (!(bits & (1u << d)))
+			continue;
+		for (int r = 0; r < m - 1; ++r)
+			if (std::abs(p[offset_[static_cast<std::size_t>(d * 4 + r)]] - nucleus) >= t) {
+				bits &= ~(1u << d);
+				break;
+			}
+	}
+	if (classOf_.empty())
+		return classify(bits, out);
+	const std::uint8_t c = classOf_[bits];
+	if (c == 0)
+		return false;
+	out.pattern = bits;
+	out.segments = static_cast<std::uint8_t>(c & 3u);
+	out.vertical = static_cast<std::uint8_t>((c >> 2) & 3u);
+	out.horizontal = static_cast<std::uint8_t>((c >> 4) & 3u);
 	return true;
 }
 

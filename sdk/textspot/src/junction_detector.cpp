@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstring>
 
 namespace wayword::textspot {
@@ -22,6 +23,57 @@ bool hasArc9(std::uint32_t mask)
 	return run != 0;
 }
 
+#if defined(__GNUC__)
+/* 16 pixels at once (SSE2 on x86-64, NEON on the arm64 handheld; GCC's vector extensions). */
+using Pixels16 = std::uint8_t __attribute__((vector_size(16)));
+
+Pixels16 load16(const std::uint8_t *p)
+{
+	Pixels16 v;
+	std::memcpy(&v, p, sizeof v);
+	return v;
+}
+
+/*
+ * The compass test of FAST for pixels x .. x + 15 of a row: bit i set when two or more
+ * of the four compass pixels of pixel x + i are brighter than it by more than t, or two
+ * or more darker. Exactly the scalar test, on saturated 8-bit bounds.
+ */
+std::uint32_t compassCandidates(const std::uint8_t *p, const std::array<int, 16> &circle, int t)
+{
+	const Pixels16 centre = load16(p), threshold = static_cast<Pixels16>(static_cast<std::uint8_t>(t) - Pixels16{});
+	Pixels16 hi = centre + threshold;
+	hi |= static_cast<Pixels16>(hi < centre); /* saturated at 255: nothing is brighter */
+	Pixels16 lo = centre - threshold;
+	lo &= ~static_cast<Pixels16>(lo > centre); /* saturated at 0: nothing is darker */
+	/* Comparisons give 0 or 0xff per lane; their sum counts down from 0 by one per pixel (mod 256). */
+	Pixels16 brighter = Pixels16{}, darker = Pixels16{};
+	for (const int k : {0, 4, 8, 12}) {
+		const Pixels16 v = load16(p + circle[static_cast<std::size_t>(k)]);
+		brighter += static_cast<Pixels16>(v > hi);
+		darker += static_cast<Pixels16>(v < lo);
+	}
+	/* Two or more of four: the lane is 0xfe, 0xfd or 0xfc, i.e. in 0xfc..0xfe. */
+	const Pixels16 low = static_cast<Pixels16>(static_cast<std::uint8_t>(0xfc) - Pixels16{});
+	const Pixels16 high = static_cast<Pixels16>(static_cast<std::uint8_t>(0xfe) - Pixels16{});
+	const Pixels16 any = static_cast<Pixels16>((brighter >= low) & (brighter <= high)) | static_cast<Pixels16>((darker >= low) & (darker <= high));
+	std::uint64_t half[2];
+	std::memcpy(half, &any, sizeof half);
+	if ((half[0] | half[1]) == 0)
+		return 0;
+#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+	/* Lanes are 0x00 or 0xff: their top bits gathered into one byte each (lane i -> bit i). */
+	auto gather = [](std::uint64_t v) { return static_cast<std::uint32_t>(((v & 0x8080808080808080ull) * 0x0002040810204081ull) >> 56); };
+	return gather(half[0]) | gather(half[1]) << 8;
+#else
+	std::uint32_t bits = 0;
+	for (int i = 0; i < 16; ++i)
+		bits |= static_cast<std::uint32_t>(any[i] != 0) << i;
+	return bits;
+#endif
+}
+#endif
+
 } /* namespace */
 
 JunctionDetector::JunctionDetector(const JunctionDetectorConfig &config)
@@ -40,30 +92,42 @@ int JunctionDetector::fastCorners(const GrayView &image, int margin)
 	const int capacity = static_cast<int>(keypoints_.size());
 	int count = 0;
 	margin = std::max(margin, 3);
+	/* The vector compass test needs t within a byte; larger thresholds take the scalar path. */
+	const bool vector = config_.vector_fast && t >= 0 && t <= 255;
+	const int end = image.width - margin;
 	for (int y = margin; y < image.height - margin; ++y) {
 		const std::uint8_t *row = image.data + y * image.stride;
-		for (int x = margin; x < image.width - margin; ++x) {
-			const std::uint8_t *p = row + x;
-			const int hi = *p + t, lo = *p - t;
-			/* An arc of 9 covers at least two of the four compass pixels. */
-			const int n = p[circle_[0]], e = p[circle_[4]], s = p[circle_[8]], w = p[circle_[12]];
-			const int brighter = (n > hi) + (e > hi) + (s > hi) + (w > hi);
-			const int darker = (n < lo) + (e < lo) + (s < lo) + (w < lo);
-			if (brighter < 2 && darker < 2)
-				continue;
-			std::uint32_t bright = 0, dark = 0;
-			for (int i = 0; i < 16; ++i) {
-				const int v = p[circle_[static_cast<std::size_t>(i)]];
-				bright |= static_cast<std::uint32_t>(v > hi) << i;
-				dark |= static_cast<std::uint32_t>(v < lo) << i;
+		/* Blocks of sixteen pixels; in each, only those the compass test keeps (all of a partial block at the row's end). */
+		for (int block = margin; block < end; block += 16) {
+			std::uint32_t candidates = block + 16 <= end ? 0xffffu : (1u << (end - block)) - 1u;
+#if defined(__GNUC__)
+			if (vector && block + 16 <= end)
+				candidates = compassCandidates(row + block, circle_, t);
+#endif
+			for (; candidates != 0; candidates &= candidates - 1) {
+				const int x = block + std::countr_zero(candidates);
+				const std::uint8_t *p = row + x;
+				const int hi = *p + t, lo = *p - t;
+				/* An arc of 9 covers at least two of the four compass pixels. */
+				const int n = p[circle_[0]], e = p[circle_[4]], s = p[circle_[8]], w = p[circle_[12]];
+				const int brighter = (n > hi) + (e > hi) + (s > hi) + (w > hi);
+				const int darker = (n < lo) + (e < lo) + (s < lo) + (w < lo);
+				if (brighter < 2 && darker < 2)
+					continue;
+				std::uint32_t bright = 0, dark = 0;
+				for (int i = 0; i < 16; ++i) {
+					const int v = p[circle_[static_cast<std::size_t>(i)]];
+					bright |= static_cast<std::uint32_t>(v > hi) << i;
+					dark |= static_cast<std::uint32_t>(v < lo) << i;
+				}
+				if (!hasArc9(bright) && !hasArc9(dark))
+					continue;
+				if (count == capacity) {
+					++stats_.dropped_keypoints;
+					continue;
+				}
+				keypoints_[static_cast<std::size_t>(count++)] = Keypoint{static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y)};
 			}
-			if (!hasArc9(bright) && !hasArc9(dark))
-				continue;
-			if (count == capacity) {
-				++stats_.dropped_keypoints;
-				continue;
-			}
-			keypoints_[static_cast<std::size_t>(count++)] = Keypoint{static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y)};
 		}
 	}
 	return count;

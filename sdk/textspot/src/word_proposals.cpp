@@ -66,14 +66,6 @@ WordProposer::WordProposer(const ProposalConfig &config, const std::vector<std::
 	proposals_.resize(static_cast<std::size_t>(std::max(1, config_.max_proposals)));
 }
 
-int WordProposer::sum(int level, int channel, int x0, int y0, int x1, int y1) const
-{
-	const std::int32_t *I = &integral_[(static_cast<std::size_t>(level) * 3 + static_cast<std::size_t>(channel)) *
-					   static_cast<std::size_t>(gridWidth_) * static_cast<std::size_t>(gridHeight_)];
-	auto at = [&](int x, int y) { return I[static_cast<std::size_t>(y) * static_cast<std::size_t>(gridWidth_) + static_cast<std::size_t>(x)]; };
-	return at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0);
-}
-
 void WordProposer::propose(std::span<const Junction> junctions, int width, int height)
 {
 	stats_ = ProposalStats{};
@@ -149,20 +141,28 @@ void WordProposer::propose(std::span<const Junction> junctions, int width, int h
 			const int minAll = static_cast<int>(std::ceil(config_.min_junctions_per_char * static_cast<float>(n)));
 			const int minOriented = static_cast<int>(std::ceil(config_.min_oriented_per_char * static_cast<float>(n)));
 			{
+				/* Integral-image rows of this level, by channel: the window tests read them directly. */
+				const std::size_t gw = static_cast<std::size_t>(gridWidth_);
+				const std::int32_t *allRows = &integral_[static_cast<std::size_t>(level) * 3 * plane];
+				const std::int32_t *downRows = allRows + plane, *upRows = allRows + 2 * plane;
+				auto box = [gw](const std::int32_t *rows, int x0, int ya, int x1, int yb) {
+					const std::int32_t *top = rows + static_cast<std::size_t>(ya) * gw, *bottom = rows + static_cast<std::size_t>(yb) * gw;
+					return bottom[x1] - bottom[x0] - top[x1] + top[x0];
+				};
 				for (int y0 = 0; y0 + hc <= maxY; y0 += stride) {
 					const int y1 = y0 + hc;
 					/* The whole band first: nothing to find in an empty row of windows. */
-					if (sum(level, 0, 0, y0, maxX, y1) < minAll)
+					if (box(allRows, 0, y0, maxX, y1) < minAll)
 						continue;
 					for (int x0 = 0; x0 + wc <= maxX; x0 += stride) {
 						const int x1 = x0 + wc;
 						++stats_.windows;
-						const int all = sum(level, 0, x0, y0, x1, y1);
+						const int all = box(allRows, x0, y0, x1, y1);
 						if (all < minAll)
 							continue;
 						++stats_.passed_count;
-						const int down = sum(level, 1, x0, y0, x1, y0 + third);
-						const int up = sum(level, 2, x0, y1 - third, x1, y1);
+						const int down = box(downRows, x0, y0, x1, y0 + third);
+						const int up = box(upRows, x0, y1 - third, x1, y1);
 						if (down < minOriented || up < minOriented)
 							continue;
 						++stats_.passed_oriented;
@@ -172,14 +172,14 @@ void WordProposer::propose(std::span<const Junction> junctions, int width, int h
 							const int cx0 = x0 + c * wc / n, cx1 = x0 + (c + 1) * wc / n;
 							if (cx1 <= cx0)
 								continue;
-							if (sum(level, 1, cx0, y0, cx1, half) + sum(level, 2, cx0, half, cx1, y1) > 0)
+							if (box(downRows, cx0, y0, cx1, half) + box(upRows, cx0, half, cx1, y1) > 0)
 								++cellsOk;
 						}
 						if (static_cast<float>(cellsOk) < config_.min_character_fraction * static_cast<float>(n))
 							continue;
 						const int rx0 = std::max(0, x0 - ringY), rx1 = std::min(maxX, x1 + ringY);
 						const int ry0 = std::max(0, y0 - ringY), ry1 = std::min(maxY, y1 + ringY);
-						const int outside = sum(level, 0, rx0, ry0, rx1, ry1) - all;
+						const int outside = box(allRows, rx0, ry0, rx1, ry1) - all;
 						if (static_cast<float>(outside) > config_.max_outside_ratio * static_cast<float>(all))
 							continue;
 						if (candidateCount_ == candidates_.size()) {

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 namespace wayword::textspot {
 
@@ -22,6 +23,7 @@ struct JunctionParams {
 	int threshold = 32;   /* |I(sample) - I(nucleus)| below this: on the same stroke */
 	int max_segment_directions = 4; /* a longer run of 1s on the outer ring is an area */
 	bool reject_straight = true;    /* two opposite segments: inside a stroke, not a junction */
+	bool lookup_tables = true;      /* speed only (N <= 16): the same codes with or without (tested) */
 };
 
 /* Pointing classes, as bit sets: vertical 1 = up, 2 = down; horizontal 1 = left, 2 = right. */
@@ -42,9 +44,14 @@ struct JunctionCode {
 
 /*
  * JunctionEncoder: computes the JBP of a nucleus from precomputed sample offsets.
+ * With at most 16 directions, the early rejection of an outer ring and the
+ * classification of a final pattern are looked up in two tables of 2^N bytes built
+ * at construction by the same code that computes them otherwise (most of encode()'s
+ * time went to the segments' circular runs and their pointing, per junction).
  *
  * Thread contract: immutable after setStride(); encode() may run on any thread.
- * Ownership: no heap; offsets live in fixed arrays.
+ * Ownership: offsets in fixed arrays; the two tables (64 KiB each at N = 16)
+ * allocated in the constructor, never after.
  */
 class JunctionEncoder
 {
@@ -61,8 +68,15 @@ public:
 	bool encode(const std::uint8_t *p, JunctionCode &out) const;
 
 private:
+	/* The outer ring's pattern shows an area or nothing: no junction (uniform, or a run of too many 1s). */
+	bool outerRejects(std::uint32_t bits) const;
+	/* Segments and pointing of a final pattern; false when it is no junction (none, or a straight stroke). */
+	bool classify(std::uint32_t bits, JunctionCode &out) const;
+
 	JunctionParams params_;
 	std::array<int, 32 * 4> dx_{}, dy_{}, offset_{};
+	std::vector<std::uint8_t> outerRejected_; /* per outer pattern: 1 when outerRejects() (N <= 16), else empty */
+	std::vector<std::uint8_t> classOf_;       /* per final pattern: 0 no junction, else 0x80 | segments | vertical << 2 | horizontal << 4 */
 };
 
 } /* namespace wayword::textspot */

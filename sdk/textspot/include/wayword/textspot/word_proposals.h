@@ -83,9 +83,6 @@ public:
 	static float aspectOf(const std::string &word);
 
 private:
-	/* Sum of channel c of level l over cells [x0, x1) x [y0, y1). */
-	int sum(int level, int channel, int x0, int y0, int x1, int y1) const;
-
 	ProposalConfig config_;
 	std::vector<std::string> lexicon_;
 	std::vector<float> aspect_;
