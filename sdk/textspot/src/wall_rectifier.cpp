@@ -181,20 +181,28 @@ bool WallRectifier::warpOnto(const cv::Mat &gray, const Proposal &window, const 
 
 void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat &out) const
 {
-	/* Bilinear sampling through the homography, edges replicated; cv::warpPerspective allocates per call. */
+	/*
+	 * Bilinear sampling through the homography, edges replicated; cv::warpPerspective
+	 * allocates per call. Along a row the homography's three terms grow by a constant
+	 * step, so each pixel costs one division; the weights are single precision.
+	 */
 	const int lastX = gray.cols - 1, lastY = gray.rows - 1;
+	const std::uint8_t *pixels = gray.data;
+	const std::size_t step = gray.step;
 	for (int y = 0; y < out.rows; ++y) {
 		std::uint8_t *row = out.ptr<std::uint8_t>(y);
-		for (int x = 0; x < out.cols; ++x) {
-			const double w = map(2, 0) * x + map(2, 1) * y + map(2, 2);
-			const double u = std::clamp((map(0, 0) * x + map(0, 1) * y + map(0, 2)) / w, 0.0, static_cast<double>(lastX));
-			const double v = std::clamp((map(1, 0) * x + map(1, 1) * y + map(1, 2)) / w, 0.0, static_cast<double>(lastY));
+		double nu = map(0, 1) * y + map(0, 2), nv = map(1, 1) * y + map(1, 2), w = map(2, 1) * y + map(2, 2);
+		for (int x = 0; x < out.cols; ++x, nu += map(0, 0), nv += map(1, 0), w += map(2, 0)) {
+			const double inverse = 1.0 / w;
+			const float u = static_cast<float>(std::clamp(nu * inverse, 0.0, static_cast<double>(lastX)));
+			const float v = static_cast<float>(std::clamp(nv * inverse, 0.0, static_cast<double>(lastY)));
 			const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
 			const int u1 = std::min(u0 + 1, lastX), v1 = std::min(v0 + 1, lastY);
-			const double fu = u - u0, fv = v - v0;
-			const std::uint8_t *a = gray.ptr<std::uint8_t>(v0), *b = gray.ptr<std::uint8_t>(v1);
-			const double value = (a[u0] * (1.0 - fu) + a[u1] * fu) * (1.0 - fv) + (b[u0] * (1.0 - fu) + b[u1] * fu) * fv;
-			row[x] = static_cast<std::uint8_t>(value + 0.5);
+			const float fu = u - static_cast<float>(u0), fv = v - static_cast<float>(v0);
+			const std::uint8_t *a = pixels + static_cast<std::size_t>(v0) * step, *b = pixels + static_cast<std::size_t>(v1) * step;
+			const float top = static_cast<float>(a[u0]) + fu * static_cast<float>(a[u1] - a[u0]);
+			const float bottom = static_cast<float>(b[u0]) + fu * static_cast<float>(b[u1] - b[u0]);
+			row[x] = static_cast<std::uint8_t>(top + fv * (bottom - top) + 0.5f);
 		}
 	}
 }
