@@ -215,8 +215,13 @@ void JunctionDecoder::describeRange(int word, int from, int to, float *d) const
 			cell[band * 2] = sums(x0, mid, band);
 			cell[band * 2 + 1] = sums(mid, x1, band);
 		}
-		for (std::size_t c = 0; c < 48; ++c)
-			cell[6 + c] = sums(x0, x1, 3 + c);
+		/* The 48 class counts are contiguous in both prefix rows: one plain loop (sums() per class, clamped, did not vectorise). */
+		const int a = std::clamp(x0, 0, width_), b = std::clamp(x1, 0, width_);
+		if (b > a) {
+			const std::int32_t *after = &columnSums_[static_cast<std::size_t>(b) * stride + 3], *before = &columnSums_[static_cast<std::size_t>(a) * stride + 3];
+			for (std::size_t c = 0; c < 48; ++c)
+				cell[6 + c] = static_cast<float>(after[c] - before[c]);
+		}
 		/* Each letter weighs the same, whatever its junction count. */
 		float norm = 0.0f;
 		for (int i = 0; i < kCellFeatures; ++i)
