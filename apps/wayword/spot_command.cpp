@@ -147,10 +147,20 @@ int spotCommand(const std::vector<std::string> &args)
 		std::fprintf(stderr, "wayword spot: --proposals '%s' is not junctions, regions or both\n", source.c_str());
 		return 2;
 	}
+	/* Walls are assumed by the replay's rectifier (gravity from its VIO): images have none, so the option would do nothing there. */
+	if (line->has("assume-walls") && !replay) {
+		std::fprintf(stderr, "wayword spot: --assume-walls needs a replay directory (images have no VIO gravity)\n");
+		return 2;
+	}
 #ifdef WAYWORD_HAVE_PIPELINE
 	textspot::RectifierConfig wallConfig;
 	if (Status parsed = textspot::parseAssumedWalls(line->value("assume-walls").value_or(""), wallConfig.assumed_walls); !parsed) {
 		std::fprintf(stderr, "wayword spot: --assume-walls: %s\n", parsed.message().c_str());
+		return 2;
+	}
+#else
+	if (line->has("assume-walls")) {
+		std::fprintf(stderr, "wayword spot: --assume-walls: this build has no wall rectifier (the pipeline library)\n");
 		return 2;
 	}
 #endif

@@ -90,7 +90,10 @@ if(TARGET wayword::pipeline)
   set_tests_properties(wayword.spot.assumed_walls PROPERTIES PASS_REGULAR_EXPRESSION "spot: 10 frames, [0-9]+ words accepted")
   add_test(NAME wayword.spot.bad_assumed_walls COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_assumed_bad --assume-walls 95)
   set_tests_properties(wayword.spot.bad_assumed_walls PROPERTIES PASS_REGULAR_EXPRESSION "--assume-walls: assumed walls '95': 95 is outside -80..80 degrees")
-  set_tests_properties(wayword.spot.assumed_walls wayword.spot.bad_assumed_walls PROPERTIES LABELS "apps")
+  add_test(NAME wayword.spot.assumed_walls_on_images COMMAND wayword spot --lexicon ${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt
+           --assume-walls 0 ${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt)
+  set_tests_properties(wayword.spot.assumed_walls_on_images PROPERTIES PASS_REGULAR_EXPRESSION "--assume-walls needs a replay directory")
+  set_tests_properties(wayword.spot.assumed_walls wayword.spot.bad_assumed_walls wayword.spot.assumed_walls_on_images PROPERTIES LABELS "apps")
 endif()
 
 if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
