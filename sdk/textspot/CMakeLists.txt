@@ -8,6 +8,7 @@ add_library(wayword_textspot
   src/junction_decoder.cpp
   src/junction_detector.cpp
   src/letter_metrics.cpp
+  src/resample_taps.cpp
   src/text_line.cpp
   src/text_spotter.cpp
   src/word_proposals.cpp

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <opencv2/imgproc.hpp>
 
 #include "allocation_counter.h"
@@ -125,6 +127,152 @@ TEST(JunctionEncoder, LookupTablesGiveTheSameCodes)
 		}
 	}
 	EXPECT_GT(junctions, 1000) << "of " << compared << " pixels";
+}
+
+/*
+ * outerRings16() + encodeWithRing() against encode() without tables, nucleus by
+ * nucleus: grey text, noise and blobs, thresholds at both ends of a byte, 8 and 16
+ * directions.
+ */
+TEST(JunctionEncoder, RingsOfSixteenGiveTheSameCodes)
+{
+	cv::Mat text(120, 400, CV_8UC1, cv::Scalar(220));
+	cv::putText(text, "FOUR SCORE", cv::Point(10, 80), cv::FONT_HERSHEY_DUPLEX, 2.0, cv::Scalar(30), 4, cv::LINE_AA);
+	cv::Mat noise(120, 400, CV_8UC1);
+	cv::randu(noise, 0, 256);
+	cv::Mat blurred;
+	cv::GaussianBlur(noise, blurred, cv::Size(0, 0), 2.0);
+	JunctionParams tight, loose, eight, decoderLike = {16, 3, 5, 128, 4, true};
+	tight.threshold = 1;
+	loose.threshold = 255;
+	eight.directions = 8;
+	eight.max_segment_directions = 2;
+	long compared = 0, junctions = 0;
+	for (JunctionParams params : {JunctionParams{}, decoderLike, tight, loose, eight}) {
+		JunctionParams plain = params;
+		plain.lookup_tables = false;
+		JunctionEncoder fast(params), slow(plain);
+		ASSERT_TRUE(fast.ringsInVectors());
+		for (const cv::Mat *image : {&text, &noise, &blurred}) {
+			fast.setStride(static_cast<int>(image->step));
+			slow.setStride(static_cast<int>(image->step));
+			const int margin = fast.margin();
+			for (int y = margin; y < image->rows - margin; ++y)
+				for (int x = margin; x + 16 + margin <= image->cols; x += 16) {
+					std::uint16_t rings[16];
+					fast.outerRings16(image->ptr<std::uint8_t>(y) + x, rings);
+					for (int i = 0; i < 16; ++i) {
+						const std::uint8_t *p = image->ptr<std::uint8_t>(y) + x + i;
+						JunctionCode a, b;
+						const bool isA = fast.encodeWithRing(p, rings[i], a), isB = slow.encode(p, b);
+						ASSERT_EQ(isA, isB) << "at " << x + i << "," << y << ", threshold " << params.threshold;
+						++compared;
+						if (!isA)
+							continue;
+						++junctions;
+						ASSERT_EQ(a.pattern, b.pattern);
+						ASSERT_EQ(a.segments, b.segments);
+						ASSERT_EQ(a.vertical, b.vertical);
+						ASSERT_EQ(a.horizontal, b.horizontal);
+					}
+				}
+		}
+	}
+	EXPECT_GT(junctions, 1000) << "of " << compared << " pixels";
+	JunctionParams many;
+	many.directions = 24;
+	EXPECT_FALSE(JunctionEncoder(many).ringsInVectors());
+	many.directions = 16;
+	many.threshold = 256;
+	EXPECT_FALSE(JunctionEncoder(many).ringsInVectors());
+}
+
+/* A 0/255 image packed as InkBits wants it, inside a zero border of `margin`. */
+std::vector<std::uint64_t> pack(const cv::Mat &binary, int margin, InkBits &ink)
+{
+	ink.width = binary.cols;
+	ink.height = binary.rows;
+	ink.margin = margin;
+	ink.words_per_row = InkBits::wordsPerRow(binary.cols, margin);
+	std::vector<std::uint64_t> words(static_cast<std::size_t>(binary.rows + 2 * margin) * static_cast<std::size_t>(ink.words_per_row), 0);
+	for (int y = 0; y < binary.rows; ++y)
+		for (int x = 0; x < binary.cols; ++x)
+			if (binary.at<std::uint8_t>(y, x) != 0) {
+				const int at = x + margin;
+				words[static_cast<std::size_t>(y + margin) * static_cast<std::size_t>(ink.words_per_row) + static_cast<std::size_t>(at >> 6)] |= std::uint64_t{1} << (at & 63);
+			}
+	ink.words = words.data();
+	return words;
+}
+
+/*
+ * encodeInk() against encode() without tables at every ink pixel of the same image
+ * padded with zeros: binarised text and blobs, at widths either side of a 64-pixel
+ * word, the decoder's and the detector's parameters and thresholds at both ends of a
+ * byte (and beyond it, where neither finds anything).
+ */
+TEST(JunctionEncoder, PackedInkGivesTheSameCodes)
+{
+	cv::Mat text(60, 300, CV_8UC1, cv::Scalar(220));
+	cv::putText(text, "FOUR SCORE", cv::Point(4, 45), cv::FONT_HERSHEY_DUPLEX, 1.4, cv::Scalar(30), 3, cv::LINE_AA);
+	cv::threshold(text, text, 127, 255, cv::THRESH_BINARY_INV);
+	cv::Mat noise(60, 300, CV_8UC1), blobs;
+	cv::randu(noise, 0, 256);
+	cv::GaussianBlur(noise, blobs, cv::Size(0, 0), 2.0);
+	cv::threshold(blobs, blobs, 127, 255, cv::THRESH_BINARY);
+	JunctionParams decoderLike = {16, 3, 5, 128, 4, true};
+	JunctionParams tight = decoderLike, loose = decoderLike, beyond = decoderLike, eight = decoderLike, plainDefault;
+	tight.threshold = 1;
+	loose.threshold = 255;
+	beyond.threshold = 300;
+	eight.directions = 8;
+	eight.max_segment_directions = 2;
+	eight.reject_straight = false;
+	long compared = 0, junctions = 0;
+	for (JunctionParams params : {decoderLike, plainDefault, tight, loose, beyond, eight}) {
+		JunctionParams plain = params;
+		plain.lookup_tables = false;
+		for (const bool tables : {true, false}) {
+			JunctionEncoder packed(tables ? params : plain), slow(plain);
+			const int margin = packed.margin() + 1;
+			for (const cv::Mat *source : {&text, &blobs})
+				for (const int width : {63, 64, 65, 130, 300}) {
+					const cv::Mat image = (*source)(cv::Rect(0, 0, width, source->rows));
+					InkBits ink;
+					const std::vector<std::uint64_t> words = pack(image, margin, ink);
+					std::vector<JunctionCode> codes(static_cast<std::size_t>(width * image.rows), JunctionCode{7, 3, 3, 3});
+					ASSERT_TRUE(packed.encodeInk(ink, codes.data(), static_cast<std::size_t>(width)));
+					cv::Mat padded;
+					cv::copyMakeBorder(image, padded, margin, margin, margin, margin, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED, cv::Scalar(0));
+					slow.setStride(static_cast<int>(padded.step));
+					for (int y = 0; y < image.rows; ++y)
+						for (int x = 0; x < width; ++x) {
+							JunctionCode b;
+							const bool isB = image.at<std::uint8_t>(y, x) != 0 && slow.encode(padded.ptr<std::uint8_t>(y + margin) + x + margin, b);
+							const JunctionCode &a = codes[static_cast<std::size_t>(y * width + x)];
+							ASSERT_EQ(a.segments != 0, isB) << "at " << x << "," << y << ", width " << width << ", threshold " << params.threshold;
+							++compared;
+							if (!isB)
+								continue;
+							++junctions;
+							ASSERT_EQ(a.pattern, b.pattern);
+							ASSERT_EQ(a.segments, b.segments);
+							ASSERT_EQ(a.vertical, b.vertical);
+							ASSERT_EQ(a.horizontal, b.horizontal);
+						}
+				}
+		}
+	}
+	EXPECT_GT(junctions, 1000) << "of " << compared << " pixels";
+	/* A border narrower than the samples' reach, or rows too short, is refused. */
+	JunctionEncoder encoder(decoderLike);
+	InkBits ink;
+	const std::vector<std::uint64_t> words = pack(text, encoder.margin() - 1, ink);
+	std::vector<JunctionCode> codes(static_cast<std::size_t>(text.total()));
+	EXPECT_FALSE(encoder.encodeInk(ink, codes.data(), static_cast<std::size_t>(text.cols)));
+	const std::vector<std::uint64_t> more = pack(text, encoder.margin(), ink);
+	ink.words_per_row -= 1;
+	EXPECT_FALSE(encoder.encodeInk(ink, codes.data(), static_cast<std::size_t>(text.cols)));
 }
 
 TEST(ImagePyramid, HalvesAndSmooths)

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 
 namespace wayword::textspot {
 
@@ -129,10 +130,18 @@ bool JunctionEncoder::encode(const std::uint8_t *p, JunctionCode &out) const
 	const int n = params_.directions, m = params_.radii, t = params_.threshold;
 	const int nucleus = *p;
 	/* Outer ring first: the cheap rejection. */
-	std::uint32_t bits = 0;
+	std::uint32_t ring = 0;
 	for (int d = 0; d < n; ++d)
 		if (std::abs(p[offset_[static_cast<std::size_t>(d * 4 + m - 1)]] - nucleus) < t)
-			bits |= 1u << d;
+			ring |= 1u << d;
+	return encodeWithRing(p, ring, out);
+}
+
+bool JunctionEncoder::encodeWithRing(const std::uint8_t *p, std::uint32_t ring, JunctionCode &out) const
+{
+	const int n = params_.directions, m = params_.radii, t = params_.threshold;
+	const int nucleus = *p;
+	std::uint32_t bits = ring;
 	if (outerRejected_.empty() ? outerRejects(bits) : outerRejected_[bits] != 0)
 		return false;
 	/* Inner radii: every sample of a direction must be on the stroke. */
@@ -154,6 +163,145 @@ bool JunctionEncoder::encode(const std::uint8_t *p, JunctionCode &out) const
 	out.segments = static_cast<std::uint8_t>(c & 3u);
 	out.vertical = static_cast<std::uint8_t>((c >> 2) & 3u);
 	out.horizontal = static_cast<std::uint8_t>((c >> 4) & 3u);
+	return true;
+}
+
+namespace {
+
+#if defined(__GNUC__)
+/* 16 nuclei at once (SSE2 on x86-64, NEON on the arm64 handheld; GCC's vector extensions). */
+using Bytes16 = std::uint8_t __attribute__((vector_size(16)));
+
+Bytes16 load16(const std::uint8_t *p)
+{
+	Bytes16 v;
+	std::memcpy(&v, p, sizeof v);
+	return v;
+}
+
+Bytes16 splat(std::uint8_t value)
+{
+	return static_cast<Bytes16>(value - Bytes16{});
+}
+#endif
+
+} /* namespace */
+
+bool JunctionEncoder::ringsInVectors() const
+{
+#if defined(__GNUC__)
+	return params_.directions <= 16 && params_.threshold >= 1 && params_.threshold <= 255;
+#else
+	return false;
+#endif
+}
+
+void JunctionEncoder::outerRings16(const std::uint8_t *p, std::uint16_t rings[16]) const
+{
+#if defined(__GNUC__)
+	const int n = params_.directions, m = params_.radii;
+	const Bytes16 nucleus = load16(p), limit = splat(static_cast<std::uint8_t>(params_.threshold));
+	/* Directions 0-7 as bits of one vector's lanes, 8-15 of the other's. */
+	Bytes16 low = Bytes16{}, high = Bytes16{};
+	for (int d = 0; d < n; ++d) {
+		const Bytes16 sample = load16(p + offset_[static_cast<std::size_t>(d * 4 + m - 1)]);
+		const Bytes16 above = static_cast<Bytes16>(sample > nucleus);
+		const Bytes16 diff = ((sample - nucleus) & above) | ((nucleus - sample) & ~above);
+		const Bytes16 on = static_cast<Bytes16>(diff < limit) & splat(static_cast<std::uint8_t>(1u << (d & 7)));
+		if (d < 8)
+			low |= on;
+		else
+			high |= on;
+	}
+	for (int i = 0; i < 16; ++i)
+		rings[i] = static_cast<std::uint16_t>(low[i] | high[i] << 8);
+#else
+	for (int i = 0; i < 16; ++i) {
+		std::uint32_t ring = 0;
+		for (int d = 0; d < params_.directions; ++d)
+			if (std::abs(p[i + offset_[static_cast<std::size_t>(d * 4 + params_.radii - 1)]] - p[i]) < params_.threshold)
+				ring |= 1u << d;
+		rings[i] = static_cast<std::uint16_t>(ring);
+	}
+#endif
+}
+
+namespace {
+
+/* 64 pixels of a packed row from bit `at` on (the row has a word beyond the last one read). */
+std::uint64_t bitsFrom(const std::uint64_t *row, int at)
+{
+	const int word = at >> 6, shift = at & 63;
+	return shift == 0 ? row[word] : (row[word] >> shift) | (row[word + 1] << (64 - shift));
+}
+
+} /* namespace */
+
+bool JunctionEncoder::encodeInk(const InkBits &ink, JunctionCode *out, std::size_t out_stride) const
+{
+	if (ink.margin < margin() || ink.words_per_row < InkBits::wordsPerRow(ink.width, ink.margin) || ink.width < 0 || ink.height < 0)
+		return false;
+	const int n = params_.directions, m = params_.radii;
+	/* On a 0/255 image a threshold outside 1..255 puts every sample on the stroke or none: encode() finds no junction. */
+	const bool binary = params_.threshold >= 1 && params_.threshold <= 255;
+	/* Per direction, 64 nuclei at a time: the outer ring's sample, and all radii's. */
+	std::array<std::uint64_t, 32> outer{}, full{};
+	for (int y = 0; y < ink.height; ++y) {
+		JunctionCode *codes = out + static_cast<std::size_t>(y) * out_stride;
+		std::fill_n(codes, ink.width, JunctionCode{});
+		if (!binary)
+			continue;
+		const std::uint64_t *centre = ink.words + static_cast<std::ptrdiff_t>(y + ink.margin) * ink.words_per_row;
+		for (int x0 = 0; x0 < ink.width; x0 += 64) {
+			std::uint64_t nuclei = bitsFrom(centre, x0 + ink.margin);
+			if (ink.width - x0 < 64)
+				nuclei &= (std::uint64_t{1} << (ink.width - x0)) - 1u;
+			if (nuclei == 0)
+				continue;
+			std::uint64_t any = 0, every = ~std::uint64_t{0};
+			for (int d = 0; d < n; ++d) {
+				auto sample = [&](int r) {
+					const std::size_t i = static_cast<std::size_t>(d * 4 + r);
+					return bitsFrom(ink.words + static_cast<std::ptrdiff_t>(y + ink.margin + dy_[i]) * ink.words_per_row, x0 + ink.margin + dx_[i]);
+				};
+				const std::uint64_t ring = sample(m - 1);
+				std::uint64_t all = ring;
+				for (int r = 0; r < m - 1; ++r)
+					all &= sample(r);
+				outer[static_cast<std::size_t>(d)] = ring;
+				full[static_cast<std::size_t>(d)] = all;
+				any |= ring;
+				every &= ring;
+			}
+			/* outerRejects() for 64 rings at once: empty, full, or a run of more than max_segment_directions 1s. */
+			std::uint64_t area = 0;
+			for (int d = 0; d < n; ++d) {
+				std::uint64_t run = outer[static_cast<std::size_t>(d)];
+				for (int k = 1; k <= params_.max_segment_directions && run != 0; ++k)
+					run &= outer[static_cast<std::size_t>((d + k) % n)];
+				area |= run;
+			}
+			for (std::uint64_t survivors = nuclei & any & ~every & ~area; survivors != 0; survivors &= survivors - 1) {
+				const int i = std::countr_zero(survivors);
+				std::uint32_t bits = 0;
+				for (int d = 0; d < n; ++d)
+					bits |= static_cast<std::uint32_t>((full[static_cast<std::size_t>(d)] >> i) & 1u) << d;
+				JunctionCode &code = codes[x0 + i];
+				if (classOf_.empty()) {
+					if (!classify(bits, code))
+						code = JunctionCode{};
+					continue;
+				}
+				const std::uint8_t c = classOf_[bits];
+				if (c == 0)
+					continue;
+				code.pattern = bits;
+				code.segments = static_cast<std::uint8_t>(c & 3u);
+				code.vertical = static_cast<std::uint8_t>((c >> 2) & 3u);
+				code.horizontal = static_cast<std::uint8_t>((c >> 4) & 3u);
+			}
+		}
+	}
 	return true;
 }
 

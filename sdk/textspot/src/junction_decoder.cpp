@@ -16,64 +16,56 @@
 
 namespace wayword::textspot {
 
-namespace {
-
-/*
- * One output sample of a 1-D resampling: the mean over the source interval it
- * covers when shrinking (OpenCV's INTER_AREA), linear interpolation when growing.
- * Written here because cv::resize allocates its tables on every call.
- */
-template<typename Get>
-float resample(Get get, int n, double scale, int i)
-{
-	if (scale >= 1.0) {
-		const double a = i * scale, b = std::min<double>((i + 1) * scale, n);
-		double sum = 0.0;
-		for (int k = static_cast<int>(a); k < b; ++k)
-			sum += get(k) * (std::min<double>(k + 1, b) - std::max<double>(k, a));
-		return static_cast<float>(sum / (b - a));
-	}
-	const double x = std::clamp((i + 0.5) * scale - 0.5, 0.0, static_cast<double>(n - 1));
-	const int k = static_cast<int>(x);
-	const double f = x - k;
-	return static_cast<float>(get(k) * (1.0 - f) + get(std::min(k + 1, n - 1)) * f);
-}
-
-} /* namespace */
-
 void JunctionDecoder::resampleRows(const cv::Mat &src)
 {
-	/* The vertical pass once per crop, into float columns: each width is then one cheap horizontal pass. */
-	const double sy = static_cast<double>(src.rows) / config_.height;
+	/*
+	 * The vertical pass once per crop, into float columns: each width is then one cheap
+	 * horizontal pass. Row by row of the source, so the inner loop runs along memory.
+	 */
+	(void)rowTaps_.build(src.rows, config_.height); /* load() keeps src.rows within kMaxCropHeight */
 	const std::size_t stride = static_cast<std::size_t>(kMaxCropWidth);
-	for (int x = 0; x < src.cols; ++x)
-		for (int y = 0; y < config_.height; ++y)
-			rows_[static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x)] = resample(
-				[&src, x](int k) { return static_cast<double>(src.ptr<std::uint8_t>(k)[x]); }, src.rows, sy, y);
+	double *sum = columnAccumulator_.data();
+	for (int y = 0; y < config_.height; ++y) {
+		std::fill_n(sum, src.cols, 0.0);
+		for (int t = rowTaps_.firstTap(y); t < rowTaps_.endTap(y); ++t) {
+			const std::uint8_t *in = src.ptr<std::uint8_t>(rowTaps_.source(t));
+			const double w = rowTaps_.weight(t);
+			for (int x = 0; x < src.cols; ++x)
+				sum[x] += static_cast<double>(in[x]) * w;
+		}
+		const double divisor = rowTaps_.divisor(y);
+		float *out = &rows_[static_cast<std::size_t>(y) * stride];
+		for (int x = 0; x < src.cols; ++x)
+			out[x] = static_cast<float>(sum[x] / divisor);
+	}
 	sourceWidth_ = src.cols;
 }
 
-void JunctionDecoder::resampleColumns(cv::Mat &dst) const
+void JunctionDecoder::resampleColumns(cv::Mat &dst)
 {
-	const double sx = static_cast<double>(sourceWidth_) / dst.cols;
+	(void)columnTaps_.build(sourceWidth_, dst.cols); /* within kMaxCropWidth and max_width by load() and widthFor() */
 	const std::size_t stride = static_cast<std::size_t>(kMaxCropWidth);
 	for (int y = 0; y < dst.rows; ++y) {
 		const float *row = &rows_[static_cast<std::size_t>(y) * stride];
 		std::uint8_t *out = dst.ptr<std::uint8_t>(y);
 		for (int x = 0; x < dst.cols; ++x) {
-			const float v = resample([row](int k) { return static_cast<double>(row[k]); }, sourceWidth_, sx, x);
+			const float v = static_cast<float>(columnTaps_.apply([row](int k) { return static_cast<double>(row[k]); }, x));
 			out[x] = static_cast<std::uint8_t>(std::clamp(v + 0.5f, 0.0f, 255.0f));
 		}
 	}
 }
 
 JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const DecoderConfig &config)
-	: lexicon_(lexicon), config_(config), encoder_(config.jbp), models_(lexicon.size())
+	: lexicon_(lexicon), config_(config), encoder_(config.jbp), models_(lexicon.size()), rowTaps_(kMaxCropHeight, config.height),
+	  columnTaps_(kMaxCropWidth, config.max_width)
 {
+	columnAccumulator_.resize(static_cast<std::size_t>(kMaxCropWidth));
 	const int margin = encoder_.margin() + 1;
 	normalized_.create(config_.height, config_.max_width, CV_8UC1);
 	binary_.create(config_.height, config_.max_width, CV_8UC1);
-	padded_.create(config_.height + 2 * margin, config_.max_width + 2 * margin, CV_8UC1);
+	inkMargin_ = margin;
+	inkWordsPerRow_ = InkBits::wordsPerRow(config_.max_width, margin);
+	ink_.resize(static_cast<std::size_t>(config_.height + 2 * margin) * static_cast<std::size_t>(inkWordsPerRow_));
 	codes_.resize(static_cast<std::size_t>(config_.height) * static_cast<std::size_t>(config_.max_width));
 	std::size_t longest = 1;
 	for (const std::string &word : lexicon_)
@@ -144,21 +136,30 @@ void JunctionDecoder::prepareAt(int width)
 	/* Text is the minority: make it the foreground (255). */
 	if (static_cast<std::size_t>(cv::countNonZero(binary)) > binary.total() / 2)
 		cv::bitwise_not(binary, binary);
-	const int margin = encoder_.margin() + 1;
-	/* Not setTo(): OpenCV allocates a scalar buffer there on every call. */
-	for (int y = 0; y < padded_.rows; ++y)
-		std::memset(padded_.ptr(y), 0, static_cast<std::size_t>(padded_.cols));
-	binary.copyTo(padded_(cv::Rect(margin, margin, width_, config_.height)));
-	encoder_.setStride(static_cast<int>(padded_.step));
-	for (int y = 0; y < config_.height; ++y)
-		for (int x = 0; x < width_; ++x) {
-			JunctionCode &code = codes_[static_cast<std::size_t>(y * config_.max_width + x)];
-			code = JunctionCode{};
-			const std::uint8_t *p = padded_.ptr<std::uint8_t>(y + margin) + x + margin;
-			if (*p == 0 || !encoder_.encode(p, code))
-				code = JunctionCode{};
-		}
+	packInk(binary);
+	InkBits ink;
+	ink.words = ink_.data();
+	ink.words_per_row = inkWordsPerRow_;
+	ink.width = width_;
+	ink.height = config_.height;
+	ink.margin = inkMargin_;
+	/* The layout is the one the constructor sized for max_width and the encoder's margin: it cannot be refused. */
+	(void)encoder_.encodeInk(ink, codes_.data(), static_cast<std::size_t>(config_.max_width));
 	buildColumnSums();
+}
+
+void JunctionDecoder::packInk(const cv::Mat &binary)
+{
+	std::fill(ink_.begin(), ink_.end(), 0);
+	for (int y = 0; y < binary.rows; ++y) {
+		const std::uint8_t *row = binary.ptr<std::uint8_t>(y);
+		std::uint64_t *bits = &ink_[static_cast<std::size_t>(y + inkMargin_) * static_cast<std::size_t>(inkWordsPerRow_)];
+		for (int x = 0; x < binary.cols; ++x)
+			if (row[x] != 0) {
+				const int at = x + inkMargin_;
+				bits[at >> 6] |= std::uint64_t{1} << (at & 63);
+			}
+	}
 }
 
 JunctionDecoder::Descriptor JunctionDecoder::describe(int word) const

@@ -146,6 +146,8 @@ void JunctionDetector::encodePatches(const GrayView &image, int level, int keypo
 		JunctionCode code;
 	};
 	std::array<Tally, 48> tally{};
+	const bool vectorRings = config_.vector_fast && encoder_.ringsInVectors();
+	std::array<std::uint16_t, 16> rings{};
 	for (int k = 0; k < keypoints; ++k) {
 		const Keypoint kp = keypoints_[static_cast<std::size_t>(k)];
 		const int x0 = std::max(margin, kp.x - half), x1 = std::min(image.width - margin, kp.x - half + config_.patch);
@@ -153,15 +155,24 @@ void JunctionDetector::encodePatches(const GrayView &image, int level, int keypo
 		for (Tally &t : tally)
 			t.count = 0;
 		int best = -1;
-		for (int y = y0; y < y1; ++y)
+		for (int y = y0; y < y1; ++y) {
+			const std::uint8_t *row = image.data + y * image.stride;
+			int ringsFrom = -1; /* rings[] holds the outer rings of x in [ringsFrom, ringsFrom + 16) of this row */
 			for (int x = x0; x < x1; ++x) {
 				std::uint8_t &seen = visited_[static_cast<std::size_t>(y * image.width + x)];
 				if (seen)
 					continue;
 				seen = 1;
 				++stats_.encoded;
+				/* From the first pixel not yet encoded, the outer rings of 16 at once, where they can be. */
+				if (vectorRings && (ringsFrom < 0 || x >= ringsFrom + 16) && x + 16 + margin <= image.width) {
+					encoder_.outerRings16(row + x, rings.data());
+					ringsFrom = x;
+				}
 				JunctionCode code;
-				if (!encoder_.encode(image.data + y * image.stride + x, code))
+				const bool found = ringsFrom >= 0 && x < ringsFrom + 16 ? encoder_.encodeWithRing(row + x, rings[static_cast<std::size_t>(x - ringsFrom)], code)
+											: encoder_.encode(row + x, code);
+				if (!found)
 					continue;
 				Tally &t = tally[static_cast<std::size_t>(code.descriptorClass())];
 				if (t.count == 0) {
@@ -174,6 +185,7 @@ void JunctionDetector::encodePatches(const GrayView &image, int level, int keypo
 				if (best < 0 || t.count > tally[static_cast<std::size_t>(best)].count)
 					best = code.descriptorClass();
 			}
+		}
 		if (best < 0)
 			continue;
 		if (count_ == junctions_.size()) {

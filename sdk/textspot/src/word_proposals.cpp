@@ -62,6 +62,7 @@ WordProposer::WordProposer(const ProposalConfig &config, const std::vector<std::
 	gridHeight_ = max_height / config_.cell + 2;
 	integral_.assign(static_cast<std::size_t>(levels_) * 3 * static_cast<std::size_t>(gridWidth_) * static_cast<std::size_t>(gridHeight_), 0);
 	candidates_.resize(static_cast<std::size_t>(std::max(1, config_.max_candidates)));
+	bands_.assign(static_cast<std::size_t>(gridWidth_) * static_cast<std::size_t>(gridHeight_), 0);
 	shapes_.resize(lexicon_.size() * kWidthFactorCount + 1);
 	proposals_.resize(static_cast<std::size_t>(std::max(1, config_.max_proposals)));
 }
@@ -132,6 +133,17 @@ void WordProposer::propose(std::span<const Junction> junctions, int width, int h
 			}
 		std::sort(shapes_.begin(), shapes_.begin() + static_cast<std::ptrdiff_t>(shapes),
 			  [](const Shape &a, const Shape &b) { return a.width != b.width ? a.width < b.width : a.characters < b.characters; });
+		/* Every shape of this height scans the same bands of rows: their column counts once, for all of them. */
+		{
+			const std::size_t gw = static_cast<std::size_t>(gridWidth_);
+			const std::int32_t *allRows = &integral_[static_cast<std::size_t>(level) * 3 * plane];
+			for (int y0 = 0, band = 0; y0 + hc <= maxY; y0 += stride, ++band) {
+				const std::int32_t *top = allRows + static_cast<std::size_t>(y0) * gw, *bottom = allRows + static_cast<std::size_t>(y0 + hc) * gw;
+				std::int32_t *columns = &bands_[static_cast<std::size_t>(band) * gw];
+				for (int x = 0; x <= maxX; ++x)
+					columns[x] = bottom[x] - top[x];
+			}
+		}
 		for (std::size_t s = 0; s < shapes; ++s) {
 			if (s > 0 && shapes_[s].width == shapes_[s - 1].width && shapes_[s].characters == shapes_[s - 1].characters)
 				continue;
@@ -149,15 +161,16 @@ void WordProposer::propose(std::span<const Junction> junctions, int width, int h
 					const std::int32_t *top = rows + static_cast<std::size_t>(ya) * gw, *bottom = rows + static_cast<std::size_t>(yb) * gw;
 					return bottom[x1] - bottom[x0] - top[x1] + top[x0];
 				};
-				for (int y0 = 0; y0 + hc <= maxY; y0 += stride) {
+				for (int y0 = 0, band = 0; y0 + hc <= maxY; y0 += stride, ++band) {
 					const int y1 = y0 + hc;
+					const std::int32_t *columns = &bands_[static_cast<std::size_t>(band) * gw];
 					/* The whole band first: nothing to find in an empty row of windows. */
-					if (box(allRows, 0, y0, maxX, y1) < minAll)
+					if (columns[maxX] - columns[0] < minAll)
 						continue;
+					stats_.windows += static_cast<std::uint64_t>(wc <= maxX ? (maxX - wc) / stride + 1 : 0);
 					for (int x0 = 0; x0 + wc <= maxX; x0 += stride) {
 						const int x1 = x0 + wc;
-						++stats_.windows;
-						const int all = box(allRows, x0, y0, x1, y1);
+						const int all = columns[x1] - columns[x0];
 						if (all < minAll)
 							continue;
 						++stats_.passed_count;

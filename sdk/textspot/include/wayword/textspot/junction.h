@@ -11,6 +11,7 @@
 // vertically (none, up, down, both) and horizontally (none, left, right, both).
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -43,13 +44,27 @@ struct JunctionCode {
 };
 
 /*
+ * A binary image packed a bit a pixel, inside a border of `margin` zero pixels that
+ * the samples may read: pixel (x, y) is bit (x + margin) of row (y + margin), bit b of
+ * a row being bit b % 64 of its word b / 64.
+ */
+struct InkBits {
+	const std::uint64_t *words = nullptr;
+	int words_per_row = 0; /* at least (width + 2 margin + 63) / 64 + 1 */
+	int width = 0, height = 0;
+	int margin = 0; /* at least the encoder's margin() */
+
+	static int wordsPerRow(int width, int margin) { return (width + 2 * margin + 63) / 64 + 1; }
+};
+
+/*
  * JunctionEncoder: computes the JBP of a nucleus from precomputed sample offsets.
  * With at most 16 directions, the early rejection of an outer ring and the
  * classification of a final pattern are looked up in two tables of 2^N bytes built
  * at construction by the same code that computes them otherwise (most of encode()'s
  * time went to the segments' circular runs and their pointing, per junction).
  *
- * Thread contract: immutable after setStride(); encode() may run on any thread.
+ * Thread contract: immutable after setStride(); encode() and encodeInk() may run on any thread.
  * Ownership: offsets in fixed arrays; the two tables (64 KiB each at N = 16)
  * allocated in the constructor, never after.
  */
@@ -66,6 +81,26 @@ public:
 
 	/* The JBP of the nucleus at `p` (inside the margin); false when it is no junction. */
 	bool encode(const std::uint8_t *p, JunctionCode &out) const;
+	/*
+	 * encode() in two steps, for 16 nuclei in a row: the outer-ring patterns of p .. p + 15
+	 * (all inside the margin) in one pass of vector loads and compares, then each
+	 * nucleus from its ring. Only where ringsInVectors() (N <= 16, 1 <= threshold <= 255,
+	 * GCC or Clang); the same codes as encode() (tested).
+	 */
+	bool ringsInVectors() const;
+	void outerRings16(const std::uint8_t *p, std::uint16_t rings[16]) const;
+	bool encodeWithRing(const std::uint8_t *p, std::uint32_t ring, JunctionCode &out) const;
+	/*
+	 * The codes of every pixel of a packed binary image into out (row y from
+	 * out + y * out_stride): JunctionCode{} where the pixel is no ink or no junction.
+	 * For a 0/255 image and 1 <= threshold <= 255 these are encode()'s codes at the 255
+	 * pixels (tested), but each of the N x M samples is one shift for 64 pixels, and
+	 * the early rejection is a handful of word operations: only the survivors'
+	 * patterns are gathered bit by bit. (The decoder encodes every ink pixel of a
+	 * crop, several times a crop: per pixel, that was 18 % of the spotter.) False when
+	 * the layout is too small for the encoder's samples.
+	 */
+	bool encodeInk(const InkBits &ink, JunctionCode *out, std::size_t out_stride) const;
 
 private:
 	/* The outer ring's pattern shows an area or nothing: no junction (uniform, or a run of too many 1s). */

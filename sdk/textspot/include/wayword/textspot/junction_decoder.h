@@ -9,6 +9,7 @@
 
 #include "wayword/core/status.h"
 #include "wayword/textspot/junction.h"
+#include "wayword/textspot/resample_taps.h"
 
 namespace wayword::textspot {
 
@@ -161,7 +162,9 @@ private:
 	Decoded verdict(int bestWord, float best, float second, int junctions) const;
 	/* Area/linear resampling to the normalised height (once per crop), then to a width. */
 	void resampleRows(const cv::Mat &src);
-	void resampleColumns(cv::Mat &dst) const;
+	void resampleColumns(cv::Mat &dst);
+	/* The binarised crop into ink_, a bit a pixel. */
+	void packInk(const cv::Mat &binary);
 	static constexpr int kMaxCropHeight = 1080; /* taller crops are refused */
 	static constexpr int kMaxCropWidth = 4096;  /* and wider ones */
 	void learnRendered(int word);
@@ -170,7 +173,9 @@ private:
 	DecoderConfig config_;
 	JunctionEncoder encoder_;
 	std::vector<std::vector<Descriptor>> models_;
-	cv::Mat gray_, normalized_, binary_, padded_;
+	cv::Mat gray_, normalized_, binary_;
+	std::vector<std::uint64_t> ink_; /* binary_ packed a bit a pixel inside a zero border, for JunctionEncoder::encodeInk */
+	int inkMargin_ = 0, inkWordsPerRow_ = 0;
 	std::vector<float> aspect_;       /* nominal width / height per word */
 	std::vector<int> wordWidth_;      /* per word: the width the current crop is read at */
 	std::vector<int> distinctWidths_; /* the widths to prepare for the current crop */
@@ -184,6 +189,8 @@ private:
 	std::vector<bool> continuesLeft_, continuesRight_; /* per word: a longer lexicon word holds it with letters before / after it */
 	std::vector<float> rows_;    /* the crop resampled vertically (height x kMaxCropWidth), before the horizontal pass */
 	int sourceWidth_ = 0;
+	ResampleTaps rowTaps_, columnTaps_;      /* the crop's vertical taps (per crop) and horizontal ones (per width) */
+	std::vector<double> columnAccumulator_;  /* kMaxCropWidth sums of the vertical pass */
 	int width_ = 0;
 };
 

@@ -23,7 +23,8 @@ struct JunctionDetectorConfig {
 	int patch = 10;           /* pixels around each keypoint that are encoded (the paper: 10 x 10) */
 	int max_keypoints = 40000;
 	int max_junctions = 20000;
-	bool vector_fast = true; /* speed only: FAST's compass test on 16 pixels at once (the same keypoints, tested) */
+	/* Speed only: FAST's compass test, and the patches' outer JBP rings, on 16 pixels at once (the same junctions, tested). */
+	bool vector_fast = true;
 	JunctionParams jbp;
 };
 

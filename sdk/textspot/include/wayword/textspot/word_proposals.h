@@ -91,6 +91,8 @@ private:
 	int gridWidth_ = 0, gridHeight_ = 0; /* cells + 1 (integral images have a zero row and column) */
 	int usedGridWidth_ = 0, usedGridHeight_ = 0;
 	std::vector<std::int32_t> integral_; /* levels x 3 channels x gridHeight x gridWidth */
+	/* Per band of rows (one window height, one y0): each column's junction count above it, so a window's is two reads. */
+	std::vector<std::int32_t> bands_; /* gridHeight x gridWidth */
 	struct Shape {
 		int width, characters, word;
 	};

@@ -1,0 +1,57 @@
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "allocation_counter.h"
+#include "wayword/textspot/resample_taps.h"
+
+namespace wayword::textspot {
+namespace {
+
+/*
+ * The tables against the plain formula, output by output and bit for bit: shrinking
+ * by whole and fractional factors (the rectifier's 36 rows to the decoder's 30, wide
+ * crops to narrow widths), growing, and the same length.
+ */
+TEST(ResampleTaps, GiveThePlainFormulasValuesExactly)
+{
+	std::mt19937 random(7);
+	std::vector<double> samples(4096);
+	for (double &v : samples)
+		v = static_cast<double>(random() % 256);
+	auto get = [&samples](int k) { return samples[static_cast<std::size_t>(k)]; };
+	ResampleTaps taps(4096, 480);
+	long compared = 0;
+	for (const auto &[n, m] : std::vector<std::pair<int, int>>{{36, 30}, {30, 30}, {29, 30}, {8, 30}, {1, 30}, {4096, 480}, {4096, 8},
+								  {480, 479}, {97, 13}, {13, 97}, {300, 200}, {200, 300}, {1, 1}}) {
+		ASSERT_TRUE(taps.build(n, m)) << n << " -> " << m;
+		EXPECT_EQ(taps.inputs(), n);
+		EXPECT_EQ(taps.outputs(), m);
+		for (int i = 0; i < m; ++i) {
+			ASSERT_EQ(taps.apply(get, i), ResampleTaps::sampleAt(get, n, m, i)) << n << " -> " << m << ", output " << i;
+			++compared;
+			for (int t = taps.firstTap(i); t < taps.endTap(i); ++t)
+				ASSERT_TRUE(taps.source(t) >= 0 && taps.source(t) < n);
+		}
+	}
+	EXPECT_GT(compared, 1000);
+}
+
+TEST(ResampleTaps, RefuseWhatExceedsTheirCapacityAndBuildWithoutAllocating)
+{
+	ResampleTaps taps(100, 30);
+	EXPECT_FALSE(taps.build(101, 30));
+	EXPECT_FALSE(taps.build(100, 31));
+	EXPECT_FALSE(taps.build(0, 30));
+	EXPECT_FALSE(taps.build(100, 0));
+	test::AllocationScope scope;
+	for (int n = 1; n <= 100; ++n)
+		for (int m = 1; m <= 30; ++m)
+			ASSERT_TRUE(taps.build(n, m));
+	EXPECT_EQ(scope.allocations(), 0u);
+}
+
+} /* namespace */
+} /* namespace wayword::textspot */
