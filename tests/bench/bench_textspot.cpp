@@ -53,7 +53,7 @@ Proposal boundsOf(const Detection &d)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -90,6 +90,7 @@ int main(int argc, char **argv)
 		if (key == "--accept") config.decoder.accept_score = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--margin") config.decoder.accept_margin = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--short") config.decoder.short_word_score = std::strtof(argv[i + 1], nullptr);
+		else if (key == "--short-letters") config.decoder.short_word_letters = std::atoi(argv[i + 1]);
 		else if (key == "--proposals") {
 			if (!parseProposalSource(argv[i + 1], config.source)) {
 				std::fprintf(stderr, "bench_textspot: --proposals: '%s' is not junctions, regions or both\n", argv[i + 1]);

@@ -48,6 +48,8 @@ struct PipelineConfig {
 		textspot::SpotterConfig c;
 		c.decoder.accept_score = 0.88f;
 		c.decoder.short_word_score = 0.95f;
+		/* Four letters too: FOUR is what a bold serif EQUAL or a cut-off word most often reads as (precision 0.976 -> 1.00, 2 of 84 right words lost; docs/BENCHMARKS.md). */
+		c.decoder.short_word_letters = 4;
 		return c;
 	}();
 	geometry::WordPointConfig depth;
