@@ -23,6 +23,38 @@ bool insideConvex(const Eigen::Vector2d *corners, const Eigen::Vector2d &p)
 	return positive == 0 || negative == 0;
 }
 
+/*
+ * insideConvex() for many points against one quad: its edges taken once, in plain
+ * doubles (the same products and differences, so the same verdicts), stopping at the
+ * first edge that disagrees. The plane fit tests every depth reading near a word.
+ */
+class ConvexQuad
+{
+public:
+	explicit ConvexQuad(const Eigen::Vector2d *corners)
+	{
+		for (int i = 0; i < 4; ++i) {
+			const Eigen::Vector2d edge = corners[(i + 1) % 4] - corners[i];
+			x_[i] = corners[i].x(), y_[i] = corners[i].y(), ex_[i] = edge.x(), ey_[i] = edge.y();
+		}
+	}
+	bool contains(double px, double py) const
+	{
+		bool positive = false, negative = false;
+		for (int i = 0; i < 4; ++i) {
+			const double c = ex_[i] * (py - y_[i]) - ey_[i] * (px - x_[i]);
+			positive = positive || c > 0.0;
+			negative = negative || c < 0.0;
+			if (positive && negative)
+				return false;
+		}
+		return true;
+	}
+
+private:
+	double x_[4], y_[4], ex_[4], ey_[4];
+};
+
 double medianOf(double *values, int count)
 {
 	const int middle = count / 2;
@@ -87,6 +119,7 @@ WordPointOutcome WordPointEstimator::estimate(const float *quad, const DepthImag
 
 	const Eigen::Matrix3d R = T_rgb_depth_.rotation();
 	const Eigen::Vector3d t = T_rgb_depth_.translation();
+	const ConvexQuad innerQuad(inner);
 	int count = 0;
 	for (int v = v0; v <= v1 && count < config_.max_samples; ++v) {
 		const std::uint16_t *row = depth.pixels + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.width);
@@ -100,7 +133,8 @@ WordPointOutcome WordPointEstimator::estimate(const float *quad, const DepthImag
 			const Eigen::Vector3d p_rgb = R * p_depth + t;
 			if (p_rgb.z() <= 0.0)
 				continue;
-			if (!insideConvex(inner, rgb_.project(p_rgb)))
+			const Eigen::Vector2d pixel = rgb_.project(p_rgb);
+			if (!innerQuad.contains(pixel.x(), pixel.y()))
 				continue;
 			points_[static_cast<std::size_t>(count)] = p_rgb;
 			scratch_[static_cast<std::size_t>(count)] = p_rgb.z();

@@ -213,6 +213,16 @@ void JunctionEncoder::outerRings16(const std::uint8_t *p, std::uint16_t rings[16
 		else
 			high |= on;
 	}
+#if defined(__has_builtin) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#if __has_builtin(__builtin_shufflevector)
+	/* Interleaved, the two vectors' bytes are the rings' low and high bytes (unpack instructions, not 16 lane reads). */
+	const Bytes16 first = __builtin_shufflevector(low, high, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
+	const Bytes16 second = __builtin_shufflevector(low, high, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31);
+	std::memcpy(rings, &first, sizeof first);
+	std::memcpy(rings + 8, &second, sizeof second);
+	return;
+#endif
+#endif
 	for (int i = 0; i < 16; ++i)
 		rings[i] = static_cast<std::uint16_t>(low[i] | high[i] << 8);
 #else
@@ -258,7 +268,7 @@ bool JunctionEncoder::encodeInk(const InkBits &ink, JunctionCode *out, std::size
 				nuclei &= (std::uint64_t{1} << (ink.width - x0)) - 1u;
 			if (nuclei == 0)
 				continue;
-			std::uint64_t any = 0, every = ~std::uint64_t{0};
+			std::uint64_t any = 0, every = ~std::uint64_t{0}, fullAny = 0, fullEvery = ~std::uint64_t{0};
 			for (int d = 0; d < n; ++d) {
 				auto sample = [&](int r) {
 					const std::size_t i = static_cast<std::size_t>(d * 4 + r);
@@ -272,6 +282,8 @@ bool JunctionEncoder::encodeInk(const InkBits &ink, JunctionCode *out, std::size
 				full[static_cast<std::size_t>(d)] = all;
 				any |= ring;
 				every &= ring;
+				fullAny |= all;
+				fullEvery &= all;
 			}
 			/* outerRejects() for 64 rings at once: empty, full, or a run of more than max_segment_directions 1s. */
 			std::uint64_t area = 0;
@@ -281,7 +293,8 @@ bool JunctionEncoder::encodeInk(const InkBits &ink, JunctionCode *out, std::size
 					run &= outer[static_cast<std::size_t>((d + k) % n)];
 				area |= run;
 			}
-			for (std::uint64_t survivors = nuclei & any & ~every & ~area; survivors != 0; survivors &= survivors - 1) {
+			/* And no final pattern that classify() refuses outright (none, or all directions). */
+			for (std::uint64_t survivors = nuclei & any & ~every & ~area & fullAny & ~fullEvery; survivors != 0; survivors &= survivors - 1) {
 				const int i = std::countr_zero(survivors);
 				std::uint32_t bits = 0;
 				for (int d = 0; d < n; ++d)

@@ -13,6 +13,7 @@
 #include <cstdio>
 
 #include "wayword/textspot/letter_metrics.h"
+#include "wayword/textspot/rounding.h"
 
 namespace wayword::textspot {
 
@@ -207,8 +208,8 @@ void JunctionDecoder::describeRange(int word, int from, int to, float *d) const
 	float start = 0.0f;
 	for (int letter = 0; letter < n; ++letter) {
 		const float advance = letterAdvance(text[static_cast<std::size_t>(letter)]) + (letter + 1 < n ? 0.06f : 0.0f);
-		const int x0 = from + static_cast<int>(std::lround(start / total * static_cast<float>(span)));
-		const int x1 = std::max(x0 + 1, from + static_cast<int>(std::lround((start + advance) / total * static_cast<float>(span))));
+		const int x0 = from + roundHalfAway(start / total * static_cast<float>(span));
+		const int x1 = std::max(x0 + 1, from + roundHalfAway((start + advance) / total * static_cast<float>(span)));
 		start += advance;
 		const int mid = x0 + (x1 - x0 + 1) / 2;
 		float *cell = &d[static_cast<std::size_t>(letter * kCellFeatures)];

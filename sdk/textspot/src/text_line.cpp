@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "wayword/textspot/rounding.h"
+
 namespace wayword::textspot {
 
 namespace {
@@ -52,7 +54,7 @@ bool TextLineFinder::find(const cv::Mat &crop, TextLine &line)
 		std::fill_n(profile_.begin(), bins, 0.0f);
 		for (std::size_t i = 0; i < n; ++i) {
 			const float r = static_cast<float>(ys_[i]) - (static_cast<float>(xs_[i]) - xc) * slope;
-			const int bin = std::clamp(static_cast<int>(std::lround(r)) + pad, 0, bins - 1);
+			const int bin = std::clamp(roundHalfAway(r) + pad, 0, bins - 1);
 			profile_[static_cast<std::size_t>(bin)] += 1.0f;
 		}
 	};
