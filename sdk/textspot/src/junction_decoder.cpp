@@ -78,7 +78,6 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 	wordWidth_.resize(lexicon_.size());
 	columnSums_.resize(static_cast<std::size_t>(config_.max_width + 1) * kColumnFeatures);
 	means_.resize(lexicon_.size());
-	meanScratch_.resize(longest * kCellFeatures);
 	distinctWidths_.resize(lexicon_.size() + 1);
 	/* Where a longer lexicon word holds a word, its other letters lie before or after it (F before OUR in FOUR). */
 	continuesLeft_.resize(lexicon_.size());
@@ -191,19 +190,38 @@ void JunctionDecoder::buildColumnSums()
 			columnSums_[static_cast<std::size_t>(x) * stride + f] += columnSums_[static_cast<std::size_t>(x - 1) * stride + f];
 }
 
-void JunctionDecoder::describeRange(int word, int from, int to, float *d) const
+void JunctionDecoder::letterCell(int x0, int x1, float *cell) const
 {
-	const std::string &text = lexicon_[static_cast<std::size_t>(word)];
-	const int n = std::max<int>(1, static_cast<int>(text.size()));
-	const int span = std::max(1, to - from);
-	std::fill(d, d + n * kCellFeatures, 0.0f);
+	/* Split in a left and right half and three bands; then the 48 junction classes over the whole cell. */
 	const std::size_t stride = kColumnFeatures;
 	auto sums = [&](int a, int b, std::size_t f) {
 		a = std::clamp(a, 0, width_), b = std::clamp(b, 0, width_);
 		return b > a ? static_cast<float>(columnSums_[static_cast<std::size_t>(b) * stride + f] - columnSums_[static_cast<std::size_t>(a) * stride + f])
 			     : 0.0f;
 	};
-	/* Letter cells by the word's letter widths; each split in a left and right half and three bands. */
+	const int mid = x0 + (x1 - x0 + 1) / 2;
+	for (std::size_t band = 0; band < 3; ++band) {
+		cell[band * 2] = sums(x0, mid, band);
+		cell[band * 2 + 1] = sums(mid, x1, band);
+	}
+	/* The 48 class counts are contiguous in both prefix rows: one plain loop (sums() per class, clamped, did not vectorise). */
+	const int a = std::clamp(x0, 0, width_), b = std::clamp(x1, 0, width_);
+	if (b > a) {
+		const std::int32_t *after = &columnSums_[static_cast<std::size_t>(b) * stride + 3], *before = &columnSums_[static_cast<std::size_t>(a) * stride + 3];
+		for (std::size_t c = 0; c < 48; ++c)
+			cell[6 + c] = static_cast<float>(after[c] - before[c]);
+	} else {
+		std::fill(cell + 6, cell + kCellFeatures, 0.0f);
+	}
+}
+
+template<typename PerCell>
+void JunctionDecoder::forEachLetter(int word, int from, int to, PerCell perCell) const
+{
+	/* Letter cells by the word's letter widths. */
+	const std::string &text = lexicon_[static_cast<std::size_t>(word)];
+	const int n = std::max<int>(1, static_cast<int>(text.size()));
+	const int span = std::max(1, to - from);
 	const float total = wordAspect(text);
 	float start = 0.0f;
 	for (int letter = 0; letter < n; ++letter) {
@@ -211,19 +229,15 @@ void JunctionDecoder::describeRange(int word, int from, int to, float *d) const
 		const int x0 = from + roundHalfAway(start / total * static_cast<float>(span));
 		const int x1 = std::max(x0 + 1, from + roundHalfAway((start + advance) / total * static_cast<float>(span)));
 		start += advance;
-		const int mid = x0 + (x1 - x0 + 1) / 2;
+		perCell(letter, x0, x1);
+	}
+}
+
+void JunctionDecoder::describeRange(int word, int from, int to, float *d) const
+{
+	forEachLetter(word, from, to, [&](int letter, int x0, int x1) {
 		float *cell = &d[static_cast<std::size_t>(letter * kCellFeatures)];
-		for (std::size_t band = 0; band < 3; ++band) {
-			cell[band * 2] = sums(x0, mid, band);
-			cell[band * 2 + 1] = sums(mid, x1, band);
-		}
-		/* The 48 class counts are contiguous in both prefix rows: one plain loop (sums() per class, clamped, did not vectorise). */
-		const int a = std::clamp(x0, 0, width_), b = std::clamp(x1, 0, width_);
-		if (b > a) {
-			const std::int32_t *after = &columnSums_[static_cast<std::size_t>(b) * stride + 3], *before = &columnSums_[static_cast<std::size_t>(a) * stride + 3];
-			for (std::size_t c = 0; c < 48; ++c)
-				cell[6 + c] = static_cast<float>(after[c] - before[c]);
-		}
+		letterCell(x0, x1, cell);
 		/* Each letter weighs the same, whatever its junction count. */
 		float norm = 0.0f;
 		for (int i = 0; i < kCellFeatures; ++i)
@@ -231,7 +245,34 @@ void JunctionDecoder::describeRange(int word, int from, int to, float *d) const
 		if (norm > 0.0f)
 			for (int i = 0; i < kCellFeatures; ++i)
 				cell[i] /= std::sqrt(norm);
-	}
+	});
+}
+
+float JunctionDecoder::placementScore(int word, int from, int to, const float *model) const
+{
+	/*
+	 * The cosine of describeRange(word, from, to) with a unit-length model, without
+	 * writing the descriptor: each letter cell is unit length there, so the descriptor's
+	 * length is the root of its non-empty cells and each cell adds its raw dot product
+	 * with the model's cell over its raw length (one division a cell, not 54).
+	 */
+	float products = 0.0f;
+	int cells = 0;
+	forEachLetter(word, from, to, [&](int letter, int x0, int x1) {
+		float cell[kCellFeatures];
+		letterCell(x0, x1, cell);
+		const float *m = model + static_cast<std::size_t>(letter * kCellFeatures);
+		float norm = 0.0f, product = 0.0f;
+		for (int i = 0; i < kCellFeatures; ++i) {
+			norm += cell[i] * cell[i];
+			product += cell[i] * m[i];
+		}
+		if (norm > 0.0f) {
+			products += product / std::sqrt(norm);
+			++cells;
+		}
+	});
+	return cells > 0 ? products / std::sqrt(static_cast<float>(cells)) : 0.0f;
 }
 
 void JunctionDecoder::describeInto(int word, float *d) const
@@ -461,7 +502,6 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 	const Descriptor &mean = means_[static_cast<std::size_t>(word)];
 	if (mean.empty())
 		return false;
-	const std::size_t n = mean.size();
 	/* The word's width at the crop's height: text about three quarters of it, as in the models' renderings. */
 	const float nominal = static_cast<float>(config_.height) * (0.75f * aspect_[static_cast<std::size_t>(word)] + 0.25f);
 	const int letters = std::max(1, static_cast<int>(lexicon_[static_cast<std::size_t>(word)].size()));
@@ -480,9 +520,7 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 		/* Nor can it be told from one when the crop ends where the longer word's other letters would be. */
 		if ((continuesLeft_[static_cast<std::size_t>(word)] && x < beside) || (continuesRight_[static_cast<std::size_t>(word)] && x + span + beside > width_))
 			return -1.0f;
-		describeRange(word, x, x + span, meanScratch_.data());
-		const float norm = std::sqrt(dot(meanScratch_.data(), meanScratch_.data(), n));
-		return norm > 0.0f ? dot(meanScratch_.data(), mean.data(), n) / norm : 0.0f;
+		return placementScore(word, x, x + span, mean.data());
 	};
 	for (const float scale : config_.search_scales) {
 		/* A word wider than the crop is not all in it: squeezed, it would read as anything. */

@@ -146,6 +146,13 @@ private:
 	void describeInto(int word, float *out) const;
 	/* The word's descriptor over columns [from, to) of the prepared crop (describeInto: the whole crop). */
 	void describeRange(int word, int from, int to, float *out) const;
+	/* The raw (unnormalised) features of the letter cell over columns [x0, x1). */
+	void letterCell(int x0, int x1, float *cell) const;
+	/* perCell(letter, x0, x1) for each letter cell of the word placed over [from, to). */
+	template<typename PerCell>
+	void forEachLetter(int word, int from, int to, PerCell perCell) const;
+	/* The cosine of describeRange(word, from, to) with a unit-length model, computed cell by cell (the word search's inner loop). */
+	float placementScore(int word, int from, int to, const float *model) const;
 	void buildColumnSums();
 	/* The unit mean of a word's models, which places it in a search. */
 	void updateMean(int word);
@@ -185,7 +192,6 @@ private:
 	std::vector<float> scratch_; /* one descriptor of the longest word */
 	std::vector<std::int32_t> columnSums_; /* (max_width + 1) x kColumnFeatures prefix sums over columns */
 	std::vector<Descriptor> means_;        /* per word */
-	std::vector<float> meanScratch_;
 	std::vector<bool> continuesLeft_, continuesRight_; /* per word: a longer lexicon word holds it with letters before / after it */
 	std::vector<float> rows_;    /* the crop resampled vertically (height x kMaxCropWidth), before the horizontal pass */
 	int sourceWidth_ = 0;
