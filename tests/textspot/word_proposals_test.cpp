@@ -88,6 +88,49 @@ TEST(WordProposer, AspectFollowsTheLetters)
 	EXPECT_NEAR(WordProposer::aspectOf("EXIT"), 0.62f + 0.72f + 0.30f + 0.62f + 3 * 0.06f, 1e-5f);
 }
 
+/*
+ * Skipping the windows that cannot reach C1's count gives the same stats and
+ * proposals as testing every one: random junctions, sparse and dense, clustered in
+ * lines of "words", on every level.
+ */
+TEST(WordProposer, SkippingSparseWindowsChangesNothing)
+{
+	const std::vector<std::string> lexicon = {"EXIT", "LIBERTY", "NATION", "FOUR", "SCORE", "OF", "PROPOSITION"};
+	ProposalConfig plain;
+	plain.skip_sparse = false;
+	WordProposer fast(ProposalConfig{}, lexicon, 1280, 720, 4), slow(plain, lexicon, 1280, 720, 4);
+	cv::RNG random(11);
+	std::uint64_t passed = 0;
+	for (const int count : {0, 5, 60, 400, 3000}) {
+		std::vector<Junction> junctions(static_cast<std::size_t>(count));
+		for (Junction &j : junctions) {
+			/* Half of them on a few text lines, the rest anywhere. */
+			const bool onLine = random.uniform(0, 2) == 0;
+			j.x = random.uniform(0.0f, 1279.0f);
+			j.y = onLine ? static_cast<float>(100 * random.uniform(1, 7)) + random.uniform(0.0f, 30.0f) : random.uniform(0.0f, 719.0f);
+			j.level = static_cast<std::uint8_t>(random.uniform(0, 4));
+			j.code.segments = 1;
+			j.code.vertical = static_cast<std::uint8_t>(random.uniform(0, 4));
+		}
+		fast.propose(junctions, 1280, 720);
+		slow.propose(junctions, 1280, 720);
+		const ProposalStats &a = fast.lastStats(), &b = slow.lastStats();
+		ASSERT_EQ(a.windows, b.windows) << count << " junctions";
+		ASSERT_EQ(a.passed_count, b.passed_count) << count << " junctions";
+		ASSERT_EQ(a.passed_oriented, b.passed_oriented);
+		ASSERT_EQ(a.candidates, b.candidates);
+		ASSERT_EQ(fast.proposals().size(), slow.proposals().size());
+		for (std::size_t i = 0; i < fast.proposals().size(); ++i) {
+			EXPECT_EQ(fast.proposals()[i].x, slow.proposals()[i].x);
+			EXPECT_EQ(fast.proposals()[i].y, slow.proposals()[i].y);
+			EXPECT_EQ(fast.proposals()[i].width, slow.proposals()[i].width);
+			EXPECT_EQ(fast.proposals()[i].word, slow.proposals()[i].word);
+		}
+		passed += a.passed_count;
+	}
+	EXPECT_GT(passed, 1000u);
+}
+
 TEST(WordProposer, ProposeAllocatesNothing)
 {
 	Spotter spotter({"EXIT", "LIBERTY", "NATION", "FOUR", "SCORE"});

@@ -63,6 +63,7 @@ WordProposer::WordProposer(const ProposalConfig &config, const std::vector<std::
 	integral_.assign(static_cast<std::size_t>(levels_) * 3 * static_cast<std::size_t>(gridWidth_) * static_cast<std::size_t>(gridHeight_), 0);
 	candidates_.resize(static_cast<std::size_t>(std::max(1, config_.max_candidates)));
 	bands_.assign(static_cast<std::size_t>(gridWidth_) * static_cast<std::size_t>(gridHeight_), 0);
+	rises_.assign(bands_.size(), 0);
 	shapes_.resize(lexicon_.size() * kWidthFactorCount + 1);
 	proposals_.resize(static_cast<std::size_t>(std::max(1, config_.max_proposals)));
 }
@@ -142,6 +143,13 @@ void WordProposer::propose(std::span<const Junction> junctions, int width, int h
 				std::int32_t *columns = &bands_[static_cast<std::size_t>(band) * gw];
 				for (int x = 0; x <= maxX; ++x)
 					columns[x] = bottom[x] - top[x];
+				/* rise[x]: the first column after x where the count grows (maxX + 1: none). */
+				std::int32_t *rise = &rises_[static_cast<std::size_t>(band) * gw];
+				for (int x = maxX, next = maxX + 1; x >= 0; --x) {
+					rise[x] = next;
+					if (x > 0 && columns[x] > columns[x - 1])
+						next = x;
+				}
 			}
 		}
 		for (std::size_t s = 0; s < shapes; ++s) {
@@ -168,11 +176,28 @@ void WordProposer::propose(std::span<const Junction> junctions, int width, int h
 					if (columns[maxX] - columns[0] < minAll)
 						continue;
 					stats_.windows += static_cast<std::uint64_t>(wc <= maxX ? (maxX - wc) / stride + 1 : 0);
+					const std::int32_t *rise = &rises_[static_cast<std::size_t>(band) * gw];
 					for (int x0 = 0; x0 + wc <= maxX; x0 += stride) {
 						const int x1 = x0 + wc;
 						const int all = columns[x1] - columns[x0];
-						if (all < minAll)
+						if (all < minAll && !config_.skip_sparse)
 							continue;
+						if (all < minAll) {
+							/*
+							 * Too few junctions: so are all windows until the right edge reaches
+							 * the column where the count passes this one's left edge's by minAll
+							 * (the counts only grow). Step there, over the rises between.
+							 */
+							const std::int32_t target = columns[x0] + minAll;
+							int reach = x1;
+							while (reach <= maxX && columns[reach] < target)
+								reach = rise[reach];
+							if (reach > maxX)
+								break;
+							const int skip = (reach - x1 + stride - 1) / stride; /* windows that cannot pass */
+							x0 += std::max(0, skip - 1) * stride;
+							continue;
+						}
 						++stats_.passed_count;
 						const int down = box(downRows, x0, y0, x1, y0 + third);
 						const int up = box(upRows, x0, y1 - third, x1, y1);

@@ -40,6 +40,7 @@ struct ProposalConfig {
 	float nms_overlap = 0.5f;
 	int max_candidates = 20000;
 	int max_proposals = 60;
+	bool skip_sparse = true; /* speed only: step over windows that cannot reach C1's count (the same windows pass, tested) */
 };
 
 struct ProposalStats {
@@ -93,6 +94,7 @@ private:
 	std::vector<std::int32_t> integral_; /* levels x 3 channels x gridHeight x gridWidth */
 	/* Per band of rows (one window height, one y0): each column's junction count above it, so a window's is two reads. */
 	std::vector<std::int32_t> bands_; /* gridHeight x gridWidth */
+	std::vector<std::int32_t> rises_; /* per band and column: the next column where its count grows, to skip empty stretches */
 	struct Shape {
 		int width, characters, word;
 	};
