@@ -58,6 +58,7 @@ WordProposer::WordProposer(const ProposalConfig &config, const std::vector<std::
 		aspect_.push_back(aspectOf(word));
 		characters_.push_back(std::max(1, static_cast<int>(word.size())));
 	}
+	cellEdges_.resize(static_cast<std::size_t>(characters_.empty() ? 1 : *std::max_element(characters_.begin(), characters_.end())) + 1);
 	gridWidth_ = max_width / config_.cell + 2;
 	gridHeight_ = max_height / config_.cell + 2;
 	integral_.assign(static_cast<std::size_t>(levels_) * 3 * static_cast<std::size_t>(gridWidth_) * static_cast<std::size_t>(gridHeight_), 0);
@@ -159,6 +160,9 @@ void WordProposer::propose(std::span<const Junction> junctions, int width, int h
 			const int wc = shapes_[s].width;
 			const std::size_t w = static_cast<std::size_t>(shapes_[s].word);
 			const int minAll = static_cast<int>(std::ceil(config_.min_junctions_per_char * static_cast<float>(n)));
+			/* The character cells' edges within the window, in cells from its left edge. */
+			for (int c = 0; c <= n; ++c)
+				cellEdges_[static_cast<std::size_t>(c)] = c * wc / n;
 			const int minOriented = static_cast<int>(std::ceil(config_.min_oriented_per_char * static_cast<float>(n)));
 			{
 				/* Integral-image rows of this level, by channel: the window tests read them directly. */
@@ -194,8 +198,9 @@ void WordProposer::propose(std::span<const Junction> junctions, int width, int h
 								reach = rise[reach];
 							if (reach > maxX)
 								break;
-							const int skip = (reach - x1 + stride - 1) / stride; /* windows that cannot pass */
-							x0 += std::max(0, skip - 1) * stride;
+							/* To the last window short of it (the loop steps once more); no division: a window's worth at a time. */
+							while (x0 + stride + wc < reach)
+								x0 += stride;
 							continue;
 						}
 						++stats_.passed_count;
@@ -207,7 +212,7 @@ void WordProposer::propose(std::span<const Junction> junctions, int width, int h
 						int cellsOk = 0;
 						const int half = y0 + hc / 2;
 						for (int c = 0; c < n; ++c) {
-							const int cx0 = x0 + c * wc / n, cx1 = x0 + (c + 1) * wc / n;
+							const int cx0 = x0 + cellEdges_[static_cast<std::size_t>(c)], cx1 = x0 + cellEdges_[static_cast<std::size_t>(c) + 1];
 							if (cx1 <= cx0)
 								continue;
 							if (box(downRows, cx0, y0, cx1, half) + box(upRows, cx0, half, cx1, y1) > 0)

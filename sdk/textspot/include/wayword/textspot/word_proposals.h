@@ -88,6 +88,7 @@ private:
 	std::vector<std::string> lexicon_;
 	std::vector<float> aspect_;
 	std::vector<int> characters_;
+	std::vector<int> cellEdges_; /* the current shape's character cell edges (longest word + 1) */
 	int levels_ = 1;
 	int gridWidth_ = 0, gridHeight_ = 0; /* cells + 1 (integral images have a zero row and column) */
 	int usedGridWidth_ = 0, usedGridHeight_ = 0;
