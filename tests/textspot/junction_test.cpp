@@ -82,6 +82,28 @@ TEST(JunctionEncoder, PolarityDoesNotMatter)
 	EXPECT_EQ(dark.pattern, light.pattern);
 }
 
+/* The images the encoder's fast paths are compared on: grey text, noise, the noise blurred, and binary blobs. */
+struct EncoderImages {
+	cv::Mat text, noise, blurred, blobs;
+	EncoderImages() : text(120, 400, CV_8UC1, cv::Scalar(220)), noise(120, 400, CV_8UC1)
+	{
+		cv::putText(text, "FOUR SCORE", cv::Point(10, 80), cv::FONT_HERSHEY_DUPLEX, 2.0, cv::Scalar(30), 4, cv::LINE_AA);
+		cv::randu(noise, 0, 256);
+		cv::GaussianBlur(noise, blurred, cv::Size(0, 0), 2.0);
+		cv::threshold(blurred, blobs, 127, 255, cv::THRESH_BINARY);
+	}
+};
+
+/* Same pattern and classes (the caller has checked both are junctions). */
+::testing::AssertionResult sameCode(const JunctionCode &a, const JunctionCode &b)
+{
+	if (a.pattern == b.pattern && a.segments == b.segments && a.vertical == b.vertical && a.horizontal == b.horizontal)
+		return ::testing::AssertionSuccess();
+	return ::testing::AssertionFailure() << "pattern " << a.pattern << " vs " << b.pattern << ", segments " << int{a.segments} << " vs "
+					     << int{b.segments} << ", pointing " << int{a.vertical} << "/" << int{a.horizontal} << " vs " << int{b.vertical}
+					     << "/" << int{b.horizontal};
+}
+
 /*
  * The lookup tables are a speed-up only: on text, noise and binary blobs, for the
  * detector's and the decoder's parameters and variants of the early rejection, every
@@ -89,13 +111,7 @@ TEST(JunctionEncoder, PolarityDoesNotMatter)
  */
 TEST(JunctionEncoder, LookupTablesGiveTheSameCodes)
 {
-	cv::Mat text(120, 400, CV_8UC1, cv::Scalar(220));
-	cv::putText(text, "FOUR SCORE", cv::Point(10, 80), cv::FONT_HERSHEY_DUPLEX, 2.0, cv::Scalar(30), 4, cv::LINE_AA);
-	cv::Mat noise(120, 400, CV_8UC1);
-	cv::randu(noise, 0, 256);
-	cv::Mat blobs;
-	cv::GaussianBlur(noise, blobs, cv::Size(0, 0), 3.0);
-	cv::threshold(blobs, blobs, 127, 255, cv::THRESH_BINARY);
+	const EncoderImages images;
 	JunctionParams decoderLike = {16, 3, 5, 128, 4, true};
 	JunctionParams noStraight;
 	noStraight.reject_straight = false;
@@ -105,7 +121,7 @@ TEST(JunctionEncoder, LookupTablesGiveTheSameCodes)
 		JunctionParams plain = params;
 		plain.lookup_tables = false;
 		JunctionEncoder fast(params), slow(plain);
-		for (const cv::Mat *image : {&text, &noise, &blobs}) {
+		for (const cv::Mat *image : {&images.text, &images.noise, &images.blobs}) {
 			fast.setStride(static_cast<int>(image->step));
 			slow.setStride(static_cast<int>(image->step));
 			const int margin = fast.margin();
@@ -119,10 +135,7 @@ TEST(JunctionEncoder, LookupTablesGiveTheSameCodes)
 					if (!isA)
 						continue;
 					++junctions;
-					ASSERT_EQ(a.pattern, b.pattern);
-					ASSERT_EQ(a.segments, b.segments);
-					ASSERT_EQ(a.vertical, b.vertical);
-					ASSERT_EQ(a.horizontal, b.horizontal);
+					ASSERT_TRUE(sameCode(a, b)) << "at " << x << "," << y;
 				}
 		}
 	}
@@ -136,12 +149,7 @@ TEST(JunctionEncoder, LookupTablesGiveTheSameCodes)
  */
 TEST(JunctionEncoder, RingsOfSixteenGiveTheSameCodes)
 {
-	cv::Mat text(120, 400, CV_8UC1, cv::Scalar(220));
-	cv::putText(text, "FOUR SCORE", cv::Point(10, 80), cv::FONT_HERSHEY_DUPLEX, 2.0, cv::Scalar(30), 4, cv::LINE_AA);
-	cv::Mat noise(120, 400, CV_8UC1);
-	cv::randu(noise, 0, 256);
-	cv::Mat blurred;
-	cv::GaussianBlur(noise, blurred, cv::Size(0, 0), 2.0);
+	const EncoderImages images;
 	JunctionParams tight, loose, eight, decoderLike = {16, 3, 5, 128, 4, true};
 	tight.threshold = 1;
 	loose.threshold = 255;
@@ -153,7 +161,7 @@ TEST(JunctionEncoder, RingsOfSixteenGiveTheSameCodes)
 		plain.lookup_tables = false;
 		JunctionEncoder fast(params), slow(plain);
 		ASSERT_TRUE(fast.ringsInVectors());
-		for (const cv::Mat *image : {&text, &noise, &blurred}) {
+		for (const cv::Mat *image : {&images.text, &images.noise, &images.blurred}) {
 			fast.setStride(static_cast<int>(image->step));
 			slow.setStride(static_cast<int>(image->step));
 			const int margin = fast.margin();
@@ -170,10 +178,7 @@ TEST(JunctionEncoder, RingsOfSixteenGiveTheSameCodes)
 						if (!isA)
 							continue;
 						++junctions;
-						ASSERT_EQ(a.pattern, b.pattern);
-						ASSERT_EQ(a.segments, b.segments);
-						ASSERT_EQ(a.vertical, b.vertical);
-						ASSERT_EQ(a.horizontal, b.horizontal);
+						ASSERT_TRUE(sameCode(a, b)) << "at " << x + i << "," << y;
 					}
 				}
 		}
@@ -213,13 +218,13 @@ std::vector<std::uint64_t> pack(const cv::Mat &binary, int margin, InkBits &ink)
  */
 TEST(JunctionEncoder, PackedInkGivesTheSameCodes)
 {
-	cv::Mat text(60, 300, CV_8UC1, cv::Scalar(220));
-	cv::putText(text, "FOUR SCORE", cv::Point(4, 45), cv::FONT_HERSHEY_DUPLEX, 1.4, cv::Scalar(30), 3, cv::LINE_AA);
-	cv::threshold(text, text, 127, 255, cv::THRESH_BINARY_INV);
-	cv::Mat noise(60, 300, CV_8UC1), blobs;
-	cv::randu(noise, 0, 256);
-	cv::GaussianBlur(noise, blobs, cv::Size(0, 0), 2.0);
-	cv::threshold(blobs, blobs, 127, 255, cv::THRESH_BINARY);
+	const EncoderImages images;
+	const cv::Mat text = [&images] {
+		cv::Mat ink;
+		cv::threshold(images.text, ink, 127, 255, cv::THRESH_BINARY_INV);
+		return ink;
+	}();
+	const cv::Mat &blobs = images.blobs;
 	JunctionParams decoderLike = {16, 3, 5, 128, 4, true};
 	JunctionParams tight = decoderLike, loose = decoderLike, beyond = decoderLike, eight = decoderLike, plainDefault;
 	tight.threshold = 1;
@@ -255,10 +260,7 @@ TEST(JunctionEncoder, PackedInkGivesTheSameCodes)
 							if (!isB)
 								continue;
 							++junctions;
-							ASSERT_EQ(a.pattern, b.pattern);
-							ASSERT_EQ(a.segments, b.segments);
-							ASSERT_EQ(a.vertical, b.vertical);
-							ASSERT_EQ(a.horizontal, b.horizontal);
+							ASSERT_TRUE(sameCode(a, b)) << "at " << x << "," << y << ", width " << width;
 						}
 				}
 		}

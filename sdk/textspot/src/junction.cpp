@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "bytes16.h"
+
 namespace wayword::textspot {
 
 JunctionEncoder::JunctionEncoder(const JunctionParams &params) : params_(params)
@@ -166,26 +168,11 @@ bool JunctionEncoder::encodeWithRing(const std::uint8_t *p, std::uint32_t ring, 
 	return true;
 }
 
-namespace {
-
 #if defined(__GNUC__)
-/* 16 nuclei at once (SSE2 on x86-64, NEON on the arm64 handheld; GCC's vector extensions). */
-using Bytes16 = std::uint8_t __attribute__((vector_size(16)));
-
-Bytes16 load16(const std::uint8_t *p)
-{
-	Bytes16 v;
-	std::memcpy(&v, p, sizeof v);
-	return v;
-}
-
-Bytes16 splat(std::uint8_t value)
-{
-	return static_cast<Bytes16>(value - Bytes16{});
-}
+using simd::Bytes16;
+using simd::load16;
+using simd::splat;
 #endif
-
-} /* namespace */
 
 bool JunctionEncoder::ringsInVectors() const
 {

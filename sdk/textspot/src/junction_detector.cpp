@@ -5,6 +5,8 @@
 #include <bit>
 #include <cstring>
 
+#include "bytes16.h"
+
 namespace wayword::textspot {
 
 namespace {
@@ -24,15 +26,8 @@ bool hasArc9(std::uint32_t mask)
 }
 
 #if defined(__GNUC__)
-/* 16 pixels at once (SSE2 on x86-64, NEON on the arm64 handheld; GCC's vector extensions). */
-using Pixels16 = std::uint8_t __attribute__((vector_size(16)));
-
-Pixels16 load16(const std::uint8_t *p)
-{
-	Pixels16 v;
-	std::memcpy(&v, p, sizeof v);
-	return v;
-}
+using Pixels16 = simd::Bytes16;
+using simd::load16;
 
 /*
  * The compass test of FAST for pixels x .. x + 15 of a row: bit i set when two or more
