@@ -53,7 +53,7 @@ Proposal boundsOf(const Detection &d)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -91,6 +91,12 @@ int main(int argc, char **argv)
 		else if (key == "--margin") config.decoder.accept_margin = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--short") config.decoder.short_word_score = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--short-letters") config.decoder.short_word_letters = std::atoi(argv[i + 1]);
+		else if (key == "--other-words") {
+			if (const wayword::Status parsed = wayword::textspot::parseWordList(argv[i + 1], config.decoder.other_words); !parsed) {
+				std::fprintf(stderr, "bench_textspot: --other-words: %s\n", parsed.message().c_str());
+				return 2;
+			}
+		}
 		else if (key == "--proposals") {
 			if (!parseProposalSource(argv[i + 1], config.source)) {
 				std::fprintf(stderr, "bench_textspot: --proposals: '%s' is not junctions, regions or both\n", argv[i + 1]);

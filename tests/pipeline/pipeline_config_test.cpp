@@ -27,6 +27,7 @@ TEST(PipelineConfig, DefaultsAreValidAndRoundTrip)
 	defaults.mapper.gate_chi2 = 9.5;
 	defaults.decoder = "tesseract";
 	defaults.assumed_walls = "0,60";
+	defaults.other_words = "EXIT, NO SMOKING";
 	ASSERT_TRUE(writePipelineConfig(dir.path() + "/all.yaml", defaults));
 	Expected<PipelineConfig> read = readPipelineConfig(dir.path() + "/all.yaml");
 	ASSERT_TRUE(read) << read.status().toString();
@@ -35,6 +36,9 @@ TEST(PipelineConfig, DefaultsAreValidAndRoundTrip)
 	EXPECT_EQ(read->assumed_walls, "0,60");
 	EXPECT_EQ(rectifierConfigOf(*read).assumed_walls, (std::vector<float>{0.0f, 60.0f}));
 	EXPECT_TRUE(rectifierConfigOf(PipelineConfig{}).assumed_walls.empty()) << "no walls assumed by default";
+	EXPECT_EQ(read->other_words, "EXIT, NO SMOKING");
+	EXPECT_EQ(spotterConfigOf(*read).decoder.other_words, (std::vector<std::string>{"EXIT", "NO SMOKING"}));
+	EXPECT_TRUE(spotterConfigOf(PipelineConfig{}).decoder.other_words.empty()) << "no other words by default";
 	EXPECT_EQ(read->mapper.max_landmarks, defaults.mapper.max_landmarks);
 	EXPECT_FLOAT_EQ(read->spotter.decoder.accept_score, defaults.spotter.decoder.accept_score);
 }
@@ -65,6 +69,7 @@ TEST(PipelineConfig, BadInputNamesTheKey)
 		{"%YAML:1.0\n---\nstages:\n   flow_control: maybe\n", "flow_control"},
 		{"%YAML:1.0\n---\nspotter:\n   assumed_walls: \"0,x\"\n", "spotter.assumed_walls"},
 		{"%YAML:1.0\n---\nspotter:\n   assumed_walls: \"95\"\n", "outside -80..80"},
+		{"%YAML:1.0\n---\nspotter:\n   other_words: \"EXIT,,STAIRS\"\n", "spotter.other_words: item 2"},
 		{"%YAML:1.0\n---\nstages: 3\n", "expected a map"},
 	};
 	for (const Case &c : cases) {

@@ -8,6 +8,7 @@
 
 #include "shared_data.h"
 #include "wayword/textspot/junction_decoder.h"
+#include "wayword/textspot/text_spotter.h"
 
 namespace wayword::textspot {
 namespace {
@@ -146,6 +147,61 @@ TEST(JunctionDecoder, RejectsWhatIsNotAWord)
 	cv::randu(noise, 0, 255);
 	EXPECT_EQ(decoder.decode(noise).word, -1);
 	EXPECT_FALSE(decoder.learn(render("FOUR", cv::FONT_HERSHEY_DUPLEX, 3), 99));
+}
+
+/*
+ * A word not in the lexicon reads as the nearest word that is (YEARN as YEARS); listed
+ * among the site's other words, it takes that reading away, while the lexicon word
+ * itself still reads.
+ */
+TEST(JunctionDecoder, RefusesALexiconWordWhereAnotherSignWordReadsBetter)
+{
+	const std::vector<std::string> lexicon = {"YEARS", "EXIT", "NATION"};
+	DecoderConfig withOthers;
+	withOthers.other_words = {"YEARN", "EXIT", "STAIRS"}; /* EXIT is in the lexicon: not an other word */
+	JunctionDecoder plain(lexicon), guarded(lexicon, withOthers);
+	/* The test's face learned for every word (the faces rendered at start-up differ by build: FreeType or not). */
+	for (const char *word : {"YEARS", "EXIT", "NATION"}) {
+		ASSERT_TRUE(plain.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), plain.wordIndex(word)));
+		ASSERT_TRUE(guarded.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), guarded.wordIndex(word)));
+	}
+	ASSERT_EQ(guarded.wordIndex("YEARN"), 3);
+	EXPECT_EQ(plain.wordIndex("YEARN"), -1);
+	for (const char *word : {"YEARN", "STAIRS"})
+		ASSERT_TRUE(guarded.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), guarded.wordIndex(word)));
+	auto padded = [](const cv::Mat &crop) {
+		cv::Mat out;
+		cv::copyMakeBorder(crop, out, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
+		return out;
+	};
+	const cv::Mat yearn = padded(render("YEARN", cv::FONT_HERSHEY_DUPLEX, 4)), years = padded(render("YEARS", cv::FONT_HERSHEY_DUPLEX, 4));
+	const Decoded misread = plain.decode(yearn, true);
+	ASSERT_EQ(misread.word, 0) << "the premise: without the other words YEARN reads as YEARS (best " << misread.best << ", score " << misread.score << ")";
+	const Decoded refused = guarded.decode(yearn, true);
+	EXPECT_EQ(refused.word, -1);
+	EXPECT_TRUE(refused.other_word);
+	EXPECT_EQ(refused.best, 0);
+	const Decoded read = guarded.decode(years, true);
+	EXPECT_EQ(read.word, 0) << "best " << read.best << ", score " << read.score;
+	EXPECT_FALSE(read.other_word);
+	EXPECT_EQ(guarded.decode(render("YEARS", cv::FONT_HERSHEY_DUPLEX, 4)).word, 0); /* the unsearched path too */
+	EXPECT_EQ(guarded.lexicon(), lexicon);     /* the other words stay out of the lexicon */
+}
+
+TEST(WordList, ParsesCommaSeparatedWordsAndNamesTheBadItem)
+{
+	std::vector<std::string> words;
+	ASSERT_TRUE(parseWordList(" EXIT, NO SMOKING ,STAIRS", words).isOk());
+	EXPECT_EQ(words, (std::vector<std::string>{"EXIT", "NO SMOKING", "STAIRS"}));
+	ASSERT_TRUE(parseWordList("   ", words).isOk());
+	EXPECT_TRUE(words.empty());
+	const Status empty = parseWordList("EXIT,,STAIRS", words);
+	ASSERT_FALSE(empty.isOk());
+	EXPECT_NE(empty.message().find("item 2"), std::string::npos) << empty.message();
+	const Status twice = parseWordList("EXIT, STAIRS, EXIT", words);
+	ASSERT_FALSE(twice.isOk());
+	EXPECT_NE(twice.message().find("'EXIT' (item 3)"), std::string::npos) << twice.message();
+	EXPECT_FALSE(parseWordList("EXIT,\tST\x01AIRS", words).isOk());
 }
 
 /*

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -11,7 +13,10 @@ namespace wayword::textspot {
 namespace {
 
 /*
- * The tables against the plain formula, output by output and bit for bit: shrinking
+ * The tables against the plain formula, output by output: bit for bit where the
+ * compiler keeps each product and sum rounded apart (x86-64), within a few units in
+ * the last place where it fuses multiply-adds differently in the two (GCC on arm64).
+ * Shrinking
  * by whole and fractional factors (the rectifier's 36 rows to the decoder's 30, wide
  * crops to narrow widths), growing, and the same length.
  */
@@ -30,7 +35,12 @@ TEST(ResampleTaps, GiveThePlainFormulasValuesExactly)
 		EXPECT_EQ(taps.inputs(), n);
 		EXPECT_EQ(taps.outputs(), m);
 		for (int i = 0; i < m; ++i) {
-			ASSERT_EQ(taps.apply(get, i), ResampleTaps::sampleAt(get, n, m, i)) << n << " -> " << m << ", output " << i;
+			const double tapped = taps.apply(get, i), plain = ResampleTaps::sampleAt(get, n, m, i);
+#if defined(__x86_64__)
+			ASSERT_EQ(tapped, plain) << n << " -> " << m << ", output " << i;
+#else
+			ASSERT_NEAR(tapped, plain, 1e-12 * std::max(1.0, std::abs(plain))) << n << " -> " << m << ", output " << i;
+#endif
 			++compared;
 			for (int t = taps.firstTap(i); t < taps.endTap(i); ++t)
 				ASSERT_TRUE(taps.source(t) >= 0 && taps.source(t) < n);

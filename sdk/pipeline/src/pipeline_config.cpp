@@ -50,6 +50,7 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"spotter", "regions_max_proposals", &t.regions.max_proposals, 1, 1024, "regions: word proposals per frame at most"},
 		{"spotter", "rectify", &c.rectify, 0, 1, "1: word windows rectified onto their wall (depth) before decoding"},
 		{"spotter", "assumed_walls", &c.assumed_walls, 0, 0, "degrees, comma-separated: walls assumed (turned from facing the camera) where the depth shows none; empty: none"},
+		{"spotter", "other_words", &c.other_words, 0, 0, "comma-separated: the site's other sign words; a lexicon word is refused where one of them reads better"},
 		{"spotter", "max_detections", &t.max_detections, 1, 1024, "accepted words per frame at most"},
 		{"spotter", "max_proposals", &t.proposals.max_proposals, 1, 4096, "word windows decoded per frame at most"},
 		{"spotter", "accept_score", &t.decoder.accept_score, 0, 1, "junction decoder: cosine similarity a word must reach"},
@@ -131,6 +132,9 @@ Status validatePipelineConfig(const PipelineConfig &config)
 	std::vector<float> turns;
 	if (Status parsed = textspot::parseAssumedWalls(config.assumed_walls, turns); !parsed)
 		return makeError(parsed.code(), "spotter.assumed_walls: ", parsed.message());
+	std::vector<std::string> others;
+	if (Status parsed = textspot::parseWordList(config.other_words, others); !parsed)
+		return makeError(parsed.code(), "spotter.other_words: ", parsed.message());
 	if (config.flow_control != "auto" && config.flow_control != "block" && config.flow_control != "drop")
 		return makeError(StatusCode::kInvalidArgument, "stages.flow_control: '", config.flow_control, "' is not auto, block or drop");
 	return Status::ok();
@@ -142,6 +146,7 @@ textspot::SpotterConfig spotterConfigOf(const PipelineConfig &config)
 	if (!textspot::parseProposalSource(config.proposals, spotter.source)) /* validated before: junctions else */
 		spotter.source = textspot::ProposalSource::kJunctions;
 	spotter.regions.keep_without_depth = config.regions_without_depth != 0;
+	(void)textspot::parseWordList(config.other_words, spotter.decoder.other_words); /* validated before: none else */
 	return spotter;
 }
 

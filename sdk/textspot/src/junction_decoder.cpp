@@ -56,8 +56,24 @@ void JunctionDecoder::resampleColumns(cv::Mat &dst)
 	}
 }
 
+int JunctionDecoder::wordIndex(const std::string &word) const
+{
+	const auto it = std::find(words_.begin(), words_.end(), word);
+	return it == words_.end() ? -1 : static_cast<int>(it - words_.begin());
+}
+
+std::vector<std::string> JunctionDecoder::withOtherWords(const std::vector<std::string> &lexicon, const std::vector<std::string> &other)
+{
+	std::vector<std::string> words = lexicon;
+	for (const std::string &word : other)
+		if (!word.empty() && std::find(words.begin(), words.end(), word) == words.end())
+			words.push_back(word);
+	return words;
+}
+
 JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const DecoderConfig &config)
-	: lexicon_(lexicon), config_(config), encoder_(config.jbp), models_(lexicon.size()), rowTaps_(kMaxCropHeight, config.height),
+	: lexicon_(lexicon), words_(withOtherWords(lexicon, config.other_words)), config_(config), encoder_(config.jbp), models_(words_.size()),
+	  rowTaps_(kMaxCropHeight, config.height),
 	  columnTaps_(kMaxCropWidth, config.max_width)
 {
 	columnAccumulator_.resize(static_cast<std::size_t>(kMaxCropWidth));
@@ -69,26 +85,26 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 	ink_.resize(static_cast<std::size_t>(config_.height + 2 * margin) * static_cast<std::size_t>(inkWordsPerRow_));
 	codes_.resize(static_cast<std::size_t>(config_.height) * static_cast<std::size_t>(config_.max_width));
 	std::size_t longest = 1;
-	for (const std::string &word : lexicon_)
+	for (const std::string &word : words_)
 		longest = std::max(longest, word.size());
 	scratch_.resize(longest * kCellFeatures);
 	rows_.resize(static_cast<std::size_t>(config_.height) * static_cast<std::size_t>(kMaxCropWidth));
-	for (const std::string &word : lexicon_)
+	for (const std::string &word : words_)
 		aspect_.push_back(wordAspect(word));
-	wordWidth_.resize(lexicon_.size());
+	wordWidth_.resize(words_.size());
 	columnSums_.resize(static_cast<std::size_t>(config_.max_width + 1) * kColumnFeatures);
-	means_.resize(lexicon_.size());
-	distinctWidths_.resize(lexicon_.size() + 1);
+	means_.resize(words_.size());
+	distinctWidths_.resize(words_.size() + 1);
 	/* Where a longer lexicon word holds a word, its other letters lie before or after it (F before OUR in FOUR). */
-	continuesLeft_.resize(lexicon_.size());
-	continuesRight_.resize(lexicon_.size());
-	for (std::size_t w = 0; w < lexicon_.size(); ++w)
-		for (std::size_t v = 0; v < lexicon_.size(); ++v)
-			for (std::size_t at = lexicon_[v].find(lexicon_[w]); v != w && at != std::string::npos; at = lexicon_[v].find(lexicon_[w], at + 1)) {
+	continuesLeft_.resize(words_.size());
+	continuesRight_.resize(words_.size());
+	for (std::size_t w = 0; w < words_.size(); ++w)
+		for (std::size_t v = 0; v < words_.size(); ++v)
+			for (std::size_t at = words_[v].find(words_[w]); v != w && at != std::string::npos; at = words_[v].find(words_[w], at + 1)) {
 				continuesLeft_[w] = continuesLeft_[w] || at > 0;
-				continuesRight_[w] = continuesRight_[w] || at + lexicon_[w].size() < lexicon_[v].size();
+				continuesRight_[w] = continuesRight_[w] || at + words_[w].size() < words_[v].size();
 			}
-	for (std::size_t w = 0; w < lexicon_.size(); ++w)
+	for (std::size_t w = 0; w < words_.size(); ++w)
 		learnRendered(static_cast<int>(w));
 }
 
@@ -164,7 +180,7 @@ void JunctionDecoder::packInk(const cv::Mat &binary)
 
 JunctionDecoder::Descriptor JunctionDecoder::describe(int word) const
 {
-	Descriptor d(static_cast<std::size_t>(std::max<std::size_t>(1, lexicon_[static_cast<std::size_t>(word)].size()) * kCellFeatures));
+	Descriptor d(static_cast<std::size_t>(std::max<std::size_t>(1, words_[static_cast<std::size_t>(word)].size()) * kCellFeatures));
 	describeInto(word, d.data());
 	return d;
 }
@@ -219,7 +235,7 @@ template<typename PerCell>
 void JunctionDecoder::forEachLetter(int word, int from, int to, PerCell perCell) const
 {
 	/* Letter cells by the word's letter widths. */
-	const std::string &text = lexicon_[static_cast<std::size_t>(word)];
+	const std::string &text = words_[static_cast<std::size_t>(word)];
 	const int n = std::max<int>(1, static_cast<int>(text.size()));
 	const int span = std::max(1, to - from);
 	const float total = wordAspect(text);
@@ -329,7 +345,7 @@ std::string fontFile(const std::string &face)
 
 void JunctionDecoder::learnRendered(int word)
 {
-	const std::string &text = lexicon_[static_cast<std::size_t>(word)];
+	const std::string &text = words_[static_cast<std::size_t>(word)];
 	bool rendered = false;
 #ifdef WAYWORD_HAVE_FREETYPE
 	for (const std::string &face : config_.fonts) {
@@ -370,24 +386,24 @@ void JunctionDecoder::learnRendered(int word)
 
 Status JunctionDecoder::learn(const cv::Mat &crop, int word, bool search)
 {
-	if (word < 0 || static_cast<std::size_t>(word) >= lexicon_.size())
+	if (word < 0 || static_cast<std::size_t>(word) >= words_.size())
 		return makeError(StatusCode::kInvalidArgument, "junction decoder: word ", word, " is not in the lexicon");
 	if (!load(crop))
 		return makeError(StatusCode::kInvalidArgument, "junction decoder: crop too small to learn from");
 	const int width = search ? nativeWidth_ : widthFor(word);
 	if (width == 0)
-		return makeError(StatusCode::kInvalidArgument, "junction decoder: crop too narrow for '", lexicon_[static_cast<std::size_t>(word)],
+		return makeError(StatusCode::kInvalidArgument, "junction decoder: crop too narrow for '", words_[static_cast<std::size_t>(word)],
 				 "' (foreshortened beyond rectify_max_stretch)");
 	prepareAt(width);
 	auto &models = models_[static_cast<std::size_t>(word)];
 	if (static_cast<int>(models.size()) >= config_.max_models_per_word)
-		return makeError(StatusCode::kResourceExhausted, "junction decoder: '", lexicon_[static_cast<std::size_t>(word)], "' has ",
+		return makeError(StatusCode::kResourceExhausted, "junction decoder: '", words_[static_cast<std::size_t>(word)], "' has ",
 				 config_.max_models_per_word, " models already (max_models_per_word)");
 	if (search && !means_[static_cast<std::size_t>(word)].empty()) {
 		int from = 0, to = width_;
 		if (!placeWord(word, from, to))
-			return makeError(StatusCode::kInvalidArgument, "junction decoder: no place for '", lexicon_[static_cast<std::size_t>(word)], "' in the crop");
-		models.emplace_back(std::max<std::size_t>(1, lexicon_[static_cast<std::size_t>(word)].size()) * kCellFeatures);
+			return makeError(StatusCode::kInvalidArgument, "junction decoder: no place for '", words_[static_cast<std::size_t>(word)], "' in the crop");
+		models.emplace_back(std::max<std::size_t>(1, words_[static_cast<std::size_t>(word)].size()) * kCellFeatures);
 		describeRange(word, from, to, models.back().data());
 	} else {
 		models.push_back(describe(word));
@@ -411,9 +427,9 @@ Status JunctionDecoder::saveModels(const std::string &path) const
 	if (!out)
 		return makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 	std::fprintf(out, "%s: WORD n v1 .. vn (n = letters x %d)\n", kModelsHeader, kCellFeatures);
-	for (std::size_t w = 0; w < lexicon_.size(); ++w)
+	for (std::size_t w = 0; w < words_.size(); ++w)
 		for (const Descriptor &d : models_[w]) {
-			std::string text = lexicon_[w];
+			std::string text = words_[w];
 			std::replace(text.begin(), text.end(), ' ', '_');
 			std::fprintf(out, "%s %zu", text.c_str(), d.size());
 			for (const float v : d)
@@ -442,10 +458,10 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		if (!(fields >> text >> n))
 			return makeError(StatusCode::kParseError, path, ":", number, ": expected 'WORD n v1 .. vn'");
 		std::replace(text.begin(), text.end(), '_', ' ');
-		const auto it = std::find(lexicon_.begin(), lexicon_.end(), text);
-		if (it == lexicon_.end())
+		const auto it = std::find(words_.begin(), words_.end(), text);
+		if (it == words_.end())
 			return makeError(StatusCode::kParseError, path, ":", number, ": '", text, "' is not in the lexicon");
-		const std::size_t word = static_cast<std::size_t>(it - lexicon_.begin());
+		const std::size_t word = static_cast<std::size_t>(it - words_.begin());
 		if (n != std::max<std::size_t>(1, text.size()) * kCellFeatures)
 			return makeError(StatusCode::kParseError, path, ":", number, ": ", n, " values do not fit '", text, "' (",
 					 std::max<std::size_t>(1, text.size()) * kCellFeatures, " expected)");
@@ -457,7 +473,7 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		if (static_cast<int>(models_[word].size()) < config_.max_models_per_word)
 			models_[word].push_back(std::move(d));
 	}
-	for (std::size_t w = 0; w < lexicon_.size(); ++w)
+	for (std::size_t w = 0; w < words_.size(); ++w)
 		updateMean(static_cast<int>(w));
 	return Status::ok();
 }
@@ -487,7 +503,7 @@ int JunctionDecoder::junctionsIn(int from, int to) const
 
 float JunctionDecoder::scoreScratch(std::size_t word) const
 {
-	const std::size_t n = std::max<std::size_t>(1, lexicon_[word].size()) * kCellFeatures;
+	const std::size_t n = std::max<std::size_t>(1, words_[word].size()) * kCellFeatures;
 	const float norm = std::sqrt(dot(scratch_.data(), scratch_.data(), n));
 	if (norm <= 0.0f)
 		return -1.0f;
@@ -504,7 +520,7 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 		return false;
 	/* The word's width at the crop's height: text about three quarters of it, as in the models' renderings. */
 	const float nominal = static_cast<float>(config_.height) * (0.75f * aspect_[static_cast<std::size_t>(word)] + 0.25f);
-	const int letters = std::max(1, static_cast<int>(lexicon_[static_cast<std::size_t>(word)].size()));
+	const int letters = std::max(1, static_cast<int>(words_[static_cast<std::size_t>(word)].size()));
 	float best = -1.0f;
 	/* The mean model's cosine with the placement [x, x + span), or -1 where ink just beside it refuses the placement. */
 	auto scoreAt = [&](int x, int span, int beside) {
@@ -580,7 +596,18 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop, bool search)
 			}
 		}
 	}
-	return verdict(bestWord, best, second, bestJunctions);
+	result = verdict(bestWord, best, second, bestJunctions);
+	/* One of the site's other words reads better: the crop shows that word, not the lexicon's. */
+	for (std::size_t w = lexicon_.size(); w < words_.size() && result.word >= 0; ++w) {
+		const int width = models_[w].empty() ? 0 : widthFor(static_cast<int>(w));
+		if (width == 0)
+			continue;
+		prepareAt(width);
+		describeInto(static_cast<int>(w), scratch_.data());
+		if (scoreScratch(w) > best)
+			result.word = -1, result.other_word = true;
+	}
+	return result;
 }
 
 Decoded JunctionDecoder::verdict(int bestWord, float best, float second, int junctions) const
@@ -590,10 +617,10 @@ Decoded JunctionDecoder::verdict(int bestWord, float best, float second, int jun
 	result.score = std::max(best, 0.0f);
 	result.margin = best - std::max(second, 0.0f);
 	/* Short words carry few letter cells of evidence: textures pass as them far more often. */
-	const bool shortWord = bestWord >= 0 && static_cast<int>(lexicon_[static_cast<std::size_t>(bestWord)].size()) <= config_.short_word_letters;
+	const bool shortWord = bestWord >= 0 && static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()) <= config_.short_word_letters;
 	const float needed = shortWord ? std::max(config_.accept_score, config_.short_word_score) : config_.accept_score;
 	const bool enoughEvidence = bestWord >= 0 && static_cast<float>(junctions) >=
-								    config_.min_junctions_per_letter * static_cast<float>(lexicon_[static_cast<std::size_t>(bestWord)].size());
+								    config_.min_junctions_per_letter * static_cast<float>(words_[static_cast<std::size_t>(bestWord)].size());
 	if (bestWord >= 0 && enoughEvidence && best >= needed && result.margin >= config_.accept_margin)
 		result.word = bestWord;
 	return result;
@@ -656,8 +683,17 @@ Decoded JunctionDecoder::decodeSearching()
 		}
 	}
 	Decoded result = verdict(bestWord, best, second, bestJunctions);
+	/* Searched for only when a lexicon word is about to be accepted: the other words cost nothing otherwise. */
+	for (std::size_t w = lexicon_.size(); w < words_.size() && result.word >= 0; ++w) {
+		int from = 0, to = width_;
+		if (models_[w].empty() || !placeWord(static_cast<int>(w), from, to))
+			continue;
+		describeRange(static_cast<int>(w), from, to, scratch_.data());
+		if (scoreScratch(w) > best)
+			result.word = -1, result.other_word = true;
+	}
 	if (bestWord >= 0)
-		snapToInk(static_cast<int>(lexicon_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo);
+		snapToInk(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo);
 	result.from = static_cast<float>(bestFrom) / static_cast<float>(width_);
 	result.to = static_cast<float>(bestTo) / static_cast<float>(width_);
 	return result;

@@ -254,4 +254,32 @@ Expected<std::vector<std::string>> readLexicon(const std::string &path)
 	return words;
 }
 
+Status parseWordList(const std::string &text, std::vector<std::string> &words)
+{
+	words.clear();
+	auto blank = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
+	if (std::all_of(text.begin(), text.end(), blank))
+		return Status::ok();
+	std::size_t item = 0;
+	for (std::size_t start = 0; start <= text.size(); ++item) {
+		const std::size_t comma = std::min(text.find(',', start), text.size());
+		std::size_t first = start, last = comma;
+		while (first < last && blank(text[first]))
+			++first;
+		while (last > first && blank(text[last - 1]))
+			--last;
+		const std::string word = text.substr(first, last - first);
+		if (word.empty())
+			return makeError(StatusCode::kInvalidArgument, "item ", item + 1, " of '", text, "' is empty");
+		for (const char c : word)
+			if (!std::isprint(static_cast<unsigned char>(c)))
+				return makeError(StatusCode::kInvalidArgument, "item ", item + 1, " of the word list holds a non-printable character");
+		if (std::find(words.begin(), words.end(), word) != words.end())
+			return makeError(StatusCode::kInvalidArgument, "'", word, "' (item ", item + 1, ") is listed twice");
+		words.push_back(word);
+		start = comma + 1;
+	}
+	return Status::ok();
+}
+
 } /* namespace wayword::textspot */

@@ -39,6 +39,12 @@ struct PipelineConfig {
 	 */
 	std::string assumed_walls;
 	/*
+	 * The site's other sign words, comma-separated ("EXIT, STAIRS, NO SMOKING"): not
+	 * landmarks, but read against the lexicon, so that a sign showing one of them is
+	 * not taken for the lexicon word nearest to it (docs/CONFIGURATION.md). Empty: none.
+	 */
+	std::string other_words;
+	/*
 	 * Stricter acceptance than the spotter's own defaults: a false word costs a
 	 * spurious landmark, a missed one only a later reading (measured in
 	 * docs/RESULTS.md: rectified and searched windows read at 0.88 / 0.95 with

@@ -51,6 +51,14 @@ struct DecoderConfig {
 	float search_boundary = 0.35f;
 	float search_boundary_density = 0.3f;
 	/*
+	 * Other words of the site's signs that are not landmarks (EXIT, STAIRS, ...): their
+	 * models are rendered like the lexicon's, and a lexicon word about to be accepted
+	 * is refused when one of them reads better on the same crop (Decoded::other_word).
+	 * A word not in the lexicon otherwise reads as the nearest one that is (STAIRS as
+	 * YEARS). Scored only then, so they cost little time.
+	 */
+	std::vector<std::string> other_words;
+	/*
 	 * Widths a word is slid along a frontal crop at, in multiples of its nominal width
 	 * (the letter metrics' advances at the text's height). The advances are about em
 	 * units while the crop's text height is the cap height (0.72 em), so words run
@@ -77,6 +85,7 @@ struct Decoded {
 	int best = -1;        /* the best word even when rejected (for tuning and debugging) */
 	float score = 0.0f;   /* cosine similarity with the word's model */
 	float margin = 0.0f;  /* over the second-best word */
+	bool other_word = false; /* refused: one of config.other_words read better */
 	/* Where the word was found along the crop (a searched decode), as fractions of its width; else 0 and 1. */
 	float from = 0.0f, to = 1.0f;
 };
@@ -125,6 +134,8 @@ public:
 	Decoded decode(const cv::Mat &crop, bool search = false);
 
 	const std::vector<std::string> &lexicon() const { return lexicon_; }
+	/* The index learn() takes for a word: its lexicon index, or one past the lexicon for config.other_words; -1 for neither. */
+	int wordIndex(const std::string &word) const;
 	int modelCount(int word) const { return static_cast<int>(models_[static_cast<std::size_t>(word)].size()); }
 	/* Faces the models were rendered in ("hershey" when TrueType was not available). */
 	const std::vector<std::string> &renderedFaces() const { return faces_; }
@@ -146,6 +157,8 @@ private:
 	void describeInto(int word, float *out) const;
 	/* The word's descriptor over columns [from, to) of the prepared crop (describeInto: the whole crop). */
 	void describeRange(int word, int from, int to, float *out) const;
+	/* The lexicon followed by the other words that are not in it. */
+	static std::vector<std::string> withOtherWords(const std::vector<std::string> &lexicon, const std::vector<std::string> &other);
 	/* The raw (unnormalised) features of the letter cell over columns [x0, x1). */
 	void letterCell(int x0, int x1, float *cell) const;
 	/* perCell(letter, x0, x1) for each letter cell of the word placed over [from, to). */
@@ -177,6 +190,7 @@ private:
 	void learnRendered(int word);
 
 	std::vector<std::string> lexicon_;
+	std::vector<std::string> words_; /* the lexicon, then the other words (config.other_words not in it): every per-word table spans these */
 	DecoderConfig config_;
 	JunctionEncoder encoder_;
 	std::vector<std::vector<Descriptor>> models_;

@@ -13,8 +13,9 @@ namespace wayword::textspot {
 
 /*
  * ResampleTaps: the source samples and weights of each output sample, from n inputs
- * to m outputs. apply() gives exactly sampleAt()'s value for every output (the same
- * double-precision terms, summed in the same order), but the index and weight
+ * to m outputs. apply() gives sampleAt()'s value for every output (the same
+ * double-precision terms, summed in the same order: bit for bit unless the compiler
+ * fuses multiply-adds differently in the two, as GCC does on arm64), but the index and weight
  * arithmetic is done once per (n, m), not once per row: a crop's 30 rows share
  * their horizontal taps, and its columns their vertical ones.
  *

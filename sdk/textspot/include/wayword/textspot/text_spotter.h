@@ -138,5 +138,11 @@ private:
 
 /* Reads a lexicon file: one word or phrase a line, '#' comments; errors name the line. */
 Expected<std::vector<std::string>> readLexicon(const std::string &path);
+/*
+ * A comma-separated list of words ("EXIT, STAIRS, NO SMOKING") into `words`, each
+ * trimmed; empty text gives no word. An error names the item: an empty one, a
+ * non-printable character, or a word listed twice.
+ */
+Status parseWordList(const std::string &text, std::vector<std::string> &words);
 
 } /* namespace wayword::textspot */
