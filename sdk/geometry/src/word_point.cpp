@@ -11,22 +11,10 @@ namespace {
 
 double cross2(const Eigen::Vector2d &a, const Eigen::Vector2d &b) { return a.x() * b.y() - a.y() * b.x(); }
 
-/* Inside a convex polygon given in either winding order. */
-bool insideConvex(const Eigen::Vector2d *corners, const Eigen::Vector2d &p)
-{
-	int positive = 0, negative = 0;
-	for (int i = 0; i < 4; ++i) {
-		const double c = cross2(corners[(i + 1) % 4] - corners[i], p - corners[i]);
-		positive += c > 0.0;
-		negative += c < 0.0;
-	}
-	return positive == 0 || negative == 0;
-}
-
 /*
- * insideConvex() for many points against one quad: its edges taken once, in plain
- * doubles (the same products and differences, so the same verdicts), stopping at the
- * first edge that disagrees. The plane fit tests every depth reading near a word.
+ * Inside a convex quad given in either winding order: on no edge's other side. Its
+ * edges are taken once, since the plane fit tests every depth reading near a word
+ * against one quad; a point stops at the first edge that disagrees.
  */
 class ConvexQuad
 {
@@ -91,7 +79,8 @@ WordPointOutcome WordPointEstimator::estimate(const float *quad, const DepthImag
 	/* The perspective centre: where the diagonals cross. */
 	const Eigen::Vector2d d1 = corners[2] - corners[0], d2 = corners[3] - corners[1];
 	const double denominator = cross2(d1, d2);
-	if (std::abs(denominator) < 1e-9 || !insideConvex(corners, corners[0] + 0.5 * d1))
+	const Eigen::Vector2d middle = corners[0] + 0.5 * d1;
+	if (std::abs(denominator) < 1e-9 || !ConvexQuad(corners).contains(middle.x(), middle.y()))
 		return WordPointOutcome::kBadQuad;
 	const double s = cross2(corners[1] - corners[0], d2) / denominator;
 	const Eigen::Vector2d centre = corners[0] + s * d1;
