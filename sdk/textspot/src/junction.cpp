@@ -156,6 +156,11 @@ bool JunctionEncoder::encodeWithRing(const std::uint8_t *p, std::uint32_t ring, 
 				break;
 			}
 	}
+	return classifyFinal(bits, out);
+}
+
+bool JunctionEncoder::classifyFinal(std::uint32_t bits, JunctionCode &out) const
+{
 	if (classOf_.empty())
 		return classify(bits, out);
 	const std::uint8_t c = classOf_[bits];
@@ -286,19 +291,8 @@ bool JunctionEncoder::encodeInk(const InkBits &ink, JunctionCode *out, std::size
 				std::uint32_t bits = 0;
 				for (int d = 0; d < n; ++d)
 					bits |= static_cast<std::uint32_t>((full[static_cast<std::size_t>(d)] >> i) & 1u) << d;
-				JunctionCode &code = codes[x0 + i];
-				if (classOf_.empty()) {
-					if (!classify(bits, code))
-						code = JunctionCode{};
-					continue;
-				}
-				const std::uint8_t c = classOf_[bits];
-				if (c == 0)
-					continue;
-				code.pattern = bits;
-				code.segments = static_cast<std::uint8_t>(c & 3u);
-				code.vertical = static_cast<std::uint8_t>((c >> 2) & 3u);
-				code.horizontal = static_cast<std::uint8_t>((c >> 4) & 3u);
+				/* The code was cleared with its row: a pattern that is no junction leaves it so. */
+				(void)classifyFinal(bits, codes[x0 + i]);
 			}
 		}
 	}

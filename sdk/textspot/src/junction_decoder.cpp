@@ -458,10 +458,10 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		if (!(fields >> text >> n))
 			return makeError(StatusCode::kParseError, path, ":", number, ": expected 'WORD n v1 .. vn'");
 		std::replace(text.begin(), text.end(), '_', ' ');
-		const auto it = std::find(words_.begin(), words_.end(), text);
-		if (it == words_.end())
+		const int index = wordIndex(text);
+		if (index < 0)
 			return makeError(StatusCode::kParseError, path, ":", number, ": '", text, "' is not in the lexicon");
-		const std::size_t word = static_cast<std::size_t>(it - words_.begin());
+		const std::size_t word = static_cast<std::size_t>(index);
 		if (n != std::max<std::size_t>(1, text.size()) * kCellFeatures)
 			return makeError(StatusCode::kParseError, path, ":", number, ": ", n, " values do not fit '", text, "' (",
 					 std::max<std::size_t>(1, text.size()) * kCellFeatures, " expected)");
@@ -597,17 +597,34 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop, bool search)
 		}
 	}
 	result = verdict(bestWord, best, second, bestJunctions);
-	/* One of the site's other words reads better: the crop shows that word, not the lexicon's. */
-	for (std::size_t w = lexicon_.size(); w < words_.size() && result.word >= 0; ++w) {
-		const int width = models_[w].empty() ? 0 : widthFor(static_cast<int>(w));
-		if (width == 0)
-			continue;
-		prepareAt(width);
-		describeInto(static_cast<int>(w), scratch_.data());
-		if (scoreScratch(w) > best)
-			result.word = -1, result.other_word = true;
-	}
+	if (result.word >= 0 && otherWordReadsBetter(best, false))
+		result.word = -1, result.other_word = true;
 	return result;
+}
+
+bool JunctionDecoder::otherWordReadsBetter(float best, bool search)
+{
+	/* Read as the lexicon words were: searched along the prepared crop, or at each word's own width. */
+	for (std::size_t w = lexicon_.size(); w < words_.size(); ++w) {
+		if (models_[w].empty())
+			continue;
+		if (search) {
+			int from = 0, to = width_;
+			if (!placeWord(static_cast<int>(w), from, to))
+				continue;
+			describeRange(static_cast<int>(w), from, to, scratch_.data());
+		} else {
+			const int width = widthFor(static_cast<int>(w));
+			if (width == 0)
+				continue;
+			if (width != width_)
+				prepareAt(width);
+			describeInto(static_cast<int>(w), scratch_.data());
+		}
+		if (scoreScratch(w) > best)
+			return true;
+	}
+	return false;
 }
 
 Decoded JunctionDecoder::verdict(int bestWord, float best, float second, int junctions) const
@@ -683,15 +700,9 @@ Decoded JunctionDecoder::decodeSearching()
 		}
 	}
 	Decoded result = verdict(bestWord, best, second, bestJunctions);
-	/* Searched for only when a lexicon word is about to be accepted: the other words cost nothing otherwise. */
-	for (std::size_t w = lexicon_.size(); w < words_.size() && result.word >= 0; ++w) {
-		int from = 0, to = width_;
-		if (models_[w].empty() || !placeWord(static_cast<int>(w), from, to))
-			continue;
-		describeRange(static_cast<int>(w), from, to, scratch_.data());
-		if (scoreScratch(w) > best)
-			result.word = -1, result.other_word = true;
-	}
+	/* Read only when a lexicon word is about to be accepted: the other words cost nothing otherwise. */
+	if (result.word >= 0 && otherWordReadsBetter(best, true))
+		result.word = -1, result.other_word = true;
 	if (bestWord >= 0)
 		snapToInk(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo);
 	result.from = static_cast<float>(bestFrom) / static_cast<float>(width_);

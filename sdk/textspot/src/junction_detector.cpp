@@ -28,6 +28,7 @@ bool hasArc9(std::uint32_t mask)
 #if defined(__GNUC__)
 using Pixels16 = simd::Bytes16;
 using simd::load16;
+using simd::splat;
 
 /*
  * The compass test of FAST for pixels x .. x + 15 of a row: bit i set when two or more
@@ -36,7 +37,7 @@ using simd::load16;
  */
 std::uint32_t compassCandidates(const std::uint8_t *p, const std::array<int, 16> &circle, int t)
 {
-	const Pixels16 centre = load16(p), threshold = static_cast<Pixels16>(static_cast<std::uint8_t>(t) - Pixels16{});
+	const Pixels16 centre = load16(p), threshold = splat(static_cast<std::uint8_t>(t));
 	Pixels16 hi = centre + threshold;
 	hi |= static_cast<Pixels16>(hi < centre); /* saturated at 255: nothing is brighter */
 	Pixels16 lo = centre - threshold;
@@ -49,8 +50,7 @@ std::uint32_t compassCandidates(const std::uint8_t *p, const std::array<int, 16>
 		darker += static_cast<Pixels16>(v < lo);
 	}
 	/* Two or more of four: the lane is 0xfe, 0xfd or 0xfc, i.e. in 0xfc..0xfe. */
-	const Pixels16 low = static_cast<Pixels16>(static_cast<std::uint8_t>(0xfc) - Pixels16{});
-	const Pixels16 high = static_cast<Pixels16>(static_cast<std::uint8_t>(0xfe) - Pixels16{});
+	const Pixels16 low = splat(0xfc), high = splat(0xfe);
 	const Pixels16 any = static_cast<Pixels16>((brighter >= low) & (brighter <= high)) | static_cast<Pixels16>((darker >= low) & (darker <= high));
 	std::uint64_t half[2];
 	std::memcpy(half, &any, sizeof half);

@@ -107,6 +107,8 @@ private:
 	bool outerRejects(std::uint32_t bits) const;
 	/* Segments and pointing of a final pattern; false when it is no junction (none, or a straight stroke). */
 	bool classify(std::uint32_t bits, JunctionCode &out) const;
+	/* classify() through the table where there is one; `out` untouched when it is no junction. */
+	bool classifyFinal(std::uint32_t bits, JunctionCode &out) const;
 
 	JunctionParams params_;
 	std::array<int, 32 * 4> dx_{}, dy_{}, offset_{};

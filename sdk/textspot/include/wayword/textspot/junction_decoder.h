@@ -178,6 +178,8 @@ private:
 	Decoded decodeSearching();
 	/* A placed word's columns [from, to) moved onto the ink of the word it covers (at most a letter further). */
 	void snapToInk(int letters, int &from, int &to) const;
+	/* One of config.other_words scores above `best` on this crop (searched along the prepared crop, or each at its own width). */
+	bool otherWordReadsBetter(float best, bool search);
 	/* Acceptance: score, margin, short-word threshold, enough junctions. */
 	Decoded verdict(int bestWord, float best, float second, int junctions) const;
 	/* Area/linear resampling to the normalised height (once per crop), then to a width. */
