@@ -245,6 +245,73 @@ TEST(JunctionDecoder, ReadsHeldOutLabCropsAfterLearningTheOthers)
 	EXPECT_GE(static_cast<double>(correct) / std::max(accepted, 1), 0.98) << correct << " of " << accepted << " accepted";
 }
 
+/*
+ * Junction counts miss a neighbouring letter's plain strokes (NEW inside NEWT: the T's
+ * stem has few junctions beside the placement); its ink does not, and refuses the
+ * placement, while the word alone still reads.
+ */
+TEST(JunctionDecoder, InkBesideAPlacementRefusesIt)
+{
+	const std::vector<std::string> lexicon = {"MEN", "NEW", "AGO", "SEVEN", "ARE"};
+	DecoderConfig junctionsOnly, withInk;
+	junctionsOnly.search_boundary_ink = 0.0f;
+	ASSERT_GT(withInk.search_boundary_ink, 0.0f) << "on by default";
+	JunctionDecoder plain(lexicon, junctionsOnly), guarded(lexicon, withInk);
+	for (const std::string &word : lexicon) {
+		ASSERT_TRUE(plain.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), plain.wordIndex(word)));
+		ASSERT_TRUE(guarded.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), guarded.wordIndex(word)));
+	}
+	auto padded = [](const std::string &text) {
+		cv::Mat out;
+		cv::copyMakeBorder(render(text, cv::FONT_HERSHEY_DUPLEX, 4), out, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
+		return out;
+	};
+	const Decoded misread = plain.decode(padded("NEWT"), true);
+	ASSERT_EQ(misread.word, 1) << "the premise: by junctions alone NEWT reads as NEW (best " << misread.best << ", score " << misread.score << ")";
+	EXPECT_EQ(guarded.decode(padded("NEWT"), true).word, -1);
+	/* Each word alone reads as it did by junctions alone (NEW alone is near MEN: under the margin either way). */
+	int reads = 0;
+	for (const std::string &word : lexicon) {
+		const Decoded read = guarded.decode(padded(word), true), before = plain.decode(padded(word), true);
+		EXPECT_EQ(read.word, before.word) << word << ": best " << read.best << ", score " << read.score;
+		reads += read.word == guarded.wordIndex(word) ? 1 : 0;
+	}
+	EXPECT_GE(reads, 4);
+}
+
+/*
+ * A lexicon word needs accept_margin over the site's other words as over the other
+ * lexicon words: an other word that reads nearly as well refuses it.
+ */
+TEST(JunctionDecoder, AnOtherWordWithinTheMarginRefusesTheWord)
+{
+	const cv::Mat learnYears = render("YEARS", cv::FONT_HERSHEY_DUPLEX, 3), learnYearn = render("YEARN", cv::FONT_HERSHEY_DUPLEX, 3);
+	cv::Mat years;
+	cv::copyMakeBorder(render("YEARS", cv::FONT_HERSHEY_DUPLEX, 4), years, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
+	/* Each word's own score on the crop, read alone. */
+	JunctionDecoder yearsAlone({"YEARS"}), yearnAlone({"YEARN"});
+	ASSERT_TRUE(yearsAlone.learn(learnYears, 0));
+	ASSERT_TRUE(yearnAlone.learn(learnYearn, 0));
+	const float own = yearsAlone.decode(years, true).score, other = yearnAlone.decode(years, true).score;
+	ASSERT_GT(own, other) << "the premise: YEARS reads better as itself";
+	ASSERT_LT(own - other, 0.2f) << "the premise: YEARN reads nearly as well";
+	auto decodeWithMargin = [&](float margin) {
+		DecoderConfig config;
+		config.accept_margin = margin;
+		config.other_words = {"YEARN"};
+		JunctionDecoder decoder({"YEARS"}, config);
+		EXPECT_TRUE(decoder.learn(learnYears, 0));
+		EXPECT_TRUE(decoder.learn(learnYearn, decoder.wordIndex("YEARN")));
+		return decoder.decode(years, true);
+	};
+	const Decoded within = decodeWithMargin(own - other + 0.01f);
+	EXPECT_EQ(within.word, -1);
+	EXPECT_TRUE(within.other_word);
+	const Decoded beyond = decodeWithMargin(std::max(0.0f, own - other - 0.01f));
+	EXPECT_EQ(beyond.word, 0) << "score " << beyond.score;
+	EXPECT_FALSE(beyond.other_word);
+}
+
 } /* namespace */
 } /* namespace wayword::textspot */
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -86,4 +87,71 @@ TEST(TextSpotter, ProposalSourcesByName)
 	EXPECT_FALSE(textspot::parseProposalSource("windows", source));
 	EXPECT_FALSE(textspot::parseProposalSource("", source));
 	EXPECT_EQ(source, textspot::ProposalSource::kJunctions) << "untouched on failure";
+}
+
+/* A word ending within frame_margin of the frame's edge may run on beyond it: not accepted, counted. */
+TEST(TextSpotter, RefusesWordsAtTheFramesEdge)
+{
+	cv::RNG rng(5);
+	cv::Mat frame(720, 1280, CV_8UC1);
+	rng.fill(frame, cv::RNG::NORMAL, 190, 4);
+	cv::putText(frame, "SEVEN", cv::Point(300, 300), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
+	int base = 0;
+	const cv::Size size = cv::getTextSize("YEARS", cv::FONT_HERSHEY_DUPLEX, 2.4, 5, &base);
+	cv::putText(frame, "YEARS", cv::Point(frame.cols - 3 - size.width, 520), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
+	auto spotWithMargin = [&](int margin, std::uint64_t &cut) {
+		textspot::SpotterConfig config;
+		config.frame_margin = margin;
+		textspot::TextSpotter spotter({"SEVEN", "YEARS", "AGO"}, config);
+		EXPECT_TRUE(spotter.spot(frame));
+		cut = spotter.cutByFrame();
+		std::vector<int> words;
+		for (const textspot::Detection &d : spotter.detections()) {
+			words.push_back(d.word);
+			if (margin > 0)
+				for (std::size_t c = 0; c < 4; ++c) {
+					EXPECT_GE(d.quad[2 * c], static_cast<float>(margin));
+					EXPECT_LE(d.quad[2 * c], static_cast<float>(frame.cols - margin));
+				}
+		}
+		return words;
+	};
+	std::uint64_t cut = 0;
+	const std::vector<int> all = spotWithMargin(0, cut);
+	EXPECT_EQ(cut, 0u);
+	ASSERT_NE(std::find(all.begin(), all.end(), 1), all.end()) << "the premise: YEARS reads without the margin";
+	const std::vector<int> inside = spotWithMargin(8, cut);
+	EXPECT_GT(cut, 0u);
+	EXPECT_EQ(std::find(inside.begin(), inside.end(), 1), inside.end());
+	EXPECT_NE(std::find(inside.begin(), inside.end(), 0), inside.end()) << "SEVEN, well inside, still reads";
+}
+
+/* One place holds one word: MEN read inside CONTINENT goes, words side by side or shorter-inside-nothing stay. */
+TEST(TextSpotter, DropsAWordInsideALongerOne)
+{
+	const std::vector<std::string> lexicon = {"MEN", "CONTINENT", "NEW", "AGO"};
+	auto box = [](int word, float x0, float y0, float x1, float y1) {
+		textspot::Detection d;
+		d.word = word;
+		d.score = 0.9f;
+		d.quad = {x0, y0, x1, y0, x1, y1, x0, y1};
+		return d;
+	};
+	std::vector<textspot::Detection> detections = {
+		box(0, 811, 112, 880, 161),  /* MEN over the end of CONTINENT: dropped */
+		box(1, 739, 100, 881, 175),  /* CONTINENT */
+		box(2, 600, 150, 657, 200),  /* NEW beside it, overlapping a little: kept */
+		box(3, 300, 300, 360, 340),  /* AGO elsewhere: kept */
+		box(2, 820, 90, 900, 140),   /* NEW half over CONTINENT's corner: under 70 % inside, kept */
+	};
+	std::vector<std::uint8_t> scratch(detections.size());
+	const std::size_t kept = textspot::dropWordsInsideLonger(detections, lexicon, scratch);
+	ASSERT_EQ(kept, 4u);
+	EXPECT_EQ(detections[0].word, 1);
+	EXPECT_EQ(detections[1].word, 2);
+	EXPECT_EQ(detections[2].word, 3);
+	EXPECT_EQ(detections[3].word, 2);
+	/* A word of equal length is not inside a longer one: both stay. */
+	std::vector<textspot::Detection> same = {box(2, 0, 0, 50, 30), box(3, 0, 0, 50, 30)};
+	EXPECT_EQ(textspot::dropWordsInsideLonger(same, lexicon, scratch), 2u);
 }

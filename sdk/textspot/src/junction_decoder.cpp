@@ -93,6 +93,7 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 		aspect_.push_back(wordAspect(word));
 	wordWidth_.resize(words_.size());
 	columnSums_.resize(static_cast<std::size_t>(config_.max_width + 1) * kColumnFeatures);
+	inkColumns_.resize(static_cast<std::size_t>(config_.max_width + 1));
 	means_.resize(words_.size());
 	distinctWidths_.resize(words_.size() + 1);
 	/* Where a longer lexicon word holds a word, its other letters lie before or after it (F before OUR in FOUR). */
@@ -162,6 +163,28 @@ void JunctionDecoder::prepareAt(int width)
 	/* The layout is the one the constructor sized for max_width and the encoder's margin: it cannot be refused. */
 	(void)encoder_.encodeInk(ink, codes_.data(), static_cast<std::size_t>(config_.max_width));
 	buildColumnSums();
+	buildInkColumns();
+}
+
+void JunctionDecoder::buildInkColumns()
+{
+	/* The middle half of the height: letters fill it, rules and plate edges above and below the text do not. */
+	const std::size_t perRow = static_cast<std::size_t>(inkWordsPerRow_);
+	inkColumns_[0] = 0;
+	for (int x = 0; x < width_; ++x) {
+		const int at = x + inkMargin_;
+		const std::uint64_t bit = std::uint64_t{1} << (at & 63);
+		bool inked = false;
+		for (int y = config_.height / 4; y < config_.height * 3 / 4 && !inked; ++y)
+			inked = (ink_[static_cast<std::size_t>(y + inkMargin_) * perRow + static_cast<std::size_t>(at >> 6)] & bit) != 0;
+		inkColumns_[static_cast<std::size_t>(x + 1)] = inkColumns_[static_cast<std::size_t>(x)] + (inked ? 1 : 0);
+	}
+}
+
+int JunctionDecoder::inkColumnsIn(int from, int to) const
+{
+	from = std::clamp(from, 0, width_), to = std::clamp(to, 0, width_);
+	return to > from ? inkColumns_[static_cast<std::size_t>(to)] - inkColumns_[static_cast<std::size_t>(from)] : 0;
 }
 
 void JunctionDecoder::packInk(const cv::Mat &binary)
@@ -536,6 +559,15 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 		/* Nor can it be told from one when the crop ends where the longer word's other letters would be. */
 		if ((continuesLeft_[static_cast<std::size_t>(word)] && x < beside) || (continuesRight_[static_cast<std::size_t>(word)] && x + span + beside > width_))
 			return -1.0f;
+		/* Ink just beside it, in the columns the crop holds there. */
+		if (config_.search_boundary_ink > 0.0f) {
+			const int left = x - std::max(0, x - beside), right = std::min(width_, x + span + beside) - (x + span);
+			const auto inked = [&](int start, int columns) {
+				return 2 * columns >= beside && static_cast<float>(inkColumnsIn(start, start + columns)) > config_.search_boundary_ink * static_cast<float>(columns);
+			};
+			if (inked(x - left, left) || inked(x + span, right))
+				return -1.0f;
+		}
 		return placementScore(word, x, x + span, mean.data());
 	};
 	for (const float scale : config_.search_scales) {
@@ -621,7 +653,8 @@ bool JunctionDecoder::otherWordReadsBetter(float best, bool search)
 				prepareAt(width);
 			describeInto(static_cast<int>(w), scratch_.data());
 		}
-		if (scoreScratch(w) > best)
+		/* The margin a lexicon word needs over the second best, it needs over the other words too. */
+		if (scoreScratch(w) > best - config_.accept_margin)
 			return true;
 	}
 	return false;

@@ -43,6 +43,7 @@ TextSpotter::TextSpotter(const std::vector<std::string> &lexicon, const SpotterC
 	  decoder_(lexicon, config.decoder)
 {
 	detections_.resize(static_cast<std::size_t>(std::max(1, config.max_detections)));
+	insideScratch_.resize(detections_.size());
 	std::size_t windows = static_cast<std::size_t>(std::max(0, config.proposals.max_proposals));
 #ifdef WAYWORD_HAVE_RECTIFIER
 	if (config.source != ProposalSource::kJunctions) {
@@ -189,6 +190,12 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 		if (d.word < 0)
 			continue;
 		const cv::Rect found = boundsOf(quad);
+		/* A word at the frame's edge may run on beyond it: what is read may be part of it, and its centre is off. */
+		const int margin = config_.frame_margin;
+		if (margin > 0 && (found.x < margin || found.y < margin || found.x + found.width > gray.cols - margin || found.y + found.height > gray.rows - margin)) {
+			++cutByFrame_;
+			continue;
+		}
 		/* One detection per word and place: a better-scored overlapping one replaces it. */
 		bool merged = false;
 		for (std::size_t k = 0; k < count_ && !merged; ++k) {
@@ -212,6 +219,33 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 		det.score = d.score;
 		det.quad = quad;
 	}
+	if (config_.drop_inside_longer) {
+		const std::size_t kept = dropWordsInsideLonger({detections_.data(), count_}, lexicon(), insideScratch_);
+		insideLonger_ += count_ - kept;
+		count_ = kept;
+	}
+}
+
+std::size_t dropWordsInsideLonger(std::span<Detection> detections, const std::vector<std::string> &lexicon, std::span<std::uint8_t> inside)
+{
+	/* One place holds one word: a word mostly inside a longer one's quad is part of it (MEN inside CONTINENT). */
+	const auto letters = [&](const Detection &d) {
+		return d.word >= 0 && static_cast<std::size_t>(d.word) < lexicon.size() ? lexicon[static_cast<std::size_t>(d.word)].size() : 0;
+	};
+	const std::size_t count = std::min(detections.size(), inside.size());
+	for (std::size_t i = 0; i < count; ++i) {
+		const cv::Rect inner = boundsOf(detections[i].quad);
+		bool within = false;
+		for (std::size_t k = 0; k < count && !within; ++k)
+			within = k != i && letters(detections[k]) > letters(detections[i]) &&
+				 static_cast<double>((boundsOf(detections[k].quad) & inner).area()) >= 0.7 * static_cast<double>(inner.area());
+		inside[i] = within ? 1 : 0;
+	}
+	std::size_t kept = 0;
+	for (std::size_t i = 0; i < count; ++i)
+		if (inside[i] == 0)
+			detections[kept++] = detections[i];
+	return kept;
 }
 
 #ifdef WAYWORD_HAVE_TESSERACT

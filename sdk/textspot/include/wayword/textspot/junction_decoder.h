@@ -51,9 +51,18 @@ struct DecoderConfig {
 	float search_boundary = 0.35f;
 	float search_boundary_density = 0.3f;
 	/*
+	 * A placement is also refused when more than this fraction of those columns (the
+	 * ones inside the crop, where they are at least half of them) hold ink in the
+	 * middle half of the crop's height. Junctions miss a neighbouring letter's plain
+	 * strokes and rounds (the N before CEIVE when SEVEN is squeezed over CONCEIVED);
+	 * ink does not. 0: junctions only.
+	 */
+	float search_boundary_ink = 0.7f;
+	/*
 	 * Other words of the site's signs that are not landmarks (EXIT, STAIRS, ...): their
 	 * models are rendered like the lexicon's, and a lexicon word about to be accepted
-	 * is refused when one of them reads better on the same crop (Decoded::other_word).
+	 * is refused when one of them reads better on the same crop, or within
+	 * accept_margin of it, as another lexicon word would refuse it (Decoded::other_word).
 	 * A word not in the lexicon otherwise reads as the nearest one that is (STAIRS as
 	 * YEARS). Scored only then, so they cost little time.
 	 */
@@ -167,6 +176,10 @@ private:
 	/* The cosine of describeRange(word, from, to) with a unit-length model, computed cell by cell (the word search's inner loop). */
 	float placementScore(int word, int from, int to, const float *model) const;
 	void buildColumnSums();
+	/* inkColumns_ from the packed ink (ink_) of the prepared crop. */
+	void buildInkColumns();
+	/* Columns of [from, to) (clamped to the crop) with ink in the middle half of its height. */
+	int inkColumnsIn(int from, int to) const;
 	/* The unit mean of a word's models, which places it in a search. */
 	void updateMean(int word);
 	/* Where along the prepared crop the word fits its mean model best: [from, to). */
@@ -207,6 +220,7 @@ private:
 	std::vector<std::string> faces_;
 	std::vector<float> scratch_; /* one descriptor of the longest word */
 	std::vector<std::int32_t> columnSums_; /* (max_width + 1) x kColumnFeatures prefix sums over columns */
+	std::vector<std::int32_t> inkColumns_; /* (max_width + 1) prefix sums of the columns with ink in the middle half of the height */
 	std::vector<Descriptor> means_;        /* per word */
 	std::vector<bool> continuesLeft_, continuesRight_; /* per word: a longer lexicon word holds it with letters before / after it */
 	std::vector<float> rows_;    /* the crop resampled vertically (height x kMaxCropWidth), before the horizontal pass */

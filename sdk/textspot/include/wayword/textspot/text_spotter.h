@@ -48,6 +48,14 @@ struct SpotterConfig {
 	int max_detections = 32;
 	/* Rectified windows whose frontal crop holds no text line (WallRectifier) are not decoded. */
 	bool skip_without_text_line = true;
+	/*
+	 * A word whose quad comes within frame_margin pixels of the frame's edge is not
+	 * accepted: a letter beyond the edge may be missing (the word read may be part of
+	 * a longer one), and the landmark's centre would be off. 0: off.
+	 */
+	int frame_margin = 8;
+	/* A word mostly (70 %) inside a longer word's quad in the same frame is dropped: one place holds one word. */
+	bool drop_inside_longer = true;
 };
 
 /*
@@ -105,6 +113,8 @@ public:
 	const StageTimer &decodeTimer() const { return decodeTimer_; }
 	std::uint64_t dropped() const { return dropped_; } /* accepted words over max_detections */
 	std::uint64_t windowsWithoutLine() const { return withoutLine_; } /* rectified windows not decoded: no text line */
+	std::uint64_t cutByFrame() const { return cutByFrame_; }     /* words read but not accepted: within frame_margin of the edge */
+	std::uint64_t insideLonger() const { return insideLonger_; } /* words read but dropped: mostly inside a longer word read there */
 
 private:
 	void decodeWindows(const cv::Mat &gray);
@@ -129,12 +139,22 @@ private:
 	std::size_t windowCount_ = 0;
 	cv::Mat rectified_;
 	std::vector<Detection> detections_;
+	std::vector<std::uint8_t> insideScratch_; /* per detection, for dropWordsInsideLonger() (sized at start-up) */
 	std::size_t count_ = 0;
 	std::uint64_t dropped_ = 0;
 	std::uint64_t withoutLine_ = 0;
+	std::uint64_t cutByFrame_ = 0;
+	std::uint64_t insideLonger_ = 0;
 	StageTimer junctionTimer_{"junctions", 4096}, proposalTimer_{"proposals", 4096}, decodeTimer_{"decode", 4096};
 	StageTimer regionTimer_{"regions", 4096};
 };
+
+/*
+ * Drops each detection whose quad's box lies mostly (70 %) inside the box of a
+ * detection of a longer word, keeping the others in order; returns how many are
+ * kept. `inside` is scratch of at least detections.size() (no allocation).
+ */
+std::size_t dropWordsInsideLonger(std::span<Detection> detections, const std::vector<std::string> &lexicon, std::span<std::uint8_t> inside);
 
 /* Reads a lexicon file: one word or phrase a line, '#' comments; errors name the line. */
 Expected<std::vector<std::string>> readLexicon(const std::string &path);
