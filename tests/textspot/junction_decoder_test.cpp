@@ -107,7 +107,8 @@ TEST(JunctionDecoder, SearchesFrontalCropsForWholeWords)
  * A crop that ends where a longer lexicon word's other letters would be (FOUR whose F
  * the window cut off): what it shows may be part of that word, so the word it holds
  * is not placed against that edge. With plate on that side, or with no longer word in
- * the lexicon, it is read.
+ * the lexicon, it is read; but not where the crop's edge cuts through ink: the text
+ * runs on beyond it, into a word the lexicon may not hold.
  */
 TEST(JunctionDecoder, DoesNotReadPartOfALongerWordAtTheCropEdge)
 {
@@ -125,8 +126,10 @@ TEST(JunctionDecoder, DoesNotReadPartOfALongerWordAtTheCropEdge)
 	while (first < word.cols && cv::countNonZero(word.col(first) < 128) == 0)
 		++first;
 	ASSERT_LT(first, word.cols / 2);
-	cv::Mat cut(word.rows, word.cols - first + word.rows, CV_8UC1, cv::Scalar(215));
-	word(cv::Rect(first, 0, word.cols - first, word.rows)).copyTo(cut(cv::Rect(0, 0, word.cols - first, word.rows)));
+	/* Two columns of plate before the letters (at the decoder's 30 px height, about one). */
+	const int plate = 2;
+	cv::Mat cut(word.rows, word.cols - first + plate + word.rows, CV_8UC1, cv::Scalar(215));
+	word(cv::Rect(first, 0, word.cols - first, word.rows)).copyTo(cut(cv::Rect(plate, 0, word.cols - first, word.rows)));
 	const Decoded inAlone = alone.decode(cut, true);
 	EXPECT_EQ(inAlone.best, 0) << "no longer word in the lexicon: OUR (score " << inAlone.score << ")";
 	const Decoded inBoth = both.decode(cut, true);
@@ -136,6 +139,19 @@ TEST(JunctionDecoder, DoesNotReadPartOfALongerWordAtTheCropEdge)
 	cv::Mat plated(word.rows, word.cols + word.rows, CV_8UC1, cv::Scalar(215));
 	word.copyTo(plated(cv::Rect(word.rows / 2, 0, word.cols, word.rows)));
 	EXPECT_EQ(both.decode(plated, true).best, 1);
+	/* The crop's edge through the O: refused whatever the lexicon holds. */
+	const int into = first + std::max(2, word.rows / 10);
+	cv::Mat through(word.rows, word.cols - into + word.rows, CV_8UC1, cv::Scalar(215));
+	word(cv::Rect(into, 0, word.cols - into, word.rows)).copyTo(through(cv::Rect(0, 0, word.cols - into, word.rows)));
+	ASSERT_GT(cv::countNonZero(through.col(0) < 128), 0) << "the premise: ink in the crop's first column";
+	EXPECT_LT(alone.decode(through, true).word, 0);
+	DecoderConfig junctionsOnly;
+	junctionsOnly.search_boundary_ink = 0.0f;
+	JunctionDecoder aloneByJunctions(withoutFour, junctionsOnly);
+	aloneByJunctions.clearModels();
+	for (std::size_t w = 0; w < withoutFour.size(); ++w)
+		ASSERT_TRUE(aloneByJunctions.learn(render(withoutFour[w], cv::FONT_HERSHEY_DUPLEX, 3), static_cast<int>(w)));
+	EXPECT_EQ(aloneByJunctions.decode(through, true).word, 0) << "by junctions alone the cut O still reads as OUR";
 }
 
 TEST(JunctionDecoder, RejectsWhatIsNotAWord)

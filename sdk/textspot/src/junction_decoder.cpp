@@ -559,13 +559,19 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 		/* Nor can it be told from one when the crop ends where the longer word's other letters would be. */
 		if ((continuesLeft_[static_cast<std::size_t>(word)] && x < beside) || (continuesRight_[static_cast<std::size_t>(word)] && x + span + beside > width_))
 			return -1.0f;
-		/* Ink just beside it, in the columns the crop holds there. */
+		/*
+		 * Ink just beside it, in the columns the crop holds there; where those run past
+		 * the crop's edge, ink in the edge column itself: the text runs on beyond the
+		 * crop (NATION in the POSITION of a PROPOSITION its window cut).
+		 */
 		if (config_.search_boundary_ink > 0.0f) {
 			const int left = x - std::max(0, x - beside), right = std::min(width_, x + span + beside) - (x + span);
 			const auto inked = [&](int start, int columns) {
 				return 2 * columns >= beside && static_cast<float>(inkColumnsIn(start, start + columns)) > config_.search_boundary_ink * static_cast<float>(columns);
 			};
 			if (inked(x - left, left) || inked(x + span, right))
+				return -1.0f;
+			if ((left < beside && inkColumnsIn(0, 1) > 0) || (right < beside && inkColumnsIn(width_ - 1, width_) > 0))
 				return -1.0f;
 		}
 		return placementScore(word, x, x + span, mean.data());

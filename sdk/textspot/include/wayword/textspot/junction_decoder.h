@@ -53,9 +53,10 @@ struct DecoderConfig {
 	/*
 	 * A placement is also refused when more than this fraction of those columns (the
 	 * ones inside the crop, where they are at least half of them) hold ink in the
-	 * middle half of the crop's height. Junctions miss a neighbouring letter's plain
-	 * strokes and rounds (the N before CEIVE when SEVEN is squeezed over CONCEIVED);
-	 * ink does not. 0: junctions only.
+	 * middle half of the crop's height, or when they run past the crop's edge and the
+	 * edge column holds ink (the text runs on beyond the crop). Junctions miss a
+	 * neighbouring letter's plain strokes and rounds (the N before CEIVE when SEVEN is
+	 * squeezed over CONCEIVED); ink does not. 0: junctions only.
 	 */
 	float search_boundary_ink = 0.7f;
 	/*
