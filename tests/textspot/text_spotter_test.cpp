@@ -154,4 +154,10 @@ TEST(TextSpotter, DropsAWordInsideALongerOne)
 	/* A word of equal length is not inside a longer one: both stay. */
 	std::vector<textspot::Detection> same = {box(2, 0, 0, 50, 30), box(3, 0, 0, 50, 30)};
 	EXPECT_EQ(textspot::dropWordsInsideLonger(same, lexicon, scratch), 2u);
+	/* Scratch for fewer detections than given: those past it are kept, none lost. */
+	std::vector<textspot::Detection> nested = {box(1, 0, 0, 200, 40), box(3, 100, 5, 150, 35), box(0, 10, 5, 60, 35)};
+	std::vector<std::uint8_t> small(2);
+	ASSERT_EQ(textspot::dropWordsInsideLonger(nested, lexicon, small), 2u);
+	EXPECT_EQ(nested[0].word, 1);
+	EXPECT_EQ(nested[1].word, 0);
 }

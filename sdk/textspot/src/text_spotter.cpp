@@ -245,6 +245,9 @@ std::size_t dropWordsInsideLonger(std::span<Detection> detections, const std::ve
 	for (std::size_t i = 0; i < count; ++i)
 		if (inside[i] == 0)
 			detections[kept++] = detections[i];
+	/* Past the scratch's size: kept unchecked (the spotter's scratch holds all it keeps). */
+	for (std::size_t i = count; i < detections.size(); ++i)
+		detections[kept++] = detections[i];
 	return kept;
 }
 

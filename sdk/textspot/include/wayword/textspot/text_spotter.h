@@ -152,7 +152,8 @@ private:
 /*
  * Drops each detection whose quad's box lies mostly (70 %) inside the box of a
  * detection of a longer word, keeping the others in order; returns how many are
- * kept. `inside` is scratch of at least detections.size() (no allocation).
+ * kept. `inside` is scratch for detections.size() flags (no allocation); detections
+ * past its size are kept unchecked.
  */
 std::size_t dropWordsInsideLonger(std::span<Detection> detections, const std::vector<std::string> &lexicon, std::span<std::uint8_t> inside);
 
