@@ -262,17 +262,23 @@ TEST(JunctionDecoder, ReadsHeldOutLabCropsAfterLearningTheOthers)
 }
 
 /*
- * Junction counts miss a neighbouring letter's plain strokes (NEW inside NEWT: the T's
- * stem has few junctions beside the placement); its ink does not, and refuses the
- * placement, while the word alone still reads.
+ * Junction counts miss a neighbouring letter's plain strokes (NEW inside NEWT and ANEW:
+ * the T's stem and the A's legs have few junctions beside the placement); their ink
+ * does not, and refuses the placement, while each word alone still reads. One search
+ * scale: squeezed over the whole longer word (NEW at 1.25 over NEWT) no ink lies beside
+ * the placement, and that is what the short-word score holds off, not this rule.
  */
 TEST(JunctionDecoder, InkBesideAPlacementRefusesIt)
 {
 	const std::vector<std::string> lexicon = {"MEN", "NEW", "AGO", "SEVEN", "ARE"};
 	DecoderConfig junctionsOnly, withInk;
-	junctionsOnly.search_boundary_ink = 0.0f;
 	ASSERT_GT(withInk.search_boundary_ink, 0.0f) << "on by default";
+	junctionsOnly.search_boundary_ink = 0.0f;
+	junctionsOnly.search_scales = withInk.search_scales = {1.0f};
 	JunctionDecoder plain(lexicon, junctionsOnly), guarded(lexicon, withInk);
+	/* Only the test's face: the faces rendered at start-up differ by build (FreeType or Hershey). */
+	plain.clearModels();
+	guarded.clearModels();
 	for (const std::string &word : lexicon) {
 		ASSERT_TRUE(plain.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), plain.wordIndex(word)));
 		ASSERT_TRUE(guarded.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), guarded.wordIndex(word)));
@@ -282,10 +288,12 @@ TEST(JunctionDecoder, InkBesideAPlacementRefusesIt)
 		cv::copyMakeBorder(render(text, cv::FONT_HERSHEY_DUPLEX, 4), out, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
 		return out;
 	};
-	const Decoded misread = plain.decode(padded("NEWT"), true);
-	ASSERT_EQ(misread.word, 1) << "the premise: by junctions alone NEWT reads as NEW (best " << misread.best << ", score " << misread.score << ")";
-	EXPECT_EQ(guarded.decode(padded("NEWT"), true).word, -1);
-	/* Each word alone reads as it did by junctions alone (NEW alone is near MEN: under the margin either way). */
+	for (const char *longer : {"NEWT", "ANEW"}) {
+		const Decoded misread = plain.decode(padded(longer), true);
+		ASSERT_EQ(misread.word, 1) << "the premise: by junctions alone " << longer << " reads as NEW (best " << misread.best << ", score " << misread.score << ")";
+		EXPECT_EQ(guarded.decode(padded(longer), true).word, -1) << longer;
+	}
+	/* Each word alone reads as it did by junctions alone (SEVEN, at one scale, either way not). */
 	int reads = 0;
 	for (const std::string &word : lexicon) {
 		const Decoded read = guarded.decode(padded(word), true), before = plain.decode(padded(word), true);
