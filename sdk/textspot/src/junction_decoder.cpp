@@ -168,16 +168,20 @@ void JunctionDecoder::prepareAt(int width)
 
 void JunctionDecoder::buildInkColumns()
 {
-	/* The middle half of the height: letters fill it, rules and plate edges above and below the text do not. */
+	/*
+	 * The middle half of the height: letters fill it, rules and plate edges above and
+	 * below the text do not. Its rows are OR-ed a packed word (64 columns) at a time.
+	 */
 	const std::size_t perRow = static_cast<std::size_t>(inkWordsPerRow_);
 	inkColumns_[0] = 0;
-	for (int x = 0; x < width_; ++x) {
-		const int at = x + inkMargin_;
-		const std::uint64_t bit = std::uint64_t{1} << (at & 63);
-		bool inked = false;
-		for (int y = config_.height / 4; y < config_.height * 3 / 4 && !inked; ++y)
-			inked = (ink_[static_cast<std::size_t>(y + inkMargin_) * perRow + static_cast<std::size_t>(at >> 6)] & bit) != 0;
-		inkColumns_[static_cast<std::size_t>(x + 1)] = inkColumns_[static_cast<std::size_t>(x)] + (inked ? 1 : 0);
+	for (int x = 0; x < width_;) {
+		const std::size_t word = static_cast<std::size_t>((x + inkMargin_) >> 6);
+		std::uint64_t any = 0;
+		for (int y = config_.height / 4; y < config_.height * 3 / 4; ++y)
+			any |= ink_[static_cast<std::size_t>(y + inkMargin_) * perRow + word];
+		for (; x < width_ && static_cast<std::size_t>((x + inkMargin_) >> 6) == word; ++x)
+			inkColumns_[static_cast<std::size_t>(x + 1)] =
+				inkColumns_[static_cast<std::size_t>(x)] + static_cast<std::int32_t>((any >> ((x + inkMargin_) & 63)) & 1u);
 	}
 }
 
