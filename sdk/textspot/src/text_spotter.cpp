@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <string_view>
 
 namespace wayword::textspot {
 
@@ -13,6 +14,34 @@ cv::Rect boundsOf(const std::array<float, 8> &q)
 	const float x0 = std::min({q[0], q[2], q[4], q[6]}), x1 = std::max({q[0], q[2], q[4], q[6]});
 	const float y0 = std::min({q[1], q[3], q[5], q[7]}), y1 = std::max({q[1], q[3], q[5], q[7]});
 	return cv::Rect(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1 - x0) + 1, static_cast<int>(y1 - y0) + 1);
+}
+
+bool blank(char c)
+{
+	return std::isspace(static_cast<unsigned char>(c)) != 0;
+}
+
+/* `text` without the blanks at either end. */
+std::string trimmed(std::string_view text)
+{
+	std::size_t first = 0, last = text.size();
+	while (first < last && blank(text[first]))
+		++first;
+	while (last > first && blank(text[last - 1]))
+		--last;
+	return std::string(text.substr(first, last - first));
+}
+
+/* What makes a word unfit for a word list (lexicon or other words), if anything; each caller names where it was. */
+enum class EntryProblem : std::uint8_t { kNone, kNonPrintable, kListedTwice };
+
+EntryProblem entryProblem(const std::string &word, const std::vector<std::string> &listed)
+{
+	if (!std::all_of(word.begin(), word.end(), [](char c) { return std::isprint(static_cast<unsigned char>(c)) != 0; }))
+		return EntryProblem::kNonPrintable;
+	if (std::find(listed.begin(), listed.end(), word) != listed.end())
+		return EntryProblem::kListedTwice;
+	return EntryProblem::kNone;
 }
 
 } /* namespace */
@@ -269,21 +298,19 @@ Expected<std::vector<std::string>> readLexicon(const std::string &path)
 		return makeError(StatusCode::kNotFound, path, ": cannot open the lexicon");
 	std::vector<std::string> words;
 	int number = 0;
-	for (std::string line; std::getline(in, line);) {
+	for (std::string raw; std::getline(in, raw);) {
 		++number;
-		while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back())))
-			line.pop_back();
-		std::size_t first = 0;
-		while (first < line.size() && std::isspace(static_cast<unsigned char>(line[first])))
-			++first;
-		line = line.substr(first);
+		const std::string line = trimmed(raw);
 		if (line.empty() || line[0] == '#')
 			continue;
-		for (const char c : line)
-			if (!std::isprint(static_cast<unsigned char>(c)))
-				return makeError(StatusCode::kParseError, path, ":", number, ": a lexicon entry holds a non-printable character");
-		if (std::find(words.begin(), words.end(), line) != words.end())
+		switch (entryProblem(line, words)) {
+		case EntryProblem::kNonPrintable:
+			return makeError(StatusCode::kParseError, path, ":", number, ": a lexicon entry holds a non-printable character");
+		case EntryProblem::kListedTwice:
 			return makeError(StatusCode::kParseError, path, ":", number, ": '", line, "' is listed twice");
+		case EntryProblem::kNone:
+			break;
+		}
 		words.push_back(line);
 	}
 	if (words.empty())
@@ -294,25 +321,22 @@ Expected<std::vector<std::string>> readLexicon(const std::string &path)
 Status parseWordList(const std::string &text, std::vector<std::string> &words)
 {
 	words.clear();
-	auto blank = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
 	if (std::all_of(text.begin(), text.end(), blank))
 		return Status::ok();
 	std::size_t item = 0;
 	for (std::size_t start = 0; start <= text.size(); ++item) {
 		const std::size_t comma = std::min(text.find(',', start), text.size());
-		std::size_t first = start, last = comma;
-		while (first < last && blank(text[first]))
-			++first;
-		while (last > first && blank(text[last - 1]))
-			--last;
-		const std::string word = text.substr(first, last - first);
+		const std::string word = trimmed(std::string_view(text).substr(start, comma - start));
 		if (word.empty())
 			return makeError(StatusCode::kInvalidArgument, "item ", item + 1, " of '", text, "' is empty");
-		for (const char c : word)
-			if (!std::isprint(static_cast<unsigned char>(c)))
-				return makeError(StatusCode::kInvalidArgument, "item ", item + 1, " of the word list holds a non-printable character");
-		if (std::find(words.begin(), words.end(), word) != words.end())
+		switch (entryProblem(word, words)) {
+		case EntryProblem::kNonPrintable:
+			return makeError(StatusCode::kInvalidArgument, "item ", item + 1, " of the word list holds a non-printable character");
+		case EntryProblem::kListedTwice:
 			return makeError(StatusCode::kInvalidArgument, "'", word, "' (item ", item + 1, ") is listed twice");
+		case EntryProblem::kNone:
+			break;
+		}
 		words.push_back(word);
 		start = comma + 1;
 	}
