@@ -7,6 +7,7 @@ add_library(wayword_textspot
   src/junction.cpp
   src/junction_decoder.cpp
   src/junction_detector.cpp
+  src/letter_count.cpp
   src/letter_metrics.cpp
   src/resample_taps.cpp
   src/text_line.cpp

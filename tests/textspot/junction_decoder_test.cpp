@@ -113,7 +113,10 @@ TEST(JunctionDecoder, SearchesFrontalCropsForWholeWords)
 TEST(JunctionDecoder, DoesNotReadPartOfALongerWordAtTheCropEdge)
 {
 	const std::vector<std::string> withFour = {"FOUR", "OUR", "SEVEN"}, withoutFour = {"OUR", "SEVEN"};
-	JunctionDecoder both(withFour), alone(withoutFour);
+	/* The edge rules alone: the letter count would refuse a placement that cuts a letter too. */
+	DecoderConfig edgeRules;
+	edgeRules.count_letters = false;
+	JunctionDecoder both(withFour, edgeRules), alone(withoutFour, edgeRules);
 	both.clearModels();
 	alone.clearModels();
 	for (std::size_t w = 0; w < withFour.size(); ++w)
@@ -145,7 +148,7 @@ TEST(JunctionDecoder, DoesNotReadPartOfALongerWordAtTheCropEdge)
 	word(cv::Rect(into, 0, word.cols - into, word.rows)).copyTo(through(cv::Rect(0, 0, word.cols - into, word.rows)));
 	ASSERT_GT(cv::countNonZero(through.col(0) < 128), 0) << "the premise: ink in the crop's first column";
 	EXPECT_LT(alone.decode(through, true).word, 0);
-	DecoderConfig junctionsOnly;
+	DecoderConfig junctionsOnly = edgeRules;
 	junctionsOnly.search_boundary_ink = 0.0f;
 	JunctionDecoder aloneByJunctions(withoutFour, junctionsOnly);
 	aloneByJunctions.clearModels();
@@ -275,6 +278,8 @@ TEST(JunctionDecoder, InkBesideAPlacementRefusesIt)
 	ASSERT_GT(withInk.search_boundary_ink, 0.0f) << "on by default";
 	junctionsOnly.search_boundary_ink = 0.0f;
 	junctionsOnly.search_scales = withInk.search_scales = {1.0f};
+	/* The ink rule alone: the letter count would refuse these too. */
+	junctionsOnly.count_letters = withInk.count_letters = false;
 	JunctionDecoder plain(lexicon, junctionsOnly), guarded(lexicon, withInk);
 	/* Only the test's face: the faces rendered at start-up differ by build (FreeType or Hershey). */
 	plain.clearModels();
@@ -301,6 +306,49 @@ TEST(JunctionDecoder, InkBesideAPlacementRefusesIt)
 		reads += read.word == guarded.wordIndex(word) ? 1 : 0;
 	}
 	EXPECT_GE(reads, 4);
+}
+
+/*
+ * A longer word squeezed into a shorter one's widest placement (ARE over all of CARE,
+ * YEARS over the six letters of STAIRS) has no ink beside it for the boundary tests to
+ * see; its placement holds more letters than the word, and the letter count refuses it.
+ */
+TEST(JunctionDecoder, RefusesAPlacementHoldingMoreLettersThanItsWord)
+{
+	const std::vector<std::string> lexicon = {"ARE", "AGO", "YEARS", "MEN", "NEW"};
+	DecoderConfig uncounted, counted;
+	ASSERT_TRUE(counted.count_letters) << "on by default";
+	uncounted.count_letters = false;
+	JunctionDecoder plain(lexicon, uncounted), guarded(lexicon, counted);
+	plain.clearModels();
+	guarded.clearModels();
+	for (const std::string &word : lexicon) {
+		ASSERT_TRUE(plain.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), plain.wordIndex(word)));
+		ASSERT_TRUE(guarded.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), guarded.wordIndex(word)));
+	}
+	auto padded = [](const std::string &text) {
+		cv::Mat out;
+		cv::copyMakeBorder(render(text, cv::FONT_HERSHEY_DUPLEX, 3), out, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
+		return out;
+	};
+	/* Without the count, all but ANEW read as the shorter word (Hershey's duplex face; LAGO as AGO beside the L's thin stem). */
+	int squeezed = 0;
+	for (const char *longer : {"CARE", "BARE", "LAGO", "SAGO", "STAIRS", "YEARNS", "OMEN", "ANEW"}) {
+		const Decoded misread = plain.decode(padded(longer), true);
+		if (misread.word < 0)
+			continue;
+		++squeezed;
+		const Decoded read = guarded.decode(padded(longer), true);
+		EXPECT_EQ(read.word, -1) << longer << " read as " << lexicon[static_cast<std::size_t>(misread.word)];
+		EXPECT_TRUE(read.too_many_letters) << longer;
+	}
+	ASSERT_GE(squeezed, 4) << "the premise: without the count, longer words read as shorter ones";
+	/* Each word alone reads as it did without the count. */
+	for (const std::string &word : lexicon) {
+		const Decoded read = guarded.decode(padded(word), true), before = plain.decode(padded(word), true);
+		EXPECT_EQ(read.word, before.word) << word;
+		EXPECT_FALSE(read.too_many_letters) << word;
+	}
 }
 
 /*

@@ -74,7 +74,7 @@ std::vector<std::string> JunctionDecoder::withOtherWords(const std::vector<std::
 JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const DecoderConfig &config)
 	: lexicon_(lexicon), words_(withOtherWords(lexicon, config.other_words)), config_(config), encoder_(config.jbp), models_(words_.size()),
 	  rowTaps_(kMaxCropHeight, config.height),
-	  columnTaps_(kMaxCropWidth, config.max_width)
+	  columnTaps_(kMaxCropWidth, config.max_width), letters_(config.max_width, config.height)
 {
 	columnAccumulator_.resize(static_cast<std::size_t>(kMaxCropWidth));
 	const int margin = encoder_.margin() + 1;
@@ -746,6 +746,15 @@ Decoded JunctionDecoder::decodeSearching()
 	/* Read only when a lexicon word is about to be accepted: the other words cost nothing otherwise. */
 	if (result.word >= 0 && otherWordReadsBetter(best, true))
 		result.word = -1, result.other_word = true;
+	if (result.word >= 0 && config_.count_letters) {
+		/* Pieces of ink reaching across the middle fifth of the height: letters, not rules or the next line's cut ends. */
+		const int top = config_.height * 2 / 5, bottom = config_.height * 3 / 5;
+		const int letters = static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size());
+		const LetterCounter::Letters found = letters_.count(binary_.data, width_, config_.height, static_cast<int>(binary_.step), bestFrom, bestTo, top, bottom);
+		/* More letters than the word, or one the placement cuts: a longer word. */
+		if (found.inside > letters || found.straddling > 0)
+			result.word = -1, result.too_many_letters = true;
+	}
 	if (bestWord >= 0)
 		snapToInk(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo);
 	result.from = static_cast<float>(bestFrom) / static_cast<float>(width_);

@@ -32,6 +32,7 @@ struct PipelineConfig {
 	std::string proposals = "junctions"; /* word proposals: junctions (Algorithm 1), regions (Algorithm 2) or both */
 	int regions_without_depth = 0;       /* 1: region proposals also where the depth camera sees nothing */
 	int rectify = 1;                     /* 1: word windows rectified onto their wall from the depth frame before decoding */
+	int count_letters = 1;               /* 1: a searched word whose placement holds more letters than it has is refused */
 	/*
 	 * Walls assumed where the depth frame shows none under a window: degrees each is
 	 * turned from facing the camera, comma-separated ("0": one, head-on); empty: such

@@ -9,6 +9,7 @@
 
 #include "wayword/core/status.h"
 #include "wayword/textspot/junction.h"
+#include "wayword/textspot/letter_count.h"
 #include "wayword/textspot/resample_taps.h"
 
 namespace wayword::textspot {
@@ -60,6 +61,13 @@ struct DecoderConfig {
 	 */
 	float search_boundary_ink = 0.7f;
 	/*
+	 * A searched word about to be accepted is refused when its placement holds more
+	 * letters than the word has (LetterCounter: pieces of ink spanning the middle of
+	 * the text line): a longer word squeezed into its width, YEARS over STAIRS, ARE
+	 * over CARE. Blur joins letters, it does not split them, so too few is no sign.
+	 */
+	bool count_letters = true;
+	/*
 	 * Other words of the site's signs that are not landmarks (EXIT, STAIRS, ...): their
 	 * models are rendered like the lexicon's, and a lexicon word about to be accepted
 	 * is refused when one of them reads better on the same crop, or within
@@ -96,6 +104,7 @@ struct Decoded {
 	float score = 0.0f;   /* cosine similarity with the word's model */
 	float margin = 0.0f;  /* over the second-best word */
 	bool other_word = false; /* refused: one of config.other_words read better */
+	bool too_many_letters = false; /* refused: its placement holds more letters than the word (config.count_letters) */
 	/* Where the word was found along the crop (a searched decode), as fractions of its width; else 0 and 1. */
 	float from = 0.0f, to = 1.0f;
 };
@@ -228,6 +237,7 @@ private:
 	int sourceWidth_ = 0;
 	ResampleTaps rowTaps_, columnTaps_;      /* the crop's vertical taps (per crop) and horizontal ones (per width) */
 	std::vector<double> columnAccumulator_;  /* kMaxCropWidth sums of the vertical pass */
+	LetterCounter letters_; /* sized for the normalised height and max_width */
 	int width_ = 0;
 };
 
