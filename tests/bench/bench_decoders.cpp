@@ -94,6 +94,22 @@ void report(const char *name, const char *set, Decoder &decoder, const std::vect
 		    accepted ? static_cast<double>(acceptedRight) / accepted : 0.0, acceptedRight / n, wayword::bench::median(ms));
 }
 
+/*
+ * A crop read as the pipeline reads a rectified window: padded to the framing's
+ * proportions (text three quarters of the height, 0.6 of it beside the word, edge
+ * pixels repeated) and searched.
+ */
+struct Searched {
+	JunctionDecoder &decoder;
+	cv::Mat padded;
+	Decoded decode(const cv::Mat &crop)
+	{
+		const int rim = std::max(1, crop.rows / 6), beside = std::max(1, crop.rows * 6 / 10);
+		cv::copyMakeBorder(crop, padded, rim, rim, beside, beside, cv::BORDER_REPLICATE);
+		return decoder.decode(padded, true);
+	}
+};
+
 } /* namespace */
 
 int main(int argc, char **argv)
@@ -136,6 +152,13 @@ int main(int argc, char **argv)
 	std::printf("|---|---|---|---|---|---|---|---|\n");
 	report("junction, rendered faces", "held out", rendered, test);
 	report("junction, + learned crops", "held out", learned, test);
+	/* Searched as rectified windows are, with and without the letter count. */
+	DecoderConfig uncounted;
+	uncounted.count_letters = false;
+	JunctionDecoder renderedUncounted(kLexicon, uncounted);
+	Searched searched{rendered, {}}, searchedUncounted{renderedUncounted, {}};
+	report("junction, rendered faces, searched in the padded crop", "all", searched, all);
+	report("the same without the letter count", "all", searchedUncounted, all);
 #ifdef WAYWORD_HAVE_TESSERACT
 	auto tesseract = TesseractDecoder::create(kLexicon);
 	if (tesseract)

@@ -352,6 +352,45 @@ TEST(JunctionDecoder, RefusesAPlacementHoldingMoreLettersThanItsWord)
 }
 
 /*
+ * Blurred bold serifs join a letter to its neighbour at Otsu's level (the A and I of
+ * STAIRS on a dark plate): the letters are counted again on the strokes' cores, where
+ * such a join parts.
+ */
+TEST(JunctionDecoder, CountsLettersOnTheStrokesCoresWhereSerifsTouch)
+{
+	const std::vector<std::string> lexicon = {"YEARS", "MEN", "NEW"};
+	DecoderConfig otsuOnly, cores;
+	ASSERT_GT(cores.letter_core, 0.0f) << "on by default";
+	otsuOnly.letter_core = 0.0f;
+	JunctionDecoder plain(lexicon, otsuOnly), guarded(lexicon, cores);
+	plain.clearModels();
+	guarded.clearModels();
+	for (const std::string &word : lexicon) {
+		ASSERT_TRUE(plain.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), plain.wordIndex(word)));
+		ASSERT_TRUE(guarded.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), guarded.wordIndex(word)));
+	}
+	/*
+	 * STAIRS with a faint join along the baseline under every letter: grey between ink
+	 * (35) and plate (215), ink at Otsu's level after the decoder's resampling (from 120
+	 * to 130 here), not at the cores'.
+	 */
+	cv::Mat stairs = render("STAIRS", cv::FONT_HERSHEY_DUPLEX, 3);
+	const int baseline = stairs.rows - 7;
+	cv::line(stairs, cv::Point(8, baseline), cv::Point(stairs.cols - 8, baseline), cv::Scalar(125), 2);
+	cv::Mat padded;
+	cv::copyMakeBorder(stairs, padded, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
+	const Decoded joined = plain.decode(padded, true), parted = guarded.decode(padded, true);
+	ASSERT_EQ(joined.word, 0) << "the premise: joined, STAIRS reads as YEARS on Otsu's ink";
+	EXPECT_EQ(parted.word, -1);
+	EXPECT_TRUE(parted.too_many_letters);
+	/* YEARS alone, joined the same way, still reads. */
+	cv::Mat years = render("YEARS", cv::FONT_HERSHEY_DUPLEX, 3);
+	cv::line(years, cv::Point(8, years.rows - 7), cv::Point(years.cols - 8, years.rows - 7), cv::Scalar(125), 2);
+	cv::copyMakeBorder(years, padded, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
+	EXPECT_EQ(guarded.decode(padded, true).word, 0);
+}
+
+/*
  * A lexicon word needs accept_margin over the site's other words as over the other
  * lexicon words: an other word that reads nearly as well refuses it.
  */

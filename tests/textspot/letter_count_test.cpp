@@ -11,7 +11,8 @@ namespace {
 /* Pieces spanning rows 12..18 of a 30-row strip, the decoder's normalised height. */
 LetterCounter::Letters countIn(LetterCounter &counter, const cv::Mat &ink, int from, int to)
 {
-	return counter.count(ink.data, ink.cols, ink.rows, static_cast<int>(ink.step), from, to, 12, 18);
+	const LetterCounter::Ink image{ink.data, ink.cols, ink.rows, static_cast<int>(ink.step)};
+	return counter.count(image, nullptr, from, to, 12, 18);
 }
 
 TEST(LetterCounter, CountsPiecesOfInkThatSpanTheLineByWhereTheyLie)
@@ -43,6 +44,38 @@ TEST(LetterCounter, CountsPiecesOfInkThatSpanTheLineByWhereTheyLie)
 	EXPECT_EQ(first.straddling, 1);
 }
 
+TEST(LetterCounter, CountsEachPieceAsTheSpanningPiecesOfItsCore)
+{
+	cv::Mat ink(30, 60, CV_8UC1, cv::Scalar(0)), core(30, 60, CV_8UC1, cv::Scalar(0));
+	/* Two letters joined along the baseline by serifs: one piece of ink, two of core. */
+	ink(cv::Rect(2, 4, 6, 22)).setTo(255);
+	ink(cv::Rect(12, 4, 6, 22)).setTo(255);
+	ink(cv::Rect(2, 24, 16, 2)).setTo(255);
+	core(cv::Rect(3, 5, 4, 20)).setTo(255);
+	core(cv::Rect(13, 5, 4, 20)).setTo(255);
+	/* A letter whose thin stroke falls apart in the core, above and below the line's middle: still one. */
+	ink(cv::Rect(30, 4, 4, 22)).setTo(255);
+	core(cv::Rect(31, 5, 2, 5)).setTo(255);
+	core(cv::Rect(31, 20, 2, 5)).setTo(255);
+	/* A letter the core loses entirely: one. */
+	ink(cv::Rect(40, 4, 3, 22)).setTo(255);
+	LetterCounter counter(64, 32);
+	const LetterCounter::Ink inkImage{ink.data, ink.cols, ink.rows, static_cast<int>(ink.step)};
+	const LetterCounter::Ink coreImage{core.data, core.cols, core.rows, static_cast<int>(core.step)};
+	EXPECT_EQ(counter.count(inkImage, nullptr, 0, 60, 12, 18).inside, 3) << "the ink alone: the joined letters are one";
+	EXPECT_EQ(counter.count(coreImage, nullptr, 0, 60, 12, 18).inside, 2) << "the core alone: the thin letters are gone";
+	const LetterCounter::Letters both = counter.count(inkImage, &coreImage, 0, 60, 12, 18);
+	EXPECT_EQ(both.inside, 4);
+	EXPECT_EQ(both.straddling, 0);
+	/* A placement from column 10: the second joined letter inside, the first straddling by its own core. */
+	const LetterCounter::Letters cut = counter.count(inkImage, &coreImage, 10, 60, 12, 18);
+	EXPECT_EQ(cut.inside, 3);
+	EXPECT_EQ(cut.straddling, 0) << "the first letter's core (columns 3-6) ends before column 10";
+	/* A core of another size is refused. */
+	const LetterCounter::Ink smaller{core.data, 40, core.rows, static_cast<int>(core.step)};
+	EXPECT_EQ(counter.count(inkImage, &smaller, 0, 60, 12, 18).inside, 0);
+}
+
 TEST(LetterCounter, CountsNothingInAnImageLargerThanItWasSizedFor)
 {
 	cv::Mat ink(30, 60, CV_8UC1, cv::Scalar(255));
@@ -50,7 +83,7 @@ TEST(LetterCounter, CountsNothingInAnImageLargerThanItWasSizedFor)
 	const LetterCounter::Letters letters = countIn(counter, ink, 0, 60);
 	EXPECT_EQ(letters.inside, 0);
 	EXPECT_EQ(letters.straddling, 0);
-	EXPECT_EQ(counter.count(nullptr, 10, 10, 10, 0, 10, 2, 8).inside, 0);
+	EXPECT_EQ(counter.count(LetterCounter::Ink{}, nullptr, 0, 10, 2, 8).inside, 0);
 }
 
 } /* namespace */

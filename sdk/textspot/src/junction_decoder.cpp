@@ -80,6 +80,7 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 	const int margin = encoder_.margin() + 1;
 	normalized_.create(config_.height, config_.max_width, CV_8UC1);
 	binary_.create(config_.height, config_.max_width, CV_8UC1);
+	core_.create(config_.height, config_.max_width, CV_8UC1);
 	inkMargin_ = margin;
 	inkWordsPerRow_ = InkBits::wordsPerRow(config_.max_width, margin);
 	ink_.resize(static_cast<std::size_t>(config_.height + 2 * margin) * static_cast<std::size_t>(inkWordsPerRow_));
@@ -149,9 +150,10 @@ void JunctionDecoder::prepareAt(int width)
 	cv::Mat normalized = normalized_(cv::Rect(0, 0, width_, config_.height));
 	resampleColumns(normalized);
 	cv::Mat binary = binary_(cv::Rect(0, 0, width_, config_.height));
-	cv::threshold(normalized, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+	otsu_ = cv::threshold(normalized, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
 	/* Text is the minority: make it the foreground (255). */
-	if (static_cast<std::size_t>(cv::countNonZero(binary)) > binary.total() / 2)
+	darkInk_ = static_cast<std::size_t>(cv::countNonZero(binary)) > binary.total() / 2;
+	if (darkInk_)
 		cv::bitwise_not(binary, binary);
 	packInk(binary);
 	InkBits ink;
@@ -719,6 +721,27 @@ void JunctionDecoder::snapToInk(int letters, int &from, int &to) const
 		--to;
 }
 
+bool JunctionDecoder::holdsAnotherWord(int letters, int from, int to)
+{
+	const cv::Mat binary = binary_(cv::Rect(0, 0, width_, config_.height));
+	const LetterCounter::Ink ink{binary.data, width_, config_.height, static_cast<int>(binary.step)};
+	LetterCounter::Ink core{};
+	if (config_.letter_core > 0.0f) {
+		/* The strokes' cores: blurred serifs that touch a neighbour's at Otsu's level part there. */
+		const cv::Mat normalized = normalized_(cv::Rect(0, 0, width_, config_.height));
+		cv::Mat cores = core_(cv::Rect(0, 0, width_, config_.height));
+		const double inkLevel = cv::mean(normalized, binary)[0];
+		cv::threshold(normalized, cores, otsu_ + static_cast<double>(config_.letter_core) * (inkLevel - otsu_), 255,
+			      darkInk_ ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
+		core = {cores.data, width_, config_.height, static_cast<int>(cores.step)};
+	}
+	/* Pieces of ink reaching across the middle fifth of the height: letters, not rules or the next line's cut ends. */
+	const int top = config_.height * 2 / 5, bottom = config_.height * 3 / 5;
+	const LetterCounter::Letters found = letters_.count(ink, config_.letter_core > 0.0f ? &core : nullptr, from, to, top, bottom);
+	/* More letters than the word, or one the placement cuts: a longer word. */
+	return found.inside > letters || found.straddling > 0;
+}
+
 Decoded JunctionDecoder::decodeSearching()
 {
 	prepareAt(nativeWidth_);
@@ -746,15 +769,8 @@ Decoded JunctionDecoder::decodeSearching()
 	/* Read only when a lexicon word is about to be accepted: the other words cost nothing otherwise. */
 	if (result.word >= 0 && otherWordReadsBetter(best, true))
 		result.word = -1, result.other_word = true;
-	if (result.word >= 0 && config_.count_letters) {
-		/* Pieces of ink reaching across the middle fifth of the height: letters, not rules or the next line's cut ends. */
-		const int top = config_.height * 2 / 5, bottom = config_.height * 3 / 5;
-		const int letters = static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size());
-		const LetterCounter::Letters found = letters_.count(binary_.data, width_, config_.height, static_cast<int>(binary_.step), bestFrom, bestTo, top, bottom);
-		/* More letters than the word, or one the placement cuts: a longer word. */
-		if (found.inside > letters || found.straddling > 0)
-			result.word = -1, result.too_many_letters = true;
-	}
+	if (result.word >= 0 && config_.count_letters && holdsAnotherWord(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo))
+		result.word = -1, result.too_many_letters = true;
 	if (bestWord >= 0)
 		snapToInk(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo);
 	result.from = static_cast<float>(bestFrom) / static_cast<float>(width_);

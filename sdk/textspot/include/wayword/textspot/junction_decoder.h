@@ -68,6 +68,13 @@ struct DecoderConfig {
 	 */
 	bool count_letters = true;
 	/*
+	 * Letters are counted on Otsu's ink and again on the strokes' cores: the pixels at
+	 * least this share of the way from Otsu's threshold to the ink's mean level. Bold
+	 * serifs blurred into their neighbour's (the A and I of STAIRS) join at Otsu's level
+	 * and part at the cores'; strokes do not part. 0: Otsu's ink only.
+	 */
+	float letter_core = 0.2f;
+	/*
 	 * Other words of the site's signs that are not landmarks (EXIT, STAIRS, ...): their
 	 * models are rendered like the lexicon's, and a lexicon word about to be accepted
 	 * is refused when one of them reads better on the same crop, or within
@@ -199,6 +206,8 @@ private:
 	/* The best cosine of the descriptor in scratch_ with the word's models; -1 when it holds no junction. */
 	float scoreScratch(std::size_t word) const;
 	Decoded decodeSearching();
+	/* The placement [from, to) of a word of `letters` letters holds more letters, or cuts one (config.count_letters). */
+	bool holdsAnotherWord(int letters, int from, int to);
 	/* A placed word's columns [from, to) moved onto the ink of the word it covers (at most a letter further). */
 	void snapToInk(int letters, int &from, int &to) const;
 	/* One of config.other_words scores above `best` on this crop (searched along the prepared crop, or each at its own width). */
@@ -219,7 +228,9 @@ private:
 	DecoderConfig config_;
 	JunctionEncoder encoder_;
 	std::vector<std::vector<Descriptor>> models_;
-	cv::Mat gray_, normalized_, binary_;
+	cv::Mat gray_, normalized_, binary_, core_; /* core_: the strokes' cores of the prepared crop (config.letter_core) */
+	double otsu_ = 0.0;    /* Otsu's threshold of the prepared crop */
+	bool darkInk_ = false; /* its ink is darker than its background */
 	std::vector<std::uint64_t> ink_; /* binary_ packed a bit a pixel inside a zero border, for JunctionEncoder::encodeInk */
 	int inkMargin_ = 0, inkWordsPerRow_ = 0;
 	std::vector<float> aspect_;       /* nominal width / height per word */
