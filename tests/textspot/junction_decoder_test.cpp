@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "shared_data.h"
+#include "allocation_counter.h"
 #include "wayword/textspot/junction_decoder.h"
 #include "wayword/textspot/text_spotter.h"
 
@@ -388,6 +389,29 @@ TEST(JunctionDecoder, CountsLettersOnTheStrokesCoresWhereSerifsTouch)
 	cv::line(years, cv::Point(8, years.rows - 7), cv::Point(years.cols - 8, years.rows - 7), cv::Scalar(125), 2);
 	cv::copyMakeBorder(years, padded, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
 	EXPECT_EQ(guarded.decode(padded, true).word, 0);
+}
+
+/* A searched decode that accepts a word (letter count, other words and snapping included) allocates nothing once warm. */
+TEST(JunctionDecoder, SearchedDecodeAllocatesNothing)
+{
+	DecoderConfig config;
+	config.other_words = {"EXIT", "STAIRS"};
+	JunctionDecoder decoder({"SEVEN", "YEARS", "AGO"}, config);
+	std::vector<cv::Mat> crops;
+	for (const char *text : {"SEVEN", "YEARS", "STAIRS", "AGO"}) {
+		cv::Mat out;
+		cv::copyMakeBorder(render(text, cv::FONT_HERSHEY_DUPLEX, 3), out, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
+		crops.push_back(out);
+	}
+	for (const cv::Mat &crop : crops)
+		(void)decoder.decode(crop, true);
+	int accepted = 0;
+	wayword::test::AllocationScope scope;
+	for (int round = 0; round < 2; ++round)
+		for (const cv::Mat &crop : crops)
+			accepted += decoder.decode(crop, true).word >= 0 ? 1 : 0;
+	EXPECT_EQ(scope.allocations(), 0u);
+	EXPECT_GE(accepted, 4) << "the count ran on accepted words";
 }
 
 /*
