@@ -279,6 +279,8 @@ int spotCommand(const std::vector<std::string> &args)
 		     static_cast<unsigned long long>(spotter.dropped()));
 	std::fprintf(stats, "  \"words_cut_by_frame\": %llu,\n  \"words_inside_longer\": %llu,\n", static_cast<unsigned long long>(spotter.cutByFrame()),
 		     static_cast<unsigned long long>(spotter.insideLonger()));
+	std::fprintf(stats, "  \"words_occluded\": %llu,\n  \"readings_refused_letter_count\": %llu,\n", static_cast<unsigned long long>(spotter.occluded()),
+		     static_cast<unsigned long long>(spotter.decoder().refusedByLetterCount()));
 	std::fprintf(stats, "  \"stages\": {\n");
 	writeStageTiming(stats, spotter.junctionTimer(), ",");
 	writeStageTiming(stats, spotter.proposalTimer(), ",");

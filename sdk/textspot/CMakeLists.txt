@@ -26,7 +26,7 @@ endif()
 # Word windows rectified onto their wall from the depth frame, where wayword::geometry
 # (Eigen) is: the pipeline and `wayword train` pass one to TextSpotter::spot().
 if(TARGET wayword::geometry)
-  target_sources(wayword_textspot PRIVATE src/region_proposals.cpp src/wall_rectifier.cpp)
+  target_sources(wayword_textspot PRIVATE src/occlusion.cpp src/region_proposals.cpp src/wall_rectifier.cpp)
   target_link_libraries(wayword_textspot PUBLIC wayword::geometry)
   target_compile_definitions(wayword_textspot PUBLIC WAYWORD_HAVE_RECTIFIER)
 endif()

@@ -53,7 +53,7 @@ Proposal boundsOf(const Detection &d)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--occluder-gap M] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -102,6 +102,7 @@ int main(int argc, char **argv)
 		else if (key == "--boundary-ink") config.decoder.search_boundary_ink = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--count-letters") config.decoder.count_letters = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--letter-core") config.decoder.letter_core = std::strtof(argv[i + 1], nullptr);
+		else if (key == "--occluder-gap") config.occluder_gap = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--proposals") {
 			if (!parseProposalSource(argv[i + 1], config.source)) {
 				std::fprintf(stderr, "bench_textspot: --proposals: '%s' is not junctions, regions or both\n", argv[i + 1]);
@@ -398,8 +399,9 @@ int main(int argc, char **argv)
 	std::printf("| decoder on every proposal | %.2f | %.1f accepted words per frame (%.1f rectified windows a frame not decoded: no text line) |\n",
 		    spotter.decodeTimer().summary().median_ms, processed ? static_cast<double>(detections) / processed : 0.0,
 		    processed ? static_cast<double>(spotter.windowsWithoutLine()) / processed : 0.0);
-	std::printf("words read but not accepted: %llu within the frame margin, %llu inside a longer word read there\n",
-		    static_cast<unsigned long long>(spotter.cutByFrame()), static_cast<unsigned long long>(spotter.insideLonger()));
+	std::printf("words read but not accepted: %llu within the frame margin, %llu inside a longer word read there, %llu where a nearer surface hides a longer word's end\n",
+		    static_cast<unsigned long long>(spotter.cutByFrame()), static_cast<unsigned long long>(spotter.insideLonger()),
+		    static_cast<unsigned long long>(spotter.occluded()));
 	std::printf("end to end: precision %d / %d = %.3f, recall (words >= 24 px) %d / %d = %.3f\n", correctDetections, detections,
 		    detections ? static_cast<double>(correctDetections) / detections : 0.0, wordsFound, wordTruths,
 		    wordTruths ? static_cast<double>(wordsFound) / wordTruths : 0.0);

@@ -3,5 +3,5 @@ wayword_add_gtest(textspot_test LABEL portable
     resample_taps_test.cpp rounding_test.cpp word_proposals_test.cpp
   LIBRARIES wayword::textspot opencv_core opencv_imgproc opencv_imgcodecs)
 if(TARGET wayword::geometry)
-  target_sources(textspot_test PRIVATE region_proposals_test.cpp wall_rectifier_test.cpp)
+  target_sources(textspot_test PRIVATE occlusion_test.cpp region_proposals_test.cpp wall_rectifier_test.cpp)
 endif()

@@ -53,6 +53,7 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"spotter", "other_words", &c.other_words, 0, 0, "comma-separated: the site's other sign words; a lexicon word is refused where one of them reads within accept_margin of it"},
 		{"spotter", "frame_margin", &t.frame_margin, 0, 1000, "px: words whose quad comes this near the frame's edge are not accepted (0: off)"},
 		{"spotter", "boundary_ink", &t.decoder.search_boundary_ink, 0, 1, "junction decoder: share of ink columns just beside a placement that refuses it (0: off)"},
+		{"spotter", "occluder_gap", &t.occluder_gap, 0, 100, "m: a word a longer lexicon word holds is not accepted where a surface this much nearer begins where the longer word would go on (0: off)"},
 		{"spotter", "count_letters", &c.count_letters, 0, 1, "junction decoder: 1 refuses a word whose placement holds more letters than it has, or cuts one (a longer word)"},
 		{"spotter", "max_detections", &t.max_detections, 1, 1024, "accepted words per frame at most"},
 		{"spotter", "max_proposals", &t.proposals.max_proposals, 1, 4096, "word windows decoded per frame at most"},

@@ -770,7 +770,7 @@ Decoded JunctionDecoder::decodeSearching()
 	if (result.word >= 0 && otherWordReadsBetter(best, true))
 		result.word = -1, result.other_word = true;
 	if (result.word >= 0 && config_.count_letters && holdsAnotherWord(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo))
-		result.word = -1, result.too_many_letters = true;
+		result.word = -1, result.too_many_letters = true, ++refusedByLetterCount_;
 	if (bestWord >= 0)
 		snapToInk(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo);
 	result.from = static_cast<float>(bestFrom) / static_cast<float>(width_);

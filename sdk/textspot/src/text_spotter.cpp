@@ -180,6 +180,21 @@ void TextSpotter::quadOf(const Decoded &d, const cv::Rect &box, const cv::Mat &c
 #endif
 }
 
+#ifdef WAYWORD_HAVE_RECTIFIER
+bool TextSpotter::hiddenWhereLongerGoesOn(int word, const std::array<float, 8> &quad)
+{
+	const bool before = decoder_.continuesBefore(word), after = decoder_.continuesAfter(word);
+	if (!rectifier_ || config_.occluder_gap <= 0.0f || (!before && !after))
+		return false;
+	/* One letter beyond the end: where the longer word's next letter would stand. */
+	const float width = 0.5f * (std::hypot(quad[2] - quad[0], quad[3] - quad[1]) + std::hypot(quad[4] - quad[6], quad[5] - quad[7]));
+	const float reach = width / static_cast<float>(std::max<std::size_t>(1, lexicon()[static_cast<std::size_t>(word)].size()));
+	const geometry::SurfacePriors &priors = rectifier_->surfaces();
+	return (before && nearerSurfaceBeyond(priors, quad, WordEnd::kLeft, reach, config_.occluder_gap)) ||
+	       (after && nearerSurfaceBeyond(priors, quad, WordEnd::kRight, reach, config_.occluder_gap));
+}
+#endif
+
 void TextSpotter::decodeWindows(const cv::Mat &gray)
 {
 	for (const Proposal &p : windows()) {
@@ -218,6 +233,12 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 #endif
 		if (d.word < 0)
 			continue;
+#ifdef WAYWORD_HAVE_RECTIFIER
+		if (hiddenWhereLongerGoesOn(d.word, quad)) {
+			++occluded_;
+			continue;
+		}
+#endif
 		const cv::Rect found = boundsOf(quad);
 		/* A word at the frame's edge may run on beyond it: what is read may be part of it, and its centre is off. */
 		const int margin = config_.frame_margin;

@@ -162,7 +162,12 @@ public:
 	const std::vector<std::string> &lexicon() const { return lexicon_; }
 	/* The index learn() takes for a word: its lexicon index, or one past the lexicon for config.other_words; -1 for neither. */
 	int wordIndex(const std::string &word) const;
+	/* A longer word (lexicon or other) holds `word` with letters before it / after it (F before OUR in FOUR). */
+	bool continuesBefore(int word) const { return continuesLeft_[static_cast<std::size_t>(word)]; }
+	bool continuesAfter(int word) const { return continuesRight_[static_cast<std::size_t>(word)]; }
 	int modelCount(int word) const { return static_cast<int>(models_[static_cast<std::size_t>(word)].size()); }
+	/* Searched readings refused because their placement held more letters than the word, or cut one (config.count_letters). */
+	std::uint64_t refusedByLetterCount() const { return refusedByLetterCount_; }
 	/* Faces the models were rendered in ("hershey" when TrueType was not available). */
 	const std::vector<std::string> &renderedFaces() const { return faces_; }
 
@@ -249,6 +254,7 @@ private:
 	ResampleTaps rowTaps_, columnTaps_;      /* the crop's vertical taps (per crop) and horizontal ones (per width) */
 	std::vector<double> columnAccumulator_;  /* kMaxCropWidth sums of the vertical pass */
 	LetterCounter letters_; /* sized for the normalised height and max_width */
+	std::uint64_t refusedByLetterCount_ = 0;
 	int width_ = 0;
 };
 

@@ -17,6 +17,7 @@
 #include "wayword/textspot/tesseract_decoder.h"
 #endif
 #ifdef WAYWORD_HAVE_RECTIFIER
+#include "wayword/textspot/occlusion.h"
 #include "wayword/textspot/region_proposals.h"
 #include "wayword/textspot/wall_rectifier.h"
 #endif
@@ -56,6 +57,13 @@ struct SpotterConfig {
 	int frame_margin = 8;
 	/* A word mostly (70 %) inside a longer word's quad in the same frame is dropped: one place holds one word. */
 	bool drop_inside_longer = true;
+	/*
+	 * With depth (a rectifier), a word a longer lexicon word holds is not accepted
+	 * where a surface nearer by this many metres stands just beyond the end where the
+	 * longer word's other letters would be (nearerSurfaceBeyond): OUR where a wall
+	 * hides FOUR's F. 0: off.
+	 */
+	float occluder_gap = 0.3f;
 };
 
 /*
@@ -95,6 +103,7 @@ public:
 	std::span<const Detection> detections() const { return {detections_.data(), count_}; }
 	const std::vector<std::string> &lexicon() const { return decoder_.lexicon(); }
 	JunctionDecoder &decoder() { return decoder_; }
+	const JunctionDecoder &decoder() const { return decoder_; }
 #ifdef WAYWORD_HAVE_TESSERACT
 	/* Decodes proposals with Tesseract instead of the junction decoder (loads the model now). */
 	Status useTesseract(const TesseractConfig &config = {});
@@ -115,6 +124,7 @@ public:
 	std::uint64_t windowsWithoutLine() const { return withoutLine_; } /* rectified windows not decoded: no text line */
 	std::uint64_t cutByFrame() const { return cutByFrame_; }     /* words read but not accepted: within frame_margin of the edge */
 	std::uint64_t insideLonger() const { return insideLonger_; } /* words read but dropped: mostly inside a longer word read there */
+	std::uint64_t occluded() const { return occluded_; }         /* words read but not accepted: a nearer surface hides where a longer word would go on */
 
 private:
 	void decodeWindows(const cv::Mat &gray);
@@ -122,6 +132,8 @@ private:
 	Decoded decodeCrop(const cv::Mat &crop, bool rectified);
 	/* A decoded word's quad in the image: the window's box, or where it was found on the (rectified) crop just made. */
 	void quadOf(const Decoded &d, const cv::Rect &box, const cv::Mat &crop, bool rectified, std::array<float, 8> &quad) const;
+	/* A nearer surface hides the end of the word's quad where a longer lexicon word holding it would go on (config.occluder_gap). */
+	bool hiddenWhereLongerGoesOn(int word, const std::array<float, 8> &quad);
 
 	SpotterConfig config_;
 	JunctionDetector detector_;
@@ -145,6 +157,7 @@ private:
 	std::uint64_t withoutLine_ = 0;
 	std::uint64_t cutByFrame_ = 0;
 	std::uint64_t insideLonger_ = 0;
+	std::uint64_t occluded_ = 0;
 	StageTimer junctionTimer_{"junctions", 4096}, proposalTimer_{"proposals", 4096}, decodeTimer_{"decode", 4096};
 	StageTimer regionTimer_{"regions", 4096};
 };
