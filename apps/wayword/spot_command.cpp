@@ -36,7 +36,7 @@ const std::vector<OptionSpec> kSpotOptions = {
 	{"models", "FILE", "add junction-decoder models from a file `wayword train` wrote"},
 	{"no-rectify", nullptr, "replay mode: decode windows as they are, not rectified onto their wall (depth)"},
 	{"proposals", "SOURCE", "junctions (default: junction windows, Algorithm 1), regions (extremal regions on the walls the depth shows, Algorithm 2) or both"},
-	{"assume-walls", "LIST", "replay mode: degrees, e.g. 0 or 0,60,-60: walls assumed where the depth shows none under a window (default: none)"},
+	{"assume-walls", "LIST", "replay mode: degrees, e.g. 0 or 0,60,-60: walls assumed where the depth shows none under a window (default: 0, head-on; none: no wall)"},
 	{"debug-dir", "DIR", "write each frame with junctions, letter regions, proposals and decoded words drawn on it"},
 	{"help", nullptr, "show this help"},
 };
@@ -154,7 +154,7 @@ int spotCommand(const std::vector<std::string> &args)
 	}
 #ifdef WAYWORD_HAVE_PIPELINE
 	textspot::RectifierConfig wallConfig;
-	if (Status parsed = textspot::parseAssumedWalls(line->value("assume-walls").value_or(""), wallConfig.assumed_walls); !parsed) {
+	if (Status parsed = textspot::parseAssumedWalls(line->value("assume-walls").value_or("0"), wallConfig.assumed_walls); !parsed) {
 		std::fprintf(stderr, "wayword spot: --assume-walls: %s\n", parsed.message().c_str());
 		return 2;
 	}

@@ -88,12 +88,15 @@ if(TARGET wayword::pipeline)
   # Walls assumed where the depth shows none (the tiny replay's frames go through them); a bad list refused by item.
   add_test(NAME wayword.spot.assumed_walls COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_assumed --assume-walls 0,60)
   set_tests_properties(wayword.spot.assumed_walls PROPERTIES PASS_REGULAR_EXPRESSION "spot: 10 frames, [0-9]+ words accepted")
+  add_test(NAME wayword.spot.no_assumed_walls COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_no_assumed --assume-walls none)
+  set_tests_properties(wayword.spot.no_assumed_walls PROPERTIES PASS_REGULAR_EXPRESSION "spot: 10 frames, [0-9]+ words accepted")
   add_test(NAME wayword.spot.bad_assumed_walls COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_assumed_bad --assume-walls 95)
   set_tests_properties(wayword.spot.bad_assumed_walls PROPERTIES PASS_REGULAR_EXPRESSION "--assume-walls: assumed walls '95': 95 is outside -80..80 degrees")
   add_test(NAME wayword.spot.assumed_walls_on_images COMMAND wayword spot --lexicon ${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt
            --assume-walls 0 ${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt)
   set_tests_properties(wayword.spot.assumed_walls_on_images PROPERTIES PASS_REGULAR_EXPRESSION "--assume-walls needs a replay directory")
-  set_tests_properties(wayword.spot.assumed_walls wayword.spot.bad_assumed_walls wayword.spot.assumed_walls_on_images PROPERTIES LABELS "apps")
+  set_tests_properties(wayword.spot.assumed_walls wayword.spot.no_assumed_walls wayword.spot.bad_assumed_walls wayword.spot.assumed_walls_on_images
+    PROPERTIES LABELS "apps")
 endif()
 
 if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)

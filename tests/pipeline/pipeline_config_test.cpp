@@ -35,7 +35,7 @@ TEST(PipelineConfig, DefaultsAreValidAndRoundTrip)
 	EXPECT_EQ(read->decoder, "tesseract");
 	EXPECT_EQ(read->assumed_walls, "0,60");
 	EXPECT_EQ(rectifierConfigOf(*read).assumed_walls, (std::vector<float>{0.0f, 60.0f}));
-	EXPECT_TRUE(rectifierConfigOf(PipelineConfig{}).assumed_walls.empty()) << "no walls assumed by default";
+	EXPECT_EQ(rectifierConfigOf(PipelineConfig{}).assumed_walls, (std::vector<float>{0.0f})) << "a head-on wall assumed by default";
 	EXPECT_EQ(read->other_words, "EXIT, NO SMOKING");
 	EXPECT_EQ(spotterConfigOf(*read).decoder.other_words, (std::vector<std::string>{"EXIT", "NO SMOKING"}));
 	EXPECT_TRUE(spotterConfigOf(PipelineConfig{}).decoder.other_words.empty()) << "no other words by default";

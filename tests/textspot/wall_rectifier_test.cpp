@@ -265,6 +265,9 @@ TEST(WallRectifier, AssumedWallListsNameTheBadItem)
 	std::vector<float> turns = {1.0f};
 	ASSERT_TRUE(parseAssumedWalls("", turns));
 	EXPECT_TRUE(turns.empty());
+	ASSERT_TRUE(parseAssumedWalls("0", turns));
+	ASSERT_TRUE(parseAssumedWalls(" none ", turns));
+	EXPECT_TRUE(turns.empty());
 	ASSERT_TRUE(parseAssumedWalls("0, 60,-60", turns));
 	EXPECT_EQ(turns, (std::vector<float>{0.0f, 60.0f, -60.0f}));
 	const std::pair<const char *, const char *> bad[] = {

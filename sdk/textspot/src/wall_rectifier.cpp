@@ -28,6 +28,10 @@ Status parseAssumedWalls(const std::string &list, std::vector<float> &turns)
 {
 	std::vector<float> parsed;
 	std::size_t at = 0;
+	/* "none" says it outright: no wall is assumed. */
+	const std::size_t first = list.find_first_not_of(" \t"), last = list.find_last_not_of(" \t");
+	if (first != std::string::npos && list.compare(first, last - first + 1, "none") == 0)
+		at = list.size();
 	while (at < list.size()) {
 		const std::size_t comma = std::min(list.find(',', at), list.size());
 		const std::string item = list.substr(at, comma - at);

@@ -38,7 +38,7 @@ struct PipelineConfig {
 	 * turned from facing the camera, comma-separated ("0": one, head-on); empty: such
 	 * windows are decoded as they are (docs/CONFIGURATION.md weighs the two).
 	 */
-	std::string assumed_walls;
+	std::string assumed_walls = "0";
 	/*
 	 * The site's other sign words, comma-separated ("EXIT, STAIRS, NO SMOKING"): not
 	 * landmarks, but read against the lexicon, so that a sign showing one of them is

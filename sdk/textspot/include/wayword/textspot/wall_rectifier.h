@@ -51,7 +51,7 @@ struct RectifierConfig {
 	std::vector<float> assumed_walls;
 };
 
-/* "0" or "0,60,-60" (degrees, each within -80..80) into `turns`; "" clears them. Errors name the item. */
+/* "0" or "0,60,-60" (degrees, each within -80..80) into `turns`; "" or "none" clears them. Errors name the item. */
 Status parseAssumedWalls(const std::string &list, std::vector<float> &turns);
 
 /*
