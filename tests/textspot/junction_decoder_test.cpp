@@ -25,6 +25,25 @@ cv::Mat render(const std::string &text, int font, int thickness)
 	return canvas;
 }
 
+/*
+ * A decoder whose only models are the lexicon rendered in Hershey's duplex face: the
+ * faces rendered at start-up differ by build (FreeType or Hershey), this does not.
+ */
+void learnHersheyOnly(JunctionDecoder &decoder, const std::vector<std::string> &lexicon)
+{
+	decoder.clearModels();
+	for (const std::string &word : lexicon)
+		ASSERT_TRUE(decoder.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), decoder.wordIndex(word))) << word;
+}
+
+/* Text in Hershey's duplex face with plate either side, as a rectified window frames it. */
+cv::Mat onPlate(const cv::Mat &text)
+{
+	cv::Mat out;
+	cv::copyMakeBorder(text, out, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
+	return out;
+}
+
 TEST(JunctionDecoder, ReadsWordsOfAFaceItLearned)
 {
 	JunctionDecoder decoder(kLexicon);
@@ -282,18 +301,9 @@ TEST(JunctionDecoder, InkBesideAPlacementRefusesIt)
 	/* The ink rule alone: the letter count would refuse these too. */
 	junctionsOnly.count_letters = withInk.count_letters = false;
 	JunctionDecoder plain(lexicon, junctionsOnly), guarded(lexicon, withInk);
-	/* Only the test's face: the faces rendered at start-up differ by build (FreeType or Hershey). */
-	plain.clearModels();
-	guarded.clearModels();
-	for (const std::string &word : lexicon) {
-		ASSERT_TRUE(plain.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), plain.wordIndex(word)));
-		ASSERT_TRUE(guarded.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), guarded.wordIndex(word)));
-	}
-	auto padded = [](const std::string &text) {
-		cv::Mat out;
-		cv::copyMakeBorder(render(text, cv::FONT_HERSHEY_DUPLEX, 4), out, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
-		return out;
-	};
+	learnHersheyOnly(plain, lexicon);
+	learnHersheyOnly(guarded, lexicon);
+	auto padded = [](const std::string &text) { return onPlate(render(text, cv::FONT_HERSHEY_DUPLEX, 4)); };
 	for (const char *longer : {"NEWT", "ANEW"}) {
 		const Decoded misread = plain.decode(padded(longer), true);
 		ASSERT_EQ(misread.word, 1) << "the premise: by junctions alone " << longer << " reads as NEW (best " << misread.best << ", score " << misread.score << ")";
@@ -321,17 +331,9 @@ TEST(JunctionDecoder, RefusesAPlacementHoldingMoreLettersThanItsWord)
 	ASSERT_TRUE(counted.count_letters) << "on by default";
 	uncounted.count_letters = false;
 	JunctionDecoder plain(lexicon, uncounted), guarded(lexicon, counted);
-	plain.clearModels();
-	guarded.clearModels();
-	for (const std::string &word : lexicon) {
-		ASSERT_TRUE(plain.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), plain.wordIndex(word)));
-		ASSERT_TRUE(guarded.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), guarded.wordIndex(word)));
-	}
-	auto padded = [](const std::string &text) {
-		cv::Mat out;
-		cv::copyMakeBorder(render(text, cv::FONT_HERSHEY_DUPLEX, 3), out, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
-		return out;
-	};
+	learnHersheyOnly(plain, lexicon);
+	learnHersheyOnly(guarded, lexicon);
+	auto padded = [](const std::string &text) { return onPlate(render(text, cv::FONT_HERSHEY_DUPLEX, 3)); };
 	/* Without the count, all but ANEW read as the shorter word (Hershey's duplex face; LAGO as AGO beside the L's thin stem). */
 	int squeezed = 0;
 	for (const char *longer : {"CARE", "BARE", "LAGO", "SAGO", "STAIRS", "YEARNS", "OMEN", "ANEW"}) {
@@ -364,31 +366,25 @@ TEST(JunctionDecoder, CountsLettersOnTheStrokesCoresWhereSerifsTouch)
 	ASSERT_GT(cores.letter_core, 0.0f) << "on by default";
 	otsuOnly.letter_core = 0.0f;
 	JunctionDecoder plain(lexicon, otsuOnly), guarded(lexicon, cores);
-	plain.clearModels();
-	guarded.clearModels();
-	for (const std::string &word : lexicon) {
-		ASSERT_TRUE(plain.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), plain.wordIndex(word)));
-		ASSERT_TRUE(guarded.learn(render(word, cv::FONT_HERSHEY_DUPLEX, 3), guarded.wordIndex(word)));
-	}
+	learnHersheyOnly(plain, lexicon);
+	learnHersheyOnly(guarded, lexicon);
 	/*
-	 * STAIRS with a faint join along the baseline under every letter: grey between ink
+	 * A word with a faint join along the baseline under every letter: grey between ink
 	 * (35) and plate (215), ink at Otsu's level after the decoder's resampling (from 120
 	 * to 130 here), not at the cores'.
 	 */
-	cv::Mat stairs = render("STAIRS", cv::FONT_HERSHEY_DUPLEX, 3);
-	const int baseline = stairs.rows - 7;
-	cv::line(stairs, cv::Point(8, baseline), cv::Point(stairs.cols - 8, baseline), cv::Scalar(125), 2);
-	cv::Mat padded;
-	cv::copyMakeBorder(stairs, padded, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
-	const Decoded joined = plain.decode(padded, true), parted = guarded.decode(padded, true);
+	auto joinedAlongTheBaseline = [](const std::string &text) {
+		cv::Mat word = render(text, cv::FONT_HERSHEY_DUPLEX, 3);
+		cv::line(word, cv::Point(8, word.rows - 7), cv::Point(word.cols - 8, word.rows - 7), cv::Scalar(125), 2);
+		return onPlate(word);
+	};
+	const cv::Mat stairs = joinedAlongTheBaseline("STAIRS");
+	const Decoded joined = plain.decode(stairs, true), parted = guarded.decode(stairs, true);
 	ASSERT_EQ(joined.word, 0) << "the premise: joined, STAIRS reads as YEARS on Otsu's ink";
 	EXPECT_EQ(parted.word, -1);
 	EXPECT_TRUE(parted.too_many_letters);
 	/* YEARS alone, joined the same way, still reads. */
-	cv::Mat years = render("YEARS", cv::FONT_HERSHEY_DUPLEX, 3);
-	cv::line(years, cv::Point(8, years.rows - 7), cv::Point(years.cols - 8, years.rows - 7), cv::Scalar(125), 2);
-	cv::copyMakeBorder(years, padded, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
-	EXPECT_EQ(guarded.decode(padded, true).word, 0);
+	EXPECT_EQ(guarded.decode(joinedAlongTheBaseline("YEARS"), true).word, 0);
 }
 
 /* A searched decode that accepts a word (letter count, other words and snapping included) allocates nothing once warm. */
@@ -398,11 +394,8 @@ TEST(JunctionDecoder, SearchedDecodeAllocatesNothing)
 	config.other_words = {"EXIT", "STAIRS"};
 	JunctionDecoder decoder({"SEVEN", "YEARS", "AGO"}, config);
 	std::vector<cv::Mat> crops;
-	for (const char *text : {"SEVEN", "YEARS", "STAIRS", "AGO"}) {
-		cv::Mat out;
-		cv::copyMakeBorder(render(text, cv::FONT_HERSHEY_DUPLEX, 3), out, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
-		crops.push_back(out);
-	}
+	for (const char *text : {"SEVEN", "YEARS", "STAIRS", "AGO"})
+		crops.push_back(onPlate(render(text, cv::FONT_HERSHEY_DUPLEX, 3)));
 	for (const cv::Mat &crop : crops)
 		(void)decoder.decode(crop, true);
 	int accepted = 0;
@@ -421,8 +414,7 @@ TEST(JunctionDecoder, SearchedDecodeAllocatesNothing)
 TEST(JunctionDecoder, AnOtherWordWithinTheMarginRefusesTheWord)
 {
 	const cv::Mat learnYears = render("YEARS", cv::FONT_HERSHEY_DUPLEX, 3), learnYearn = render("YEARN", cv::FONT_HERSHEY_DUPLEX, 3);
-	cv::Mat years;
-	cv::copyMakeBorder(render("YEARS", cv::FONT_HERSHEY_DUPLEX, 4), years, 0, 0, 24, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
+	const cv::Mat years = onPlate(render("YEARS", cv::FONT_HERSHEY_DUPLEX, 4));
 	/* Each word's own score on the crop, read alone. */
 	JunctionDecoder yearsAlone({"YEARS"}), yearnAlone({"YEARN"});
 	ASSERT_TRUE(yearsAlone.learn(learnYears, 0));
