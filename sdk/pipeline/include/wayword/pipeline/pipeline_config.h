@@ -35,8 +35,9 @@ struct PipelineConfig {
 	int count_letters = 1;               /* 1: a searched word whose placement holds more letters than it has is refused */
 	/*
 	 * Walls assumed where the depth frame shows none under a window: degrees each is
-	 * turned from facing the camera, comma-separated ("0": one, head-on); empty: such
-	 * windows are decoded as they are (docs/CONFIGURATION.md weighs the two).
+	 * turned from facing the camera, comma-separated ("0", the default: one, head-on);
+	 * "none" or empty: such windows are decoded as they are (docs/CONFIGURATION.md
+	 * weighs the two).
 	 */
 	std::string assumed_walls = "0";
 	/*
