@@ -104,7 +104,7 @@ int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
 		std::fprintf(stderr, "usage: bench_textspot_peers SESSION_DIR --classifiers DIR [--frames N] [--every K] [--models FILE] "
-				     "[--accept S] [--short S] [--rectify 0|1] [--proposals junctions|regions|both]\n");
+				     "[--accept S] [--short S] [--short-letters N] [--rectify 0|1] [--assume-walls DEGREES,...|none] [--proposals junctions|regions|both]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -128,6 +128,8 @@ int main(int argc, char **argv)
 		config.decoder.accept_score = std::strtof(s, nullptr);
 	if (const char *s = argument(argc, argv, "--short"))
 		config.decoder.short_word_score = std::strtof(s, nullptr);
+	if (const char *s = argument(argc, argv, "--short-letters"))
+		config.decoder.short_word_letters = std::atoi(s);
 	const std::string proposals = argument(argc, argv, "--proposals") ? argument(argc, argv, "--proposals") : "junctions";
 	if (!parseProposalSource(proposals, config.source)) {
 		std::fprintf(stderr, "bench_textspot_peers: --proposals '%s' is not junctions, regions or both\n", proposals.c_str());
@@ -143,9 +145,15 @@ int main(int argc, char **argv)
 	/* Our spotter as the pipeline runs it: windows rectified onto their wall from the depth frames (--rectify 0: as they are). */
 	const char *rectifyArg = argument(argc, argv, "--rectify");
 	const bool rectify = !rectifyArg || std::string(rectifyArg) != "0";
+	RectifierConfig rectifierConfig;
+	if (const char *list = argument(argc, argv, "--assume-walls"))
+		if (const Status parsed = parseAssumedWalls(list, rectifierConfig.assumed_walls); !parsed) {
+			std::fprintf(stderr, "bench_textspot_peers: --assume-walls: %s\n", parsed.message().c_str());
+			return 2;
+		}
 	bench::SessionWalls walls;
 	if (rectify)
-		if (const std::string failed = walls.open(dir, session.rgb.size()); !failed.empty()) {
+		if (const std::string failed = walls.open(dir, session.rgb.size(), rectifierConfig); !failed.empty()) {
 			std::fprintf(stderr, "bench_textspot_peers: %s\n", failed.c_str());
 			return 1;
 		}

@@ -43,7 +43,8 @@ TEST(Occlusion, ANearWallBesideAFarWordHidesWhatWouldGoOnThere)
 	const float letter = 20.0f;
 	EXPECT_TRUE(nearerSurfaceBeyond(scene.priors, word(410, 470), WordEnd::kLeft, letter)) << "the wall's edge a half letter before the word";
 	EXPECT_FALSE(nearerSurfaceBeyond(scene.priors, word(410, 470), WordEnd::kRight, letter)) << "nothing beyond its other end";
-	EXPECT_FALSE(nearerSurfaceBeyond(scene.priors, word(480, 540), WordEnd::kLeft, letter)) << "the edge three and a half letters away";
+	EXPECT_TRUE(nearerSurfaceBeyond(scene.priors, word(445, 505), WordEnd::kLeft, letter)) << "the edge 2.25 letters before the word: a hidden letter, its space, slack";
+	EXPECT_FALSE(nearerSurfaceBeyond(scene.priors, word(480, 540), WordEnd::kLeft, letter)) << "the edge four letters away";
 }
 
 TEST(Occlusion, ANearerWallBesideAWordOnAWallHidesWhatWouldGoOnThere)

@@ -14,9 +14,13 @@ bool nearerSurfaceBeyond(const geometry::SurfacePriors &priors, const std::array
 	const geometry::PinholeCamera &rgb = priors.rgb();
 	const float cell = static_cast<float>(std::max(1, priors.cell()));
 	const float outward = left ? -cell : cell;
-	/* From a letter inside the end to one and a half beyond it: the longer word's next letter and the space before it. */
+	/*
+	 * From a letter inside the end to two and a half beyond it: the longer word's next
+	 * letter, the space before it, and the slack of a quad found on an assumed wall (on
+	 * the walk, 1.5 letters missed one hidden F and 2.5 or 3.5 lost no right word).
+	 */
 	const float inside = std::ceil(reach / cell);
-	const int steps = static_cast<int>(inside + std::ceil(1.5f * reach / cell));
+	const int steps = static_cast<int>(inside + std::ceil(2.5f * reach / cell));
 	/* Three heights of the word's middle half: one row of cells could miss a thin occluder's readings. */
 	for (const float at : {0.25f, 0.5f, 0.75f}) {
 		const float v = vt + at * (vb - vt);

@@ -12,7 +12,7 @@ enum class WordEnd : bool { kLeft, kRight };
 /*
  * Whether a nearer surface begins at one end of a word in the image: walking the
  * scene priors' cells (the depth frame's nearest reading in each) from `reach` pixels
- * inside that end to `reach` pixels beyond it, at three heights of the word's middle
+ * inside that end to 2.5 x `reach` pixels beyond it, at three heights of the word's middle
  * half, a cell's reading is nearer than the one before by more than `gap` metres (and
  * a tenth of its depth), or follows a cell with none (the word's wall beyond the depth
  * camera's range, a near wall's edge in front of it). Such a word may be the visible

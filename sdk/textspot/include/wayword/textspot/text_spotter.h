@@ -59,9 +59,9 @@ struct SpotterConfig {
 	bool drop_inside_longer = true;
 	/*
 	 * With depth (a rectifier), a word a longer lexicon word holds is not accepted
-	 * where a surface nearer by this many metres stands just beyond the end where the
-	 * longer word's other letters would be (nearerSurfaceBeyond): OUR where a wall
-	 * hides FOUR's F. 0: off.
+	 * where a surface nearer by this many metres begins within 2.5 letters beyond the
+	 * end where the longer word's other letters would be (nearerSurfaceBeyond): OUR
+	 * where a wall hides FOUR's F. 0: off.
 	 */
 	float occluder_gap = 0.3f;
 };
