@@ -725,7 +725,8 @@ bool JunctionDecoder::holdsAnotherWord(int letters, int from, int to)
 {
 	const cv::Mat binary = binary_(cv::Rect(0, 0, width_, config_.height));
 	const LetterCounter::Ink ink{binary.data, width_, config_.height, static_cast<int>(binary.step)};
-	LetterCounter::Ink core{};
+	LetterCounter::Ink coreInk{};
+	const LetterCounter::Ink *core = nullptr;
 	if (config_.letter_core > 0.0f) {
 		/* The strokes' cores: blurred serifs that touch a neighbour's at Otsu's level part there. */
 		const cv::Mat normalized = normalized_(cv::Rect(0, 0, width_, config_.height));
@@ -733,11 +734,12 @@ bool JunctionDecoder::holdsAnotherWord(int letters, int from, int to)
 		const double inkLevel = cv::mean(normalized, binary)[0];
 		cv::threshold(normalized, cores, otsu_ + static_cast<double>(config_.letter_core) * (inkLevel - otsu_), 255,
 			      darkInk_ ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
-		core = {cores.data, width_, config_.height, static_cast<int>(cores.step)};
+		coreInk = {cores.data, width_, config_.height, static_cast<int>(cores.step)};
+		core = &coreInk;
 	}
 	/* Pieces of ink reaching across the middle fifth of the height: letters, not rules or the next line's cut ends. */
 	const int top = config_.height * 2 / 5, bottom = config_.height * 3 / 5;
-	const LetterCounter::Letters found = letters_.count(ink, config_.letter_core > 0.0f ? &core : nullptr, from, to, top, bottom);
+	const LetterCounter::Letters found = letters_.count(ink, core, from, to, top, bottom);
 	/* More letters than the word, or one the placement cuts: a longer word. */
 	return found.inside > letters || found.straddling > 0;
 }
