@@ -10,6 +10,7 @@ add_library(wayword_textspot
   src/letter_count.cpp
   src/letter_metrics.cpp
   src/resample_taps.cpp
+  src/solid_columns.cpp
   src/text_line.cpp
   src/text_spotter.cpp
   src/word_proposals.cpp

@@ -115,13 +115,19 @@ struct Searched {
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_decoders LAB_DATASET_DIR [--held-out FRACTION]\n");
+		std::fprintf(stderr, "usage: bench_decoders LAB_DATASET_DIR [--held-out FRACTION] [--column-polarity 0|1]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string lab = argv[1];
 	double heldOut = 0.2;
-	if (argc > 3 && std::string(argv[2]) == "--held-out")
-		heldOut = std::clamp(std::atof(argv[3]), 0.05, 0.95);
+	DecoderConfig config;
+	for (int i = 2; i + 1 < argc; i += 2) {
+		const std::string key = argv[i];
+		if (key == "--held-out")
+			heldOut = std::clamp(std::atof(argv[i + 1]), 0.05, 0.95);
+		else if (key == "--column-polarity")
+			config.column_polarity = std::atoi(argv[i + 1]) != 0;
+	}
 	if (!std::filesystem::is_directory(lab + "/train")) {
 		std::fprintf(stderr, "bench_decoders: %s has no train/ folder\n", lab.c_str());
 		return 1;
@@ -142,7 +148,7 @@ int main(int argc, char **argv)
 		for (std::size_t i = 0; i < of.size(); ++i)
 			(i < cut ? training : test).push_back(*of[i]);
 	}
-	JunctionDecoder rendered(kLexicon), learned(kLexicon);
+	JunctionDecoder rendered(kLexicon, config), learned(kLexicon, config);
 	int learnedCount = 0;
 	for (const Crop &c : training)
 		learnedCount += learned.learn(c.image, c.word).isOk();
@@ -153,7 +159,7 @@ int main(int argc, char **argv)
 	report("junction, rendered faces", "held out", rendered, test);
 	report("junction, + learned crops", "held out", learned, test);
 	/* Searched as rectified windows are, with and without the letter count. */
-	DecoderConfig uncounted;
+	DecoderConfig uncounted = config;
 	uncounted.count_letters = false;
 	JunctionDecoder renderedUncounted(kLexicon, uncounted);
 	Searched searched{rendered, {}}, searchedUncounted{renderedUncounted, {}};

@@ -320,6 +320,55 @@ TEST(JunctionDecoder, InkBesideAPlacementRefusesIt)
 }
 
 /*
+ * A sign's plate beside a wall at the letters' level: light letters on a dark plate
+ * with a light wall as wide as the plate, or dark letters on a light plate beside a
+ * dark door, `gap` pixels of plate between the wall and the first letter. Being half
+ * the crop, the wall makes the letters' level the majority, so the plate became the
+ * "ink" and nothing read (the light wall left of a dark FATHERS plate).
+ */
+cv::Mat besideWall(const std::string &text, bool lightText, int gap = 24)
+{
+	cv::Mat plate;
+	cv::copyMakeBorder(render(text, cv::FONT_HERSHEY_DUPLEX, 4), plate, 0, 0, gap, 24, cv::BORDER_CONSTANT, cv::Scalar(215));
+	if (lightText)
+		plate = 250 - plate; /* 35 on 215 -> 215 on 35 */
+	cv::Mat out;
+	cv::copyMakeBorder(plate, out, 0, 0, plate.cols, 0, cv::BORDER_CONSTANT, cv::Scalar(lightText ? 205 : 45));
+	return out;
+}
+
+/* The columns outside the wall's solid run decide the polarity, the wall far from the letters or near them. */
+TEST(JunctionDecoder, ReadsAPlateBesideAWallAtTheLettersLevel)
+{
+	DecoderConfig asItWas;
+	asItWas.column_polarity = false;
+	ASSERT_TRUE(DecoderConfig{}.column_polarity) << "on by default";
+	JunctionDecoder plain(kLexicon, asItWas), byColumns(kLexicon);
+	learnHersheyOnly(plain, kLexicon);
+	learnHersheyOnly(byColumns, kLexicon);
+	for (const int gap : {24, 2}) {
+		int before = 0, after = 0, beside = 0;
+		for (const bool lightText : {true, false})
+			for (const std::string &word : kLexicon) {
+				const int index = byColumns.wordIndex(word);
+				before += plain.decode(besideWall(word, lightText, gap), true).word == index ? 1 : 0;
+				const Decoded read = byColumns.decode(besideWall(word, lightText, gap), true);
+				after += read.word == index ? 1 : 0;
+				EXPECT_TRUE(read.word == index || read.word == -1) << word << " read as " << read.word;
+				/* Nothing read on the wall: the word is placed on the plate, the right half of the crop. */
+				beside += read.word == index && read.from >= 0.45f ? 1 : 0;
+			}
+		EXPECT_LE(before, 4) << "the premise: beside a wall " << gap << " px away the words did not read";
+		EXPECT_GE(after, 16) << "of 20, the wall " << gap << " px away";
+		EXPECT_EQ(beside, after);
+	}
+	/* The plate alone reads as it did. */
+	for (const std::string &word : kLexicon)
+		EXPECT_EQ(byColumns.decode(onPlate(render(word, cv::FONT_HERSHEY_DUPLEX, 4)), true).word,
+			  plain.decode(onPlate(render(word, cv::FONT_HERSHEY_DUPLEX, 4)), true).word) << word;
+}
+
+/*
  * A longer word squeezed into a shorter one's widest placement (ARE over all of CARE,
  * YEARS over the six letters of STAIRS) has no ink beside it for the boundary tests to
  * see; its placement holds more letters than the word, and the letter count refuses it.
@@ -396,6 +445,7 @@ TEST(JunctionDecoder, SearchedDecodeAllocatesNothing)
 	std::vector<cv::Mat> crops;
 	for (const char *text : {"SEVEN", "YEARS", "STAIRS", "AGO"})
 		crops.push_back(onPlate(render(text, cv::FONT_HERSHEY_DUPLEX, 3)));
+	crops.push_back(besideWall("SEVEN", true)); /* the polarity by solid columns too */
 	for (const cv::Mat &crop : crops)
 		(void)decoder.decode(crop, true);
 	int accepted = 0;

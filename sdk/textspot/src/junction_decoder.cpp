@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <span>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
@@ -95,6 +96,7 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 	wordWidth_.resize(words_.size());
 	columnSums_.resize(static_cast<std::size_t>(config_.max_width + 1) * kColumnFeatures);
 	inkColumns_.resize(static_cast<std::size_t>(config_.max_width + 1));
+	columnSet_.resize(static_cast<std::size_t>(config_.max_width));
 	means_.resize(words_.size());
 	distinctWidths_.resize(words_.size() + 1);
 	/* Where a longer lexicon word holds a word, its other letters lie before or after it (F before OUR in FOUR). */
@@ -151,8 +153,15 @@ void JunctionDecoder::prepareAt(int width)
 	resampleColumns(normalized);
 	cv::Mat binary = binary_(cv::Rect(0, 0, width_, config_.height));
 	otsu_ = cv::threshold(normalized, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-	/* Text is the minority: make it the foreground (255). */
-	darkInk_ = static_cast<std::size_t>(cv::countNonZero(binary)) > binary.total() / 2;
+	/* Text is the minority, outside walls beside the plate too: make it the foreground (255). */
+	if (config_.column_polarity) {
+		const BinaryView view{binary.data, width_, config_.height, static_cast<int>(binary.step)};
+		const std::span<std::int32_t> columns(columnSet_.data(), static_cast<std::size_t>(width_));
+		countSetPerColumn(view, columns);
+		darkInk_ = !setIsInk(view, columns, config_.solid_columns);
+	} else {
+		darkInk_ = static_cast<std::size_t>(cv::countNonZero(binary)) > binary.total() / 2;
+	}
 	if (darkInk_)
 		cv::bitwise_not(binary, binary);
 	packInk(binary);

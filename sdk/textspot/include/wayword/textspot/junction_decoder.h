@@ -11,6 +11,7 @@
 #include "wayword/textspot/junction.h"
 #include "wayword/textspot/letter_count.h"
 #include "wayword/textspot/resample_taps.h"
+#include "wayword/textspot/solid_columns.h"
 
 namespace wayword::textspot {
 
@@ -74,6 +75,16 @@ struct DecoderConfig {
 	 * and part at the cores'; strokes do not part. 0: Otsu's ink only.
 	 */
 	float letter_core = 0.2f;
+	/*
+	 * Text is a crop's minority level, but a wall or door beside a sign's plate at the
+	 * letters' level can outweigh the plate: the light wall left of a dark FATHERS plate
+	 * made the plate the "ink", and nothing read. The polarity is decided on the columns
+	 * outside solid runs as well (SolidColumns: one level over their whole height, wider
+	 * than any letter), and where the two disagree by the rows that pad the text.
+	 * false: the crop's minority level.
+	 */
+	bool column_polarity = true;
+	SolidColumnRules solid_columns;
 	/*
 	 * Other words of the site's signs that are not landmarks (EXIT, STAIRS, ...): their
 	 * models are rendered like the lexicon's, and a lexicon word about to be accepted
@@ -246,6 +257,7 @@ private:
 	std::vector<std::string> faces_;
 	std::vector<float> scratch_; /* one descriptor of the longest word */
 	std::vector<std::int32_t> columnSums_; /* (max_width + 1) x kColumnFeatures prefix sums over columns */
+	std::vector<std::int32_t> columnSet_;  /* max_width: per column, the binarised crop's pixels above Otsu's level (SolidColumns) */
 	std::vector<std::int32_t> inkColumns_; /* (max_width + 1) prefix sums of the columns with ink in the middle half of the height */
 	std::vector<Descriptor> means_;        /* per word */
 	std::vector<bool> continuesLeft_, continuesRight_; /* per word: a longer lexicon word holds it with letters before / after it */
