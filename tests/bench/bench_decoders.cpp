@@ -115,7 +115,7 @@ struct Searched {
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_decoders LAB_DATASET_DIR [--held-out FRACTION] [--column-polarity 0|1]\n");
+		std::fprintf(stderr, "usage: bench_decoders LAB_DATASET_DIR [--held-out FRACTION] [--column-polarity 0|1] [--score-on-ink 0|1]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string lab = argv[1];
@@ -127,6 +127,8 @@ int main(int argc, char **argv)
 			heldOut = std::clamp(std::atof(argv[i + 1]), 0.05, 0.95);
 		else if (key == "--column-polarity")
 			config.column_polarity = std::atoi(argv[i + 1]) != 0;
+		else if (key == "--score-on-ink")
+			config.score_on_ink = std::atoi(argv[i + 1]) != 0;
 	}
 	if (!std::filesystem::is_directory(lab + "/train")) {
 		std::fprintf(stderr, "bench_decoders: %s has no train/ folder\n", lab.c_str());

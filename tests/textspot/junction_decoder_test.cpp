@@ -369,6 +369,40 @@ TEST(JunctionDecoder, ReadsAPlateBesideAWallAtTheLettersLevel)
 }
 
 /*
+ * The search places a word at three widths 1.25x apart, in steps of a sixteenth of the
+ * word: a word whose width falls between two of them is placed with its letter cells
+ * astride its letters, and its score falls below acceptance. Scored again with the
+ * placement's ends on the word's ink, it reads.
+ */
+TEST(JunctionDecoder, ScoresASearchedWordWithItsEndsOnItsInk)
+{
+	DecoderConfig placedOnly;
+	placedOnly.score_on_ink = false;
+	ASSERT_TRUE(DecoderConfig{}.score_on_ink) << "on by default";
+	JunctionDecoder plain(kLexicon, placedOnly), onInk(kLexicon);
+	learnHersheyOnly(plain, kLexicon);
+	learnHersheyOnly(onInk, kLexicon);
+	/* A serif face the duplex models do not hold, three weights, narrower and wider than it is. */
+	int before = 0, after = 0, wrongBefore = 0, wrongAfter = 0;
+	for (const int thickness : {2, 3, 4})
+		for (const double stretch : {0.8, 0.9, 1.0, 1.12, 1.25, 1.4})
+			for (const std::string &word : kLexicon) {
+				cv::Mat text;
+				cv::resize(render(word, cv::FONT_HERSHEY_COMPLEX, thickness), text, cv::Size(), stretch, 1.0, cv::INTER_AREA);
+				const cv::Mat crop = onPlate(text);
+				const int index = onInk.wordIndex(word);
+				const Decoded placed = plain.decode(crop, true), read = onInk.decode(crop, true);
+				before += placed.word == index ? 1 : 0;
+				after += read.word == index ? 1 : 0;
+				wrongBefore += placed.word >= 0 && placed.word != index ? 1 : 0;
+				wrongAfter += read.word >= 0 && read.word != index ? 1 : 0;
+			}
+	/* Measured: 101 -> 109 right of 180, 0 -> 1 wrong. */
+	EXPECT_GE(after, before + 5) << "of 180";
+	EXPECT_LE(wrongAfter, wrongBefore + 1);
+}
+
+/*
  * A longer word squeezed into a shorter one's widest placement (ARE over all of CARE,
  * YEARS over the six letters of STAIRS) has no ink beside it for the boundary tests to
  * see; its placement holds more letters than the word, and the letter count refuses it.

@@ -551,56 +551,89 @@ float JunctionDecoder::scoreScratch(std::size_t word) const
 	return bestDot / norm;
 }
 
+bool JunctionDecoder::placementAllowed(int word, int x, int span) const
+{
+	const int letters = std::max(1, static_cast<int>(words_[static_cast<std::size_t>(word)].size()));
+	const int beside = std::max(2, static_cast<int>(std::lround(config_.search_boundary * static_cast<float>(span) / static_cast<float>(letters))));
+	const int junctions = junctionsIn(x, x + span);
+	/* Too little ink for the word: verdict() would refuse it anyway. */
+	if (static_cast<float>(junctions) < config_.min_junctions_per_letter * static_cast<float>(letters))
+		return false;
+	/* A word ends where the ink does: a placement with letters just beside it is part of a longer word (OUR in FOUR). */
+	const float inside = static_cast<float>(junctions) / static_cast<float>(span);
+	const float outside = static_cast<float>(std::max(junctionsIn(x - beside, x), junctionsIn(x + span, x + span + beside))) / static_cast<float>(beside);
+	if (outside > config_.search_boundary_density * inside)
+		return false;
+	/* Nor can it be told from one when the crop ends where the longer word's other letters would be. */
+	if ((continuesLeft_[static_cast<std::size_t>(word)] && x < beside) || (continuesRight_[static_cast<std::size_t>(word)] && x + span + beside > width_))
+		return false;
+	/*
+	 * Ink just beside it, in the columns the crop holds there; where those run past
+	 * the crop's edge, ink in the edge column itself: the text runs on beyond the
+	 * crop (NATION in the POSITION of a PROPOSITION its window cut).
+	 */
+	if (config_.search_boundary_ink > 0.0f) {
+		const int left = x - std::max(0, x - beside), right = std::min(width_, x + span + beside) - (x + span);
+		const auto inked = [&](int start, int columns) {
+			return 2 * columns >= beside && static_cast<float>(inkColumnsIn(start, start + columns)) > config_.search_boundary_ink * static_cast<float>(columns);
+		};
+		if (inked(x - left, left) || inked(x + span, right))
+			return false;
+		if ((left < beside && inkColumnsIn(0, 1) > 0) || (right < beside && inkColumnsIn(width_ - 1, width_) > 0))
+			return false;
+	}
+	return true;
+}
+
+float JunctionDecoder::nominalWidth(int word) const
+{
+	/* The word's width at the crop's height: text about three quarters of it, as in the models' renderings. */
+	return static_cast<float>(config_.height) * (0.75f * aspect_[static_cast<std::size_t>(word)] + 0.25f);
+}
+
+float JunctionDecoder::searchedScore(int word, int from, int to)
+{
+	const std::size_t w = static_cast<std::size_t>(word);
+	describeRange(word, from, to, scratch_.data());
+	float score = scoreScratch(w);
+	/*
+	 * The placement's ends miss the word's by up to a step and a scale apart, so its
+	 * letter cells straddle letters. Scored again with the ends moved onto the word's
+	 * ink (where the rules of a placement allow them), the better score counts. Not
+	 * narrower than the search's narrowest placement: a longer word squeezed onto a
+	 * shorter one's ink (FOUR onto the OUR its window cut) reads as anything.
+	 */
+	if (config_.score_on_ink && !config_.search_scales.empty()) {
+		const float narrowest = *std::min_element(config_.search_scales.begin(), config_.search_scales.end());
+		const int minSpan = std::max(kMinPlacement, static_cast<int>(std::lround(nominalWidth(word) * narrowest)));
+		int inkFrom = from, inkTo = to;
+		snapToInk(static_cast<int>(words_[w].size()), inkFrom, inkTo);
+		if ((inkFrom != from || inkTo != to) && inkTo - inkFrom >= minSpan && placementAllowed(word, inkFrom, inkTo - inkFrom)) {
+			describeRange(word, inkFrom, inkTo, scratch_.data());
+			score = std::max(score, scoreScratch(w));
+		}
+	}
+	return score;
+}
+
 bool JunctionDecoder::placeWord(int word, int &from, int &to)
 {
 	const Descriptor &mean = means_[static_cast<std::size_t>(word)];
 	if (mean.empty())
 		return false;
-	/* The word's width at the crop's height: text about three quarters of it, as in the models' renderings. */
-	const float nominal = static_cast<float>(config_.height) * (0.75f * aspect_[static_cast<std::size_t>(word)] + 0.25f);
-	const int letters = std::max(1, static_cast<int>(words_[static_cast<std::size_t>(word)].size()));
+	const float nominal = nominalWidth(word);
 	float best = -1.0f;
 	/* The mean model's cosine with the placement [x, x + span), or -1 where ink just beside it refuses the placement. */
-	auto scoreAt = [&](int x, int span, int beside) {
-		const int junctions = junctionsIn(x, x + span);
-		/* Too little ink for the word: verdict() would refuse it anyway. */
-		if (static_cast<float>(junctions) < config_.min_junctions_per_letter * static_cast<float>(letters))
-			return -1.0f;
-		/* A word ends where the ink does: a placement with letters just beside it is part of a longer word (OUR in FOUR). */
-		const float inside = static_cast<float>(junctions) / static_cast<float>(span);
-		const float outside = static_cast<float>(std::max(junctionsIn(x - beside, x), junctionsIn(x + span, x + span + beside))) / static_cast<float>(beside);
-		if (outside > config_.search_boundary_density * inside)
-			return -1.0f;
-		/* Nor can it be told from one when the crop ends where the longer word's other letters would be. */
-		if ((continuesLeft_[static_cast<std::size_t>(word)] && x < beside) || (continuesRight_[static_cast<std::size_t>(word)] && x + span + beside > width_))
-			return -1.0f;
-		/*
-		 * Ink just beside it, in the columns the crop holds there; where those run past
-		 * the crop's edge, ink in the edge column itself: the text runs on beyond the
-		 * crop (NATION in the POSITION of a PROPOSITION its window cut).
-		 */
-		if (config_.search_boundary_ink > 0.0f) {
-			const int left = x - std::max(0, x - beside), right = std::min(width_, x + span + beside) - (x + span);
-			const auto inked = [&](int start, int columns) {
-				return 2 * columns >= beside && static_cast<float>(inkColumnsIn(start, start + columns)) > config_.search_boundary_ink * static_cast<float>(columns);
-			};
-			if (inked(x - left, left) || inked(x + span, right))
-				return -1.0f;
-			if ((left < beside && inkColumnsIn(0, 1) > 0) || (right < beside && inkColumnsIn(width_ - 1, width_) > 0))
-				return -1.0f;
-		}
-		return placementScore(word, x, x + span, mean.data());
-	};
+	auto scoreAt = [&](int x, int span) { return placementAllowed(word, x, span) ? placementScore(word, x, x + span, mean.data()) : -1.0f; };
 	for (const float scale : config_.search_scales) {
 		/* A word wider than the crop is not all in it: squeezed, it would read as anything. */
 		if (nominal * scale > static_cast<float>(width_))
 			continue;
-		const int span = std::max(8, static_cast<int>(std::lround(nominal * scale)));
+		const int span = std::max(kMinPlacement, static_cast<int>(std::lround(nominal * scale)));
 		/* Steps of a sixteenth of the word: coarser ones refined around their best let textures find better placements. */
 		const int step = std::max(2, span / 16);
-		const int beside = std::max(2, static_cast<int>(std::lround(config_.search_boundary * static_cast<float>(span) / static_cast<float>(letters))));
 		for (int x = 0; x + span <= width_ || x == 0; x += step) {
-			const float score = scoreAt(x, span, beside);
+			const float score = scoreAt(x, span);
 			if (score > best)
 				best = score, from = x, to = x + span;
 			if (x + span >= width_)
@@ -661,11 +694,12 @@ bool JunctionDecoder::otherWordReadsBetter(float best, bool search)
 	for (std::size_t w = lexicon_.size(); w < words_.size(); ++w) {
 		if (models_[w].empty())
 			continue;
+		float score = 0.0f;
 		if (search) {
 			int from = 0, to = width_;
 			if (!placeWord(static_cast<int>(w), from, to))
 				continue;
-			describeRange(static_cast<int>(w), from, to, scratch_.data());
+			score = searchedScore(static_cast<int>(w), from, to);
 		} else {
 			const int width = widthFor(static_cast<int>(w));
 			if (width == 0)
@@ -673,9 +707,10 @@ bool JunctionDecoder::otherWordReadsBetter(float best, bool search)
 			if (width != width_)
 				prepareAt(width);
 			describeInto(static_cast<int>(w), scratch_.data());
+			score = scoreScratch(w);
 		}
 		/* The margin a lexicon word needs over the second best, it needs over the other words too. */
-		if (scoreScratch(w) > best - config_.accept_margin)
+		if (score > best - config_.accept_margin)
 			return true;
 	}
 	return false;
@@ -762,8 +797,8 @@ Decoded JunctionDecoder::decodeSearching()
 		int from = 0, to = width_;
 		if (models_[w].empty() || !placeWord(static_cast<int>(w), from, to))
 			continue;
-		describeRange(static_cast<int>(w), from, to, scratch_.data());
-		const float score = scoreScratch(w);
+		/* The letter count keeps the placement itself: ends grown onto ink beside the word would cut it. */
+		const float score = searchedScore(static_cast<int>(w), from, to);
 		if (score < 0.0f) /* no junction in the placed cells */
 			continue;
 		if (score > best) {

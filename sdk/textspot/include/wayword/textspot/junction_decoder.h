@@ -86,6 +86,14 @@ struct DecoderConfig {
 	bool column_polarity = true;
 	SolidColumnRules solid_columns;
 	/*
+	 * A searched word is scored at its placement and again with the placement's ends
+	 * moved onto the word's ink (as the detection's quad is), the better counting: the
+	 * placements step a sixteenth of the word at three scales 1.25x apart, so a word's
+	 * letter cells straddle its letters wherever its width falls between two scales.
+	 * false: the placement only.
+	 */
+	bool score_on_ink = true;
+	/*
 	 * Other words of the site's signs that are not landmarks (EXIT, STAIRS, ...): their
 	 * models are rendered like the lexicon's, and a lexicon word about to be accepted
 	 * is refused when one of them reads better on the same crop, or within
@@ -217,6 +225,12 @@ private:
 	void updateMean(int word);
 	/* Where along the prepared crop the word fits its mean model best: [from, to). */
 	bool placeWord(int word, int &from, int &to);
+	/* Whether the search may place `word` over [x, x + span): ink, boundaries, crop edges. */
+	bool placementAllowed(int word, int x, int span) const;
+	/* The word's width at the normalised height, the search's scale 1. */
+	float nominalWidth(int word) const;
+	/* The word's score at a placement, or with its ends on the word's ink where better (config.score_on_ink); -1: no junction. */
+	float searchedScore(int word, int from, int to);
 	/* Junction pixels of the prepared crop in columns [from, to) (clamped). */
 	int junctionsIn(int from, int to) const;
 	/* The best cosine of the descriptor in scratch_ with the word's models; -1 when it holds no junction. */
@@ -237,6 +251,7 @@ private:
 	void packInk(const cv::Mat &binary);
 	static constexpr int kMaxCropHeight = 1080; /* taller crops are refused */
 	static constexpr int kMaxCropWidth = 4096;  /* and wider ones */
+	static constexpr int kMinPlacement = 8;     /* columns: the narrowest placement of a searched word */
 	void learnRendered(int word);
 
 	std::vector<std::string> lexicon_;
