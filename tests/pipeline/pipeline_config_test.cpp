@@ -28,6 +28,8 @@ TEST(PipelineConfig, DefaultsAreValidAndRoundTrip)
 	defaults.decoder = "tesseract";
 	defaults.assumed_walls = "0,60";
 	defaults.other_words = "EXIT, NO SMOKING";
+	defaults.column_polarity = 0;
+	defaults.score_on_ink = 0;
 	ASSERT_TRUE(writePipelineConfig(dir.path() + "/all.yaml", defaults));
 	Expected<PipelineConfig> read = readPipelineConfig(dir.path() + "/all.yaml");
 	ASSERT_TRUE(read) << read.status().toString();
@@ -39,6 +41,9 @@ TEST(PipelineConfig, DefaultsAreValidAndRoundTrip)
 	EXPECT_EQ(read->other_words, "EXIT, NO SMOKING");
 	EXPECT_EQ(spotterConfigOf(*read).decoder.other_words, (std::vector<std::string>{"EXIT", "NO SMOKING"}));
 	EXPECT_TRUE(spotterConfigOf(PipelineConfig{}).decoder.other_words.empty()) << "no other words by default";
+	EXPECT_FALSE(spotterConfigOf(*read).decoder.column_polarity);
+	EXPECT_FALSE(spotterConfigOf(*read).decoder.score_on_ink);
+	EXPECT_TRUE(spotterConfigOf(PipelineConfig{}).decoder.column_polarity && spotterConfigOf(PipelineConfig{}).decoder.score_on_ink) << "both on by default";
 	EXPECT_EQ(read->mapper.max_landmarks, defaults.mapper.max_landmarks);
 	EXPECT_FLOAT_EQ(read->spotter.decoder.accept_score, defaults.spotter.decoder.accept_score);
 }

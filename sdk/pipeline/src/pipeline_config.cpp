@@ -55,6 +55,7 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"spotter", "boundary_ink", &t.decoder.search_boundary_ink, 0, 1, "junction decoder: share of ink columns just beside a placement that refuses it (0: off)"},
 		{"spotter", "occluder_gap", &t.occluder_gap, 0, 100, "m: a word a longer lexicon word holds is not accepted where a surface this much nearer begins where the longer word would go on (0: off)"},
 		{"spotter", "count_letters", &c.count_letters, 0, 1, "junction decoder: 1 refuses a word whose placement holds more letters than it has, or cuts one (a longer word)"},
+		{"spotter", "score_on_ink", &c.score_on_ink, 0, 1, "junction decoder: 1 scores a searched word again with its placement's ends on the word's ink, the better counting"},
 		{"spotter", "column_polarity", &c.column_polarity, 0, 1, "junction decoder: 1 tells the letters' level from the columns outside solid runs (a wall beside the plate); 0: the crop's minority level"},
 		{"spotter", "max_detections", &t.max_detections, 1, 1024, "accepted words per frame at most"},
 		{"spotter", "max_proposals", &t.proposals.max_proposals, 1, 4096, "word windows decoded per frame at most"},
@@ -153,6 +154,7 @@ textspot::SpotterConfig spotterConfigOf(const PipelineConfig &config)
 	spotter.regions.keep_without_depth = config.regions_without_depth != 0;
 	spotter.decoder.count_letters = config.count_letters != 0;
 	spotter.decoder.column_polarity = config.column_polarity != 0;
+	spotter.decoder.score_on_ink = config.score_on_ink != 0;
 	(void)textspot::parseWordList(config.other_words, spotter.decoder.other_words); /* validated before: none else */
 	return spotter;
 }

@@ -34,6 +34,7 @@ struct PipelineConfig {
 	int rectify = 1;                     /* 1: word windows rectified onto their wall from the depth frame before decoding */
 	int count_letters = 1;               /* 1: a searched word whose placement holds more letters than it has is refused */
 	int column_polarity = 1;             /* 1: the decoder tells the letters' level from the columns outside walls beside a plate */
+	int score_on_ink = 1;                /* 1: a searched word is scored again with its ends on its ink, the better counting */
 	/*
 	 * Walls assumed where the depth frame shows none under a window: degrees each is
 	 * turned from facing the camera, comma-separated ("0", the default: one, head-on);
