@@ -1,9 +1,12 @@
 // wayword spot / wayword decode: the text spotter on a replay, on images, or the
 // decoder alone on word crops.
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numeric>
 #include <optional>
 #include <sstream>
@@ -20,6 +23,7 @@
 #ifdef WAYWORD_HAVE_PIPELINE
 #include "wayword/pipeline/replay_rectifier.h"
 #endif
+#include "wayword/textspot/placement_check.h"
 #include "wayword/textspot/text_spotter.h"
 
 namespace wayword::app {
@@ -434,9 +438,15 @@ int trainCommand(const std::vector<std::string> &args)
 	const long maxFrames = static_cast<long>(*limit);
 	const int cap = static_cast<int>(*perWord);
 	const auto &rgb = dataset->rgb();
+	long refused = 0;
 #ifdef WAYWORD_HAVE_PIPELINE
-	/* Windows are learned as the pipeline decodes them: rectified onto their wall from the depth frame. */
-	pipeline::ReplayRectifier walls(*dataset, !line->has("no-rectify"));
+	/*
+	 * Windows are learned as the pipeline decodes them: rectified onto their wall from
+	 * the depth frame, or onto the head-on wall the pipeline assumes where it shows none.
+	 */
+	textspot::RectifierConfig wallConfig;
+	wallConfig.assumed_walls = {0.0f};
+	pipeline::ReplayRectifier walls(*dataset, !line->has("no-rectify"), wallConfig);
 #endif
 	for (std::size_t i = 0; i < rgb.size() && frames < maxFrames; i += static_cast<std::size_t>(*every)) {
 		const cv::Mat gray = cv::imread(dataset->imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
@@ -462,19 +472,35 @@ int trainCommand(const std::vector<std::string> &args)
 					continue;
 				bool rectified = false;
 #ifdef WAYWORD_HAVE_PIPELINE
-				const cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
+				cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
+				if (!rectified && wall && wall->assumedWalls() > 0)
+					rectified = wall->rectifyAssumed(gray, p, 0, crop);
+				/* Only where the word was placed over the whole true word: a model of part of it reads parts. */
+				const auto coversTrueWord = [&](float from, float to) {
+					std::array<double, 8> placed{};
+					const float x[4] = {from, to, to, from}, y[4] = {0.125f, 0.125f, 0.875f, 0.875f};
+					for (int c = 0; c < 4; ++c) {
+						float u = 0.0f, v = 0.0f;
+						wall->toImage(x[c] * static_cast<float>(crop.cols), y[c] * static_cast<float>(crop.rows), u, v);
+						placed[2 * static_cast<std::size_t>(c)] = u, placed[2 * static_cast<std::size_t>(c) + 1] = v;
+					}
+					return textspot::placementCoversWord(placed, words[w].quad);
+				};
+				const std::function<bool(float, float)> keep = rectified ? std::function<bool(float, float)>(coversTrueWord) : nullptr;
 #else
 				const cv::Mat crop = gray(cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
 							  cv::Rect(0, 0, gray.cols, gray.rows));
+				const std::function<bool(float, float)> keep;
 #endif
-				if (trained.learn(crop, static_cast<int>(index), rectified))
-					++learned[index];
+				const Status learnt = trained.learn(crop, static_cast<int>(index), rectified, keep);
+				learned[index] += learnt.isOk();
+				refused += learnt.code() == StatusCode::kFailedPrecondition;
 			}
 		}
 		if (frames % 20 == 0)
 			std::fprintf(stderr, "\rtrain: frame %ld, %d models learned", frames, std::accumulate(learned.begin(), learned.end(), 0));
 	}
-	Status saved = trained.saveModels(*line->value("out"));
+	Status saved = trained.saveModels(*line->value("out"), true); /* the rendered ones every decoder renders itself */
 	if (!saved) {
 		std::fprintf(stderr, "\nwayword train: %s\n", saved.toString().c_str());
 		return 1;
@@ -483,8 +509,9 @@ int trainCommand(const std::vector<std::string> &args)
 	int none = 0;
 	for (std::size_t w = 0; w < lexicon.size(); ++w)
 		none += learned[w] == 0;
-	std::printf("train: %ld frames, %d models learned (%d lexicon words without any), written to %s\n", frames,
-		    std::accumulate(learned.begin(), learned.end(), 0), none, line->value("out")->c_str());
+	std::printf("train: %ld frames, %d models learned (%d lexicon words without any; %ld windows refused: the word placed "
+		    "over part of the true word), written to %s\n",
+		    frames, std::accumulate(learned.begin(), learned.end(), 0), none, refused, line->value("out")->c_str());
 	return 0;
 }
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -521,6 +522,45 @@ TEST(JunctionDecoder, AnOtherWordWithinTheMarginRefusesTheWord)
 	const Decoded beyond = decodeWithMargin(std::max(0.0f, own - other - 0.01f));
 	EXPECT_EQ(beyond.word, 0) << "score " << beyond.score;
 	EXPECT_FALSE(beyond.other_word);
+}
+
+TEST(JunctionDecoder, ATrainerSeesWhereASearchedWordIsPlacedAndMayRefuseIt)
+{
+	JunctionDecoder decoder(kLexicon);
+	const cv::Mat crop = onPlate(render("SCORE", cv::FONT_HERSHEY_DUPLEX, 3));
+	const int score = 1, before = decoder.modelCount(score);
+	float seenFrom = -1.0f, seenTo = -1.0f;
+	const Status refused = decoder.learn(crop, score, true, [&](float from, float to) {
+		seenFrom = from, seenTo = to;
+		return false;
+	});
+	EXPECT_EQ(refused.code(), StatusCode::kFailedPrecondition) << refused.toString();
+	EXPECT_EQ(decoder.modelCount(score), before) << "a refused place adds no model";
+	/* The plate pads the word by 24 columns a side: the place is the word, inside the crop. */
+	EXPECT_GT(seenFrom, 0.02f);
+	EXPECT_LT(seenTo, 0.98f);
+	EXPECT_GT(seenTo - seenFrom, 0.6f);
+	ASSERT_TRUE(decoder.learn(crop, score, true, [](float, float) { return true; }));
+	EXPECT_EQ(decoder.modelCount(score), before + 1);
+}
+
+TEST(JunctionDecoder, SavesTheLearnedModelsAloneWhenAsked)
+{
+	JunctionDecoder decoder(kLexicon);
+	const int rendered = decoder.modelCount(0);
+	ASSERT_TRUE(decoder.learn(render("FOUR", cv::FONT_HERSHEY_DUPLEX, 3), 0));
+	const std::string path = ::testing::TempDir() + "/learned_only.txt";
+	ASSERT_TRUE(decoder.saveModels(path, true));
+	JunctionDecoder loaded(kLexicon);
+	ASSERT_TRUE(loaded.loadModels(path));
+	/* Its own rendered models, and the one learned: the rendered ones are not doubled. */
+	EXPECT_EQ(loaded.modelCount(0), rendered + 1);
+	EXPECT_EQ(loaded.modelCount(1), decoder.modelCount(1));
+	ASSERT_TRUE(decoder.saveModels(path));
+	JunctionDecoder all(kLexicon);
+	ASSERT_TRUE(all.loadModels(path));
+	EXPECT_EQ(all.modelCount(0), 2 * rendered + 1);
+	std::remove(path.c_str());
 }
 
 } /* namespace */

@@ -108,8 +108,11 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 				continuesLeft_[w] = continuesLeft_[w] || at > 0;
 				continuesRight_[w] = continuesRight_[w] || at + words_[w].size() < words_[v].size();
 			}
-	for (std::size_t w = 0; w < words_.size(); ++w)
+	renderedModels_.resize(words_.size());
+	for (std::size_t w = 0; w < words_.size(); ++w) {
 		learnRendered(static_cast<int>(w));
+		renderedModels_[w] = models_[w].size();
+	}
 }
 
 bool JunctionDecoder::load(const cv::Mat &input)
@@ -422,7 +425,7 @@ void JunctionDecoder::learnRendered(int word)
 		faces_.push_back("hershey");
 }
 
-Status JunctionDecoder::learn(const cv::Mat &crop, int word, bool search)
+Status JunctionDecoder::learn(const cv::Mat &crop, int word, bool search, const std::function<bool(float from, float to)> &keep)
 {
 	if (word < 0 || static_cast<std::size_t>(word) >= words_.size())
 		return makeError(StatusCode::kInvalidArgument, "junction decoder: word ", word, " is not in the lexicon");
@@ -441,6 +444,8 @@ Status JunctionDecoder::learn(const cv::Mat &crop, int word, bool search)
 		int from = 0, to = width_;
 		if (!placeWord(word, from, to))
 			return makeError(StatusCode::kInvalidArgument, "junction decoder: no place for '", words_[static_cast<std::size_t>(word)], "' in the crop");
+		if (keep && !keep(static_cast<float>(from) / static_cast<float>(width_), static_cast<float>(to) / static_cast<float>(width_)))
+			return makeError(StatusCode::kFailedPrecondition, "junction decoder: '", words_[static_cast<std::size_t>(word)], "' placed where the trainer refused it");
 		models.emplace_back(std::max<std::size_t>(1, words_[static_cast<std::size_t>(word)].size()) * kCellFeatures);
 		describeRange(word, from, to, models.back().data());
 	} else {
@@ -457,16 +462,18 @@ void JunctionDecoder::clearModels()
 		models.clear();
 	for (auto &mean : means_)
 		mean.clear();
+	std::fill(renderedModels_.begin(), renderedModels_.end(), 0);
 }
 
-Status JunctionDecoder::saveModels(const std::string &path) const
+Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) const
 {
 	std::FILE *out = std::fopen(path.c_str(), "w");
 	if (!out)
 		return makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 	std::fprintf(out, "%s: WORD n v1 .. vn (n = letters x %d)\n", kModelsHeader, kCellFeatures);
 	for (std::size_t w = 0; w < words_.size(); ++w)
-		for (const Descriptor &d : models_[w]) {
+		for (std::size_t m = learnedOnly ? renderedModels_[w] : 0; m < models_[w].size(); ++m) {
+			const Descriptor &d = models_[w][m];
 			std::string text = words_[w];
 			std::replace(text.begin(), text.end(), ' ', '_');
 			std::fprintf(out, "%s %zu", text.c_str(), d.size());

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -156,16 +157,21 @@ public:
 	/*
 	 * Adds a model of `word` (lexicon index) from a labelled grey crop. With `search`
 	 * the crop may hold more than the word (a rectified, widened window): the model
-	 * is taken where the word's present models fit it best.
+	 * is taken where the word's present models fit it best. `keep`, when given, sees
+	 * that place (fractions of the crop's width, from and to) and may refuse it: a
+	 * trainer that knows where the word truly is refuses a place that cuts it, or the
+	 * model would teach the decoder to read part of a word as the whole (FOUR on a
+	 * FOU the frame's edge cuts). A refused place is kFailedPrecondition.
 	 */
-	Status learn(const cv::Mat &crop, int word, bool search = false);
+	Status learn(const cv::Mat &crop, int word, bool search = false, const std::function<bool(float from, float to)> &keep = {});
 	/*
-	 * Writes every model to a text file (a header, then 'WORD n v1 .. vn' per model),
+	 * Writes every model to a text file (a header, then 'WORD n v1 .. vn' per model;
+	 * with learnedOnly, not those rendered at construction, which any decoder renders),
 	 * and reads such a file back, adding its models to those there are. Reading
 	 * checks each line: a word not in the lexicon, a length that does not fit the
 	 * word, a non-finite value is an error naming the file and line.
 	 */
-	Status saveModels(const std::string &path) const;
+	Status saveModels(const std::string &path, bool learnedOnly = false) const;
 	Status loadModels(const std::string &path);
 	/* Drops every model (e.g. the rendered ones, before loading learned ones). */
 	void clearModels();
@@ -259,6 +265,7 @@ private:
 	DecoderConfig config_;
 	JunctionEncoder encoder_;
 	std::vector<std::vector<Descriptor>> models_;
+	std::vector<std::size_t> renderedModels_; /* per word: how many of its first models were rendered at construction */
 	cv::Mat gray_, normalized_, binary_, core_; /* core_: the strokes' cores of the prepared crop (config.letter_core) */
 	double otsu_ = 0.0;    /* Otsu's threshold of the prepared crop */
 	bool darkInk_ = false; /* its ink is darker than its background */
