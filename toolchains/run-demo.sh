@@ -3,9 +3,12 @@
 # the default preset into build/, and runs Wayword's main job on its embedded
 # default: the simulated office walk (9 traverses of a 20 m x 12 m corridor loop with
 # the 25 lexicon signs). The session is rendered once into build/sessions/ and
-# reused by later runs; then the job runs text-SLAM on the session (`wayword run`,
-# decoder models rendered from TrueType faces, word windows rectified onto their wall
-# from the depth frames) and shows where the report and the pictures are.
+# reused by later runs, and so is a shorter walk of another building with the same
+# signs (seed 2: other fonts, sizes and plates), from which `wayword train` learns the
+# junction decoder's models once. Then the job runs text-SLAM on the session (`wayword
+# run`, decoder models rendered from TrueType faces and learned on the other walk, word
+# windows rectified onto their wall from the depth frames) and shows where the report
+# and the pictures are.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,9 +28,24 @@ else
   build/bin/wayword sim --out "$session" --seed 1
   echo "$fingerprint" > "$stamp"
 fi
+
+training=build/sessions/training-seed2
+models=build/models/junction-seed2.txt
+trained="build/models/.junction-seed2-complete"
+if [[ -f "$trained" && -f "$models" && "$(cat "$trained")" == "$fingerprint" ]]; then
+  echo "+ reusing the decoder models learned on $training: $models"
+else
+  rm -rf "$training"
+  mkdir -p build/models
+  echo "+ build/bin/wayword sim --out $training --seed 2 --duration 120     (about a minute, once)"
+  build/bin/wayword sim --out "$training" --seed 2 --duration 120
+  echo "+ build/bin/wayword train $training --out $models     (about a minute, once)"
+  build/bin/wayword train "$training" --out "$models"
+  echo "$fingerprint" > "$trained"
+fi
 echo
-echo "+ build/bin/wayword run $session --out build/run-default     (about 3 minutes)"
-build/bin/wayword run "$session" --out build/run-default
+echo "+ build/bin/wayword run $session --out build/run-default --models $models     (about 3 minutes)"
+build/bin/wayword run "$session" --out build/run-default --models "$models"
 echo
 cat build/run-default/report.txt
 echo

@@ -327,6 +327,7 @@ int runCommand(const std::vector<std::string> &args)
 		{"proposals_dropped_detections", run.spotter().dropped()},
 		{"words_cut_by_frame", run.spotter().cutByFrame()}, {"words_inside_longer", run.spotter().insideLonger()},
 		{"words_occluded", run.spotter().occluded()}, {"readings_refused_letter_count", run.spotter().decoder().refusedByLetterCount()},
+		{"readings_refused_counter_example", run.spotter().decoder().refusedByCounterExample()},
 		{"keyframes", ms.keyframes}, {"observations", ms.observations}, {"observations_without_point", ms.observations_without_point},
 		{"observations_unknown_frame", ms.observations_unknown_frame}, {"measurements", ms.measurements},
 		{"loop_closures", ms.loop_closures}, {"rejected_associations", ms.rejected_associations},

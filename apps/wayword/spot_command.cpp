@@ -285,6 +285,7 @@ int spotCommand(const std::vector<std::string> &args)
 		     static_cast<unsigned long long>(spotter.insideLonger()));
 	std::fprintf(stats, "  \"words_occluded\": %llu,\n  \"readings_refused_letter_count\": %llu,\n", static_cast<unsigned long long>(spotter.occluded()),
 		     static_cast<unsigned long long>(spotter.decoder().refusedByLetterCount()));
+	std::fprintf(stats, "  \"readings_refused_counter_example\": %llu,\n", static_cast<unsigned long long>(spotter.decoder().refusedByCounterExample()));
 	std::fprintf(stats, "  \"stages\": {\n");
 	writeStageTiming(stats, spotter.junctionTimer(), ",");
 	writeStageTiming(stats, spotter.proposalTimer(), ",");
@@ -378,8 +379,24 @@ const std::vector<OptionSpec> kTrainOptions = {
 	{"per-word", "N", "models learned per lexicon word at most (default 48)"},
 	{"no-rendered", nullptr, "leave out the models rendered from TrueType faces"},
 	{"no-rectify", nullptr, "learn the windows as they are, not rectified onto their wall (for spotter.rectify 0)"},
+	{"no-counter-examples", nullptr, "skip the second pass, which learns the walk's false readings as counter-examples"},
 	{"help", nullptr, "show this help"},
 };
+
+#ifdef WAYWORD_HAVE_PIPELINE
+/* Columns [from, to) of a rectified crop (fractions of its width), at the text's three quarters of its height, in the image. */
+std::array<double, 8> placedInImage(const textspot::WallRectifier &wall, const cv::Mat &crop, float from, float to)
+{
+	std::array<double, 8> placed{};
+	const float x[4] = {from, to, to, from}, y[4] = {0.125f, 0.125f, 0.875f, 0.875f};
+	for (std::size_t c = 0; c < 4; ++c) {
+		float u = 0.0f, v = 0.0f;
+		wall.toImage(x[c] * static_cast<float>(crop.cols), y[c] * static_cast<float>(crop.rows), u, v);
+		placed[2 * c] = u, placed[2 * c + 1] = v;
+	}
+	return placed;
+}
+#endif
 
 float overlap(const textspot::Proposal &p, const std::array<double, 8> &q)
 {
@@ -398,13 +415,16 @@ float overlap(const textspot::Proposal &p, const std::array<double, 8> &q)
 
 int trainCommand(const std::vector<std::string> &args)
 {
-	static const char *kUsage = "SESSION_DIR --out MODELS [--every K] [--frames N] [--per-word N]";
+	static const char *kUsage = "SESSION_DIR --out MODELS [--every K] [--frames N] [--per-word N] [--no-counter-examples]";
 	static const char *kDescription =
 		"Learns junction-decoder models from a session with ground truth (words.txt), e.g. a\n"
 		"simulated walk: every word window the spotter proposes over a true word (overlap at\n"
 		"least a half) becomes a model of that word, so the decoder knows words as its own\n"
-		"proposals cut them, loose edges, blur and perspective included. Train on another\n"
-		"session than the one you evaluate on.";
+		"proposals cut them, loose edges, blur and perspective included, where the word\n"
+		"was placed over the whole true word. A second pass reads the walk again with those\n"
+		"models: what they read where the true words hold no such word (a sign not in the\n"
+		"lexicon, a word the frame cuts) is learned as a counter-example of the word read.\n"
+		"Train on another session than the one you evaluate on.";
 	int exitCode = 0;
 	const std::optional<CommandLine> line = parseCommand({"train", kUsage, kDescription, kTrainOptions}, args, exitCode);
 	if (!line)
@@ -428,6 +448,14 @@ int trainCommand(const std::vector<std::string> &args)
 	textspot::TextSpotter spotter(lexicon);
 	textspot::DecoderConfig config;
 	config.max_models_per_word = 1 << 20;
+	/*
+	 * The second pass mines false readings a little below the acceptance of runs with
+	 * learned models (config/trained-models.yaml: 0.90, 0.96 up to four letters), so
+	 * that readings just under it are counter-examples too. Learning ignores these.
+	 */
+	config.accept_score = 0.86f;
+	config.short_word_score = 0.94f;
+	config.short_word_letters = 4;
 	textspot::JunctionDecoder trained(lexicon, config);
 	if (line->has("no-rendered"))
 		trained.clearModels();
@@ -477,14 +505,7 @@ int trainCommand(const std::vector<std::string> &args)
 					rectified = wall->rectifyAssumed(gray, p, 0, crop);
 				/* Only where the word was placed over the whole true word: a model of part of it reads parts. */
 				const auto coversTrueWord = [&](float from, float to) {
-					std::array<double, 8> placed{};
-					const float x[4] = {from, to, to, from}, y[4] = {0.125f, 0.125f, 0.875f, 0.875f};
-					for (int c = 0; c < 4; ++c) {
-						float u = 0.0f, v = 0.0f;
-						wall->toImage(x[c] * static_cast<float>(crop.cols), y[c] * static_cast<float>(crop.rows), u, v);
-						placed[2 * static_cast<std::size_t>(c)] = u, placed[2 * static_cast<std::size_t>(c) + 1] = v;
-					}
-					return textspot::placementCoversWord(placed, words[w].quad);
+					return textspot::placementCoversWord(placedInImage(*wall, crop, from, to), words[w].quad);
 				};
 				const std::function<bool(float, float)> keep = rectified ? std::function<bool(float, float)>(coversTrueWord) : nullptr;
 #else
@@ -500,6 +521,51 @@ int trainCommand(const std::vector<std::string> &args)
 		if (frames % 20 == 0)
 			std::fprintf(stderr, "\rtrain: frame %ld, %d models learned", frames, std::accumulate(learned.begin(), learned.end(), 0));
 	}
+	long counterExamples = 0;
+#ifdef WAYWORD_HAVE_PIPELINE
+	/*
+	 * Second pass, with the models just learned: every searched window the decoder now
+	 * accepts where the true words hold no such word (a sign not in the lexicon, a
+	 * word the frame or a nearer surface cuts) becomes a counter-example of the word it
+	 * read. Learned models lift those readings as much as the true ones.
+	 */
+	if (!line->has("no-counter-examples") && !line->has("no-rectify")) {
+		pipeline::ReplayRectifier again(*dataset, true, wallConfig);
+		std::vector<int> counted(lexicon.size(), 0);
+		nextWord = 0;
+		long pass = 0;
+		for (std::size_t i = 0; i < rgb.size() && pass < maxFrames; i += static_cast<std::size_t>(*every)) {
+			const cv::Mat gray = cv::imread(dataset->imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
+			textspot::WallRectifier *wall = again.at(rgb[i].timestamp);
+			if (gray.empty() || !wall || !spotter.spot(gray, wall))
+				continue;
+			++pass;
+			while (nextWord < words.size() && words[nextWord].timestamp < rgb[i].timestamp)
+				++nextWord;
+			for (const textspot::Proposal &p : spotter.proposer().proposals()) {
+				bool rectified = false;
+				cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
+				if (!rectified && wall->assumedWalls() > 0)
+					rectified = wall->rectifyAssumed(gray, p, 0, crop);
+				if (!rectified)
+					continue;
+				const textspot::Decoded d = trained.decode(crop, true);
+				if (d.word < 0 || counted[static_cast<std::size_t>(d.word)] >= cap)
+					continue;
+				const std::array<double, 8> placed = placedInImage(*wall, crop, d.from, d.to);
+				bool there = false;
+				for (std::size_t w = nextWord; w < words.size() && words[w].timestamp == rgb[i].timestamp && !there; ++w)
+					there = words[w].text == lexicon[static_cast<std::size_t>(d.word)] && textspot::boxOverlap(placed, words[w].quad) >= 0.3;
+				if (!there && trained.learnCounterExample(crop, d.word)) {
+					++counted[static_cast<std::size_t>(d.word)];
+					++counterExamples;
+				}
+			}
+			if (pass % 20 == 0)
+				std::fprintf(stderr, "\rtrain: counter-examples, frame %ld, %ld learned   ", pass, counterExamples);
+		}
+	}
+#endif
 	Status saved = trained.saveModels(*line->value("out"), true); /* the rendered ones every decoder renders itself */
 	if (!saved) {
 		std::fprintf(stderr, "\nwayword train: %s\n", saved.toString().c_str());
@@ -510,8 +576,8 @@ int trainCommand(const std::vector<std::string> &args)
 	for (std::size_t w = 0; w < lexicon.size(); ++w)
 		none += learned[w] == 0;
 	std::printf("train: %ld frames, %d models learned (%d lexicon words without any; %ld windows refused: the word placed "
-		    "over part of the true word), written to %s\n",
-		    frames, std::accumulate(learned.begin(), learned.end(), 0), none, refused, line->value("out")->c_str());
+		    "over part of the true word), %ld counter-examples, written to %s\n",
+		    frames, std::accumulate(learned.begin(), learned.end(), 0), none, refused, counterExamples, line->value("out")->c_str());
 	return 0;
 }
 

@@ -53,7 +53,7 @@ Proposal boundsOf(const Detection &d)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--occluder-gap M] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--occluder-gap M] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -104,6 +104,7 @@ int main(int argc, char **argv)
 		else if (key == "--letter-core") config.decoder.letter_core = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--column-polarity") config.decoder.column_polarity = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--score-on-ink") config.decoder.score_on_ink = std::atoi(argv[i + 1]) != 0;
+		else if (key == "--counter-examples") config.decoder.counter_examples = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--occluder-gap") config.occluder_gap = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--proposals") {
 			if (!parseProposalSource(argv[i + 1], config.source)) {
@@ -179,6 +180,8 @@ int main(int argc, char **argv)
 	const JunctionDetector &detector = spotter.junctions();
 	const WordProposer &proposer = spotter.proposer();
 	int detections = 0, correctDetections = 0, wordTruths = 0, wordsFound = 0, readableTruths = 0, readableFound = 0;
+	/* Per width-shown bin (tenths; the last holds 1.0 and more): true words >= 24 px, and those the spotter read. */
+	int shownWords[11] = {}, shownRead[11] = {};
 	std::vector<double> centreAcross, centreUp;
 	std::vector<double> nJunctions, nProposals, nWindows, nCandidates, nKeypoints;
 	std::vector<double> nRegionPixels, nRegions, nLetters, nRegionProposals, nPriorNormals;
@@ -251,6 +254,9 @@ int main(int argc, char **argv)
 				read = read || (t.text == lexicon[static_cast<std::size_t>(d.word)] && iou(box, t) >= 0.5f);
 			}
 			wordsFound += read;
+			const int bin = std::clamp(static_cast<int>(session.widthShown(t) * 10.0f), 0, 10);
+			++shownWords[bin];
+			shownRead[bin] += read;
 			if (session.widthShown(t) >= 0.5f) {
 				++readableTruths;
 				readableFound += read;
@@ -404,12 +410,19 @@ int main(int argc, char **argv)
 	std::printf("words read but not accepted: %llu within the frame margin, %llu inside a longer word read there, %llu where a nearer surface hides a longer word's end\n",
 		    static_cast<unsigned long long>(spotter.cutByFrame()), static_cast<unsigned long long>(spotter.insideLonger()),
 		    static_cast<unsigned long long>(spotter.occluded()));
+	std::printf("readings refused in the decoder: %llu holding more letters than their word, %llu nearer a counter-example than their word's models\n",
+		    static_cast<unsigned long long>(spotter.decoder().refusedByLetterCount()),
+		    static_cast<unsigned long long>(spotter.decoder().refusedByCounterExample()));
 	std::printf("end to end: precision %d / %d = %.3f, recall (words >= 24 px) %d / %d = %.3f\n", correctDetections, detections,
 		    detections ? static_cast<double>(correctDetections) / detections : 0.0, wordsFound, wordTruths,
 		    wordTruths ? static_cast<double>(wordsFound) / wordTruths : 0.0);
 	std::printf("right detections' centres off their word's: median %+.3f of its width across, %+.3f of its height up\n", median(centreAcross), median(centreUp));
 	std::printf("recall of words >= 24 px seen at >= half their width (at most 60 degrees off): %d / %d = %.3f\n", readableFound,
 		    readableTruths, readableTruths ? static_cast<double>(readableFound) / readableTruths : 0.0);
+	std::printf("| width shown (foreshortening) | true words >= 24 px | read by the spotter |\n|---|---|---|\n");
+	for (int b = 0; b <= 10; ++b)
+		if (shownWords[b])
+			std::printf("| %.1f-%.1f | %d | %.2f |\n", b / 10.0, (b + 1) / 10.0, shownWords[b], static_cast<double>(shownRead[b]) / shownWords[b]);
 	if (oracle) {
 		std::printf("| width shown | true words >= 24 px | read from their box | read from their rectified quad |\n|---|---|---|---|\n");
 		for (int b = 0; b <= 10; ++b)

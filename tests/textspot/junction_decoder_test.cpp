@@ -481,6 +481,8 @@ TEST(JunctionDecoder, SearchedDecodeAllocatesNothing)
 	for (const char *text : {"SEVEN", "YEARS", "STAIRS", "AGO"})
 		crops.push_back(onPlate(render(text, cv::FONT_HERSHEY_DUPLEX, 3)));
 	crops.push_back(besideWall("SEVEN", true)); /* the polarity by solid columns too */
+	/* And the counter-examples' check, which runs on every word about to be accepted. */
+	ASSERT_TRUE(decoder.learnCounterExample(onPlate(render("SEVEN", cv::FONT_HERSHEY_DUPLEX, 5)), 0));
 	for (const cv::Mat &crop : crops)
 		(void)decoder.decode(crop, true);
 	int accepted = 0;
@@ -542,6 +544,42 @@ TEST(JunctionDecoder, ATrainerSeesWhereASearchedWordIsPlacedAndMayRefuseIt)
 	EXPECT_GT(seenTo - seenFrom, 0.6f);
 	ASSERT_TRUE(decoder.learn(crop, score, true, [](float, float) { return true; }));
 	EXPECT_EQ(decoder.modelCount(score), before + 1);
+}
+
+TEST(JunctionDecoder, ACounterExampleRefusesWhatItIsNearestTo)
+{
+	/* YEARN is no lexicon word: a decoder of YEARS alone reads its sign as YEARS. */
+	DecoderConfig config;
+	config.accept_score = 0.5f;
+	JunctionDecoder decoder({"YEARS", "AGO"}, config);
+	learnHersheyOnly(decoder, {"YEARS", "AGO"});
+	const cv::Mat yearn = onPlate(render("YEARN", cv::FONT_HERSHEY_DUPLEX, 3)), years = onPlate(render("YEARS", cv::FONT_HERSHEY_DUPLEX, 3));
+	ASSERT_EQ(decoder.decode(yearn, true).word, 0) << "the premise: YEARN reads as YEARS";
+	ASSERT_EQ(decoder.decode(years, true).word, 0);
+	/* Learned from another rendering of the false reading (its thickness differs). */
+	ASSERT_TRUE(decoder.learnCounterExample(onPlate(render("YEARN", cv::FONT_HERSHEY_DUPLEX, 4)), 0));
+	EXPECT_EQ(decoder.counterExampleCount(0), 1);
+	const Decoded refused = decoder.decode(yearn, true);
+	EXPECT_EQ(refused.word, -1);
+	EXPECT_TRUE(refused.counter_example);
+	EXPECT_EQ(decoder.refusedByCounterExample(), 1u);
+	/* The true word is still nearer its models than the counter-example. */
+	EXPECT_EQ(decoder.decode(years, true).word, 0);
+	/* Switched off, the counter-example is kept but unused. */
+	config.counter_examples = false;
+	JunctionDecoder off({"YEARS", "AGO"}, config);
+	learnHersheyOnly(off, {"YEARS", "AGO"});
+	ASSERT_TRUE(off.learnCounterExample(onPlate(render("YEARN", cv::FONT_HERSHEY_DUPLEX, 4)), 0));
+	EXPECT_EQ(off.decode(yearn, true).word, 0);
+	/* Counter-examples round-trip through the models file ('!WORD'), and only of lexicon words. */
+	const std::string path = ::testing::TempDir() + "/counter.txt";
+	ASSERT_TRUE(decoder.saveModels(path, true));
+	JunctionDecoder loaded({"YEARS", "AGO"}, config);
+	ASSERT_TRUE(loaded.loadModels(path));
+	EXPECT_EQ(loaded.counterExampleCount(0), 1);
+	EXPECT_EQ(loaded.counterExampleCount(1), 0);
+	EXPECT_FALSE(decoder.learnCounterExample(yearn, 2).isOk()) << "not a lexicon word";
+	std::remove(path.c_str());
 }
 
 TEST(JunctionDecoder, SavesTheLearnedModelsAloneWhenAsked)

@@ -43,5 +43,13 @@ TEST(PlacementCheck, TakesPerspectiveQuadsInAnyCornerOrder)
 	EXPECT_TRUE(placementCoversWord(reversed, word));
 }
 
+TEST(PlacementCheck, BoxOverlapIsIntersectionOverUnion)
+{
+	EXPECT_DOUBLE_EQ(boxOverlap(box(0, 0, 10, 10), box(0, 0, 10, 10)), 1.0);
+	EXPECT_DOUBLE_EQ(boxOverlap(box(0, 0, 10, 10), box(5, 0, 15, 10)), 50.0 / 150.0);
+	EXPECT_DOUBLE_EQ(boxOverlap(box(0, 0, 10, 10), box(10, 0, 20, 10)), 0.0) << "touching";
+	EXPECT_DOUBLE_EQ(boxOverlap(box(0, 0, 10, 10), box(30, 30, 40, 40)), 0.0);
+}
+
 } /* namespace */
 } /* namespace wayword::textspot */

@@ -109,6 +109,7 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 				continuesRight_[w] = continuesRight_[w] || at + words_[w].size() < words_[v].size();
 			}
 	renderedModels_.resize(words_.size());
+	counterExamples_.resize(words_.size());
 	for (std::size_t w = 0; w < words_.size(); ++w) {
 		learnRendered(static_cast<int>(w));
 		renderedModels_[w] = models_[w].size();
@@ -456,6 +457,26 @@ Status JunctionDecoder::learn(const cv::Mat &crop, int word, bool search, const 
 	return Status::ok();
 }
 
+Status JunctionDecoder::learnCounterExample(const cv::Mat &crop, int word)
+{
+	if (word < 0 || static_cast<std::size_t>(word) >= lexicon_.size())
+		return makeError(StatusCode::kInvalidArgument, "junction decoder: word ", word, " is not in the lexicon");
+	if (!load(crop))
+		return makeError(StatusCode::kInvalidArgument, "junction decoder: crop too small to learn from");
+	auto &counter = counterExamples_[static_cast<std::size_t>(word)];
+	if (static_cast<int>(counter.size()) >= config_.max_models_per_word)
+		return makeError(StatusCode::kResourceExhausted, "junction decoder: '", words_[static_cast<std::size_t>(word)], "' has ",
+				 config_.max_models_per_word, " counter-examples already (max_models_per_word)");
+	prepareAt(nativeWidth_);
+	int from = 0, to = width_;
+	if (!placeWord(word, from, to))
+		return makeError(StatusCode::kInvalidArgument, "junction decoder: no place for '", words_[static_cast<std::size_t>(word)], "' in the crop");
+	counter.emplace_back(std::max<std::size_t>(1, words_[static_cast<std::size_t>(word)].size()) * kCellFeatures);
+	describeRange(word, from, to, counter.back().data());
+	normalise(counter.back());
+	return Status::ok();
+}
+
 void JunctionDecoder::clearModels()
 {
 	for (auto &models : models_)
@@ -463,6 +484,8 @@ void JunctionDecoder::clearModels()
 	for (auto &mean : means_)
 		mean.clear();
 	std::fill(renderedModels_.begin(), renderedModels_.end(), 0);
+	for (auto &counter : counterExamples_)
+		counter.clear();
 }
 
 Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) const
@@ -471,16 +494,21 @@ Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) co
 	if (!out)
 		return makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 	std::fprintf(out, "%s: WORD n v1 .. vn (n = letters x %d)\n", kModelsHeader, kCellFeatures);
+	/* One line a descriptor; spaces in a word become '_', a counter-example's word is prefixed with '!'. */
+	const auto write = [&](const char *prefix, std::size_t w, const Descriptor &d) {
+		std::string text = words_[w];
+		std::replace(text.begin(), text.end(), ' ', '_');
+		std::fprintf(out, "%s%s %zu", prefix, text.c_str(), d.size());
+		for (const float v : d)
+			std::fprintf(out, " %.4g", static_cast<double>(v));
+		std::fprintf(out, "\n");
+	};
 	for (std::size_t w = 0; w < words_.size(); ++w)
-		for (std::size_t m = learnedOnly ? renderedModels_[w] : 0; m < models_[w].size(); ++m) {
-			const Descriptor &d = models_[w][m];
-			std::string text = words_[w];
-			std::replace(text.begin(), text.end(), ' ', '_');
-			std::fprintf(out, "%s %zu", text.c_str(), d.size());
-			for (const float v : d)
-				std::fprintf(out, " %.4g", static_cast<double>(v));
-			std::fprintf(out, "\n");
-		}
+		for (std::size_t m = learnedOnly ? renderedModels_[w] : 0; m < models_[w].size(); ++m)
+			write("", w, models_[w][m]);
+	for (std::size_t w = 0; w < words_.size(); ++w)
+		for (const Descriptor &d : counterExamples_[w])
+			write("!", w, d);
 	return std::fclose(out) == 0 ? Status::ok() : makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 }
 
@@ -502,6 +530,10 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		std::size_t n = 0;
 		if (!(fields >> text >> n))
 			return makeError(StatusCode::kParseError, path, ":", number, ": expected 'WORD n v1 .. vn'");
+		/* '!WORD': a counter-example of the word. */
+		const bool counter = !text.empty() && text[0] == '!';
+		if (counter)
+			text.erase(0, 1);
 		std::replace(text.begin(), text.end(), '_', ' ');
 		const int index = wordIndex(text);
 		if (index < 0)
@@ -514,9 +546,12 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		for (float &v : d)
 			if (!(fields >> v) || !std::isfinite(v))
 				return makeError(StatusCode::kParseError, path, ":", number, ": expected ", n, " finite numbers");
+		if (counter && word >= lexicon_.size())
+			return makeError(StatusCode::kParseError, path, ":", number, ": a counter-example of '", text, "', which is not a lexicon word");
 		normalise(d);
-		if (static_cast<int>(models_[word].size()) < config_.max_models_per_word)
-			models_[word].push_back(std::move(d));
+		std::vector<Descriptor> &into = counter ? counterExamples_[word] : models_[word];
+		if (static_cast<int>(into.size()) < config_.max_models_per_word)
+			into.push_back(std::move(d));
 	}
 	for (std::size_t w = 0; w < words_.size(); ++w)
 		updateMean(static_cast<int>(w));
@@ -548,12 +583,17 @@ int JunctionDecoder::junctionsIn(int from, int to) const
 
 float JunctionDecoder::scoreScratch(std::size_t word) const
 {
+	return scoreScratch(word, models_[word]);
+}
+
+float JunctionDecoder::scoreScratch(std::size_t word, const std::vector<Descriptor> &models) const
+{
 	const std::size_t n = std::max<std::size_t>(1, words_[word].size()) * kCellFeatures;
 	const float norm = std::sqrt(dot(scratch_.data(), scratch_.data(), n));
 	if (norm <= 0.0f)
 		return -1.0f;
 	float bestDot = 0.0f;
-	for (const Descriptor &model : models_[word])
+	for (const Descriptor &model : models)
 		bestDot = std::max(bestDot, dot(scratch_.data(), model.data(), n));
 	return bestDot / norm;
 }
@@ -598,11 +638,12 @@ float JunctionDecoder::nominalWidth(int word) const
 	return static_cast<float>(config_.height) * (0.75f * aspect_[static_cast<std::size_t>(word)] + 0.25f);
 }
 
-float JunctionDecoder::searchedScore(int word, int from, int to)
+float JunctionDecoder::searchedScore(int word, int from, int to, const std::vector<Descriptor> *models)
 {
 	const std::size_t w = static_cast<std::size_t>(word);
+	const std::vector<Descriptor> &against = models ? *models : models_[w];
 	describeRange(word, from, to, scratch_.data());
-	float score = scoreScratch(w);
+	float score = scoreScratch(w, against);
 	/*
 	 * The placement's ends miss the word's by up to a step and a scale apart, so its
 	 * letter cells straddle letters. Scored again with the ends moved onto the word's
@@ -617,7 +658,7 @@ float JunctionDecoder::searchedScore(int word, int from, int to)
 		snapToInk(static_cast<int>(words_[w].size()), inkFrom, inkTo);
 		if ((inkFrom != from || inkTo != to) && inkTo - inkFrom >= minSpan && placementAllowed(word, inkFrom, inkTo - inkFrom)) {
 			describeRange(word, inkFrom, inkTo, scratch_.data());
-			score = std::max(score, scoreScratch(w));
+			score = std::max(score, scoreScratch(w, against));
 		}
 	}
 	return score;
@@ -822,6 +863,10 @@ Decoded JunctionDecoder::decodeSearching()
 	/* Read only when a lexicon word is about to be accepted: the other words cost nothing otherwise. */
 	if (result.word >= 0 && otherWordReadsBetter(best, true))
 		result.word = -1, result.other_word = true;
+	/* Nearer a crop read as the word where it was not than the word's models: not the word either. */
+	const std::vector<Descriptor> *counter = bestWord >= 0 ? &counterExamples_[static_cast<std::size_t>(bestWord)] : nullptr;
+	if (result.word >= 0 && config_.counter_examples && !counter->empty() && searchedScore(bestWord, bestFrom, bestTo, counter) >= best)
+		result.word = -1, result.counter_example = true, ++refusedByCounterExample_;
 	if (result.word >= 0 && config_.count_letters && holdsAnotherWord(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo))
 		result.word = -1, result.too_many_letters = true, ++refusedByLetterCount_;
 	if (bestWord >= 0)

@@ -16,19 +16,26 @@ std::pair<double, double> extent(const std::array<double, 8> &quad, std::size_t 
 
 } /* namespace */
 
+double boxOverlap(const std::array<double, 8> &a, const std::array<double, 8> &b)
+{
+	const auto [au0, au1] = extent(a, 0);
+	const auto [av0, av1] = extent(a, 1);
+	const auto [bu0, bu1] = extent(b, 0);
+	const auto [bv0, bv1] = extent(b, 1);
+	const double across = std::min(au1, bu1) - std::max(au0, bu0), up = std::min(av1, bv1) - std::max(av0, bv0);
+	if (across <= 0.0 || up <= 0.0)
+		return 0.0;
+	const double inter = across * up;
+	return inter / ((au1 - au0) * (av1 - av0) + (bu1 - bu0) * (bv1 - bv0) - inter);
+}
+
 bool placementCoversWord(const std::array<double, 8> &placed, const std::array<double, 8> &truth)
 {
 	const auto [pu0, pu1] = extent(placed, 0);
-	const auto [pv0, pv1] = extent(placed, 1);
 	const auto [tu0, tu1] = extent(truth, 0);
-	const auto [tv0, tv1] = extent(truth, 1);
-	const double across = std::min(pu1, tu1) - std::max(pu0, tu0), up = std::min(pv1, tv1) - std::max(pv0, tv0);
-	if (across <= 0.0 || up <= 0.0)
-		return false;
-	const double inter = across * up;
-	const double both = (pu1 - pu0) * (pv1 - pv0) + (tu1 - tu0) * (tv1 - tv0) - inter;
+	const double across = std::min(pu1, tu1) - std::max(pu0, tu0);
 	const double columns = std::max(pu1, tu1) - std::min(pu0, tu0);
-	return inter >= 0.5 * both && across >= 0.8 * columns;
+	return boxOverlap(placed, truth) >= 0.5 && across >= 0.8 * columns;
 }
 
 } /* namespace wayword::textspot */

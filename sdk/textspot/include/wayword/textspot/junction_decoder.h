@@ -95,6 +95,12 @@ struct DecoderConfig {
 	 */
 	bool score_on_ink = true;
 	/*
+	 * A searched word about to be accepted is refused where one of its counter-examples
+	 * (learnCounterExample: crops a trainer saw read as the word where it is not) fits
+	 * its placement at least as well as its models do. false: they are kept but unused.
+	 */
+	bool counter_examples = true;
+	/*
 	 * Other words of the site's signs that are not landmarks (EXIT, STAIRS, ...): their
 	 * models are rendered like the lexicon's, and a lexicon word about to be accepted
 	 * is refused when one of them reads better on the same crop, or within
@@ -132,6 +138,7 @@ struct Decoded {
 	float margin = 0.0f;  /* over the second-best word */
 	bool other_word = false; /* refused: one of config.other_words read better */
 	bool too_many_letters = false; /* refused: its placement holds more letters than the word (config.count_letters) */
+	bool counter_example = false;  /* refused: a counter-example of the word fits as well (config.counter_examples) */
 	/* Where the word was found along the crop (a searched decode), as fractions of its width; else 0 and 1. */
 	float from = 0.0f, to = 1.0f;
 };
@@ -165,8 +172,19 @@ public:
 	 */
 	Status learn(const cv::Mat &crop, int word, bool search = false, const std::function<bool(float from, float to)> &keep = {});
 	/*
+	 * Adds a counter-example of `word` (lexicon index): a searched crop that reads as
+	 * the word where the word is not, taken where the word's models place it. A
+	 * trainer learns these from its walk's false readings: signs not in the lexicon
+	 * (STAIRS read as YEARS, its serifs joined so no letter count tells them apart),
+	 * words cut by the frame or a nearer surface (FOU of FOUR). Models learned from
+	 * crops of the site lift such readings as much as true ones; a word nearest to a
+	 * counter-example is not accepted (config.counter_examples).
+	 */
+	Status learnCounterExample(const cv::Mat &crop, int word);
+	/*
 	 * Writes every model to a text file (a header, then 'WORD n v1 .. vn' per model;
-	 * with learnedOnly, not those rendered at construction, which any decoder renders),
+	 * with learnedOnly, not those rendered at construction, which any decoder renders;
+	 * counter-examples as '!WORD n v1 .. vn'),
 	 * and reads such a file back, adding its models to those there are. Reading
 	 * checks each line: a word not in the lexicon, a length that does not fit the
 	 * word, a non-finite value is an error naming the file and line.
@@ -191,6 +209,9 @@ public:
 	bool continuesBefore(int word) const { return continuesLeft_[static_cast<std::size_t>(word)]; }
 	bool continuesAfter(int word) const { return continuesRight_[static_cast<std::size_t>(word)]; }
 	int modelCount(int word) const { return static_cast<int>(models_[static_cast<std::size_t>(word)].size()); }
+	int counterExampleCount(int word) const { return static_cast<int>(counterExamples_[static_cast<std::size_t>(word)].size()); }
+	/* Searched readings refused because a counter-example of the word fit as well (config.counter_examples). */
+	std::uint64_t refusedByCounterExample() const { return refusedByCounterExample_; }
 	/* Searched readings refused because their placement held more letters than the word, or cut one (config.count_letters). */
 	std::uint64_t refusedByLetterCount() const { return refusedByLetterCount_; }
 	/* Faces the models were rendered in ("hershey" when TrueType was not available). */
@@ -236,11 +257,13 @@ private:
 	/* The word's width at the normalised height, the search's scale 1. */
 	float nominalWidth(int word) const;
 	/* The word's score at a placement, or with its ends on the word's ink where better (config.score_on_ink); -1: no junction. */
-	float searchedScore(int word, int from, int to);
+	float searchedScore(int word, int from, int to, const std::vector<Descriptor> *models = nullptr);
 	/* Junction pixels of the prepared crop in columns [from, to) (clamped). */
 	int junctionsIn(int from, int to) const;
 	/* The best cosine of the descriptor in scratch_ with the word's models; -1 when it holds no junction. */
 	float scoreScratch(std::size_t word) const;
+	/* The same against another set of descriptors of the word's layout (its counter-examples). */
+	float scoreScratch(std::size_t word, const std::vector<Descriptor> &models) const;
 	Decoded decodeSearching();
 	/* The placement [from, to) of a word of `letters` letters holds more letters, or cuts one (config.count_letters). */
 	bool holdsAnotherWord(int letters, int from, int to);
@@ -266,6 +289,7 @@ private:
 	JunctionEncoder encoder_;
 	std::vector<std::vector<Descriptor>> models_;
 	std::vector<std::size_t> renderedModels_; /* per word: how many of its first models were rendered at construction */
+	std::vector<std::vector<Descriptor>> counterExamples_; /* per lexicon word: crops read as it where it is not */
 	cv::Mat gray_, normalized_, binary_, core_; /* core_: the strokes' cores of the prepared crop (config.letter_core) */
 	double otsu_ = 0.0;    /* Otsu's threshold of the prepared crop */
 	bool darkInk_ = false; /* its ink is darker than its background */
@@ -289,6 +313,7 @@ private:
 	std::vector<double> columnAccumulator_;  /* kMaxCropWidth sums of the vertical pass */
 	LetterCounter letters_; /* sized for the normalised height and max_width */
 	std::uint64_t refusedByLetterCount_ = 0;
+	std::uint64_t refusedByCounterExample_ = 0;
 	int width_ = 0;
 };
 

@@ -17,4 +17,7 @@ namespace wayword::textspot {
  */
 bool placementCoversWord(const std::array<double, 8> &placed, const std::array<double, 8> &truth);
 
+/* The overlap (intersection over union, 0 to 1) of two quads' bounding boxes. */
+double boxOverlap(const std::array<double, 8> &a, const std::array<double, 8> &b);
+
 } /* namespace wayword::textspot */
