@@ -49,6 +49,7 @@ const std::vector<OptionSpec> kDecodeOptions = {
 	{"lexicon", "FILE", "the task lexicon (required)"},
 	{"decoder", "NAME", "junction (default) or tesseract (the paper's comparison; where libtesseract is)"},
 	{"learn", "LIST", "add models from labelled crops: lines 'CROP WORD', paths relative to LIST"},
+	{"models", "FILE", "add junction-decoder models (and counter-examples) from a file `wayword train` wrote"},
 	{"help", nullptr, "show this help"},
 };
 
@@ -298,11 +299,11 @@ int spotCommand(const std::vector<std::string> &args)
 
 int decodeCommand(const std::vector<std::string> &args)
 {
-	static const char *kUsage = "--lexicon FILE [--decoder junction|tesseract] [--learn LIST] CROP...";
+	static const char *kUsage = "--lexicon FILE [--decoder junction|tesseract] [--learn LIST] [--models FILE] CROP...";
 	static const char *kDescription =
 		"Reads word crops with the junction decoder: prints 'CROP WORD score' per crop, '-' for a\n"
 		"crop it rejects. Models are rendered from the lexicon in TrueType faces at start-up;\n"
-		"--learn adds models from labelled crops.";
+		"--learn adds models from labelled crops, --models those `wayword train` learned.";
 	int exitCode = 0;
 	const std::optional<CommandLine> line = parseCommand({"decode", kUsage, kDescription, kDecodeOptions}, args, exitCode);
 	if (!line)
@@ -333,6 +334,13 @@ int decodeCommand(const std::vector<std::string> &args)
 		Status learned = learnList(decoder, *list);
 		if (!learned) {
 			std::fprintf(stderr, "wayword decode: %s\n", learned.toString().c_str());
+			return 1;
+		}
+	}
+	if (const auto models = line->value("models")) {
+		Status loaded = decoder.loadModels(*models);
+		if (!loaded) {
+			std::fprintf(stderr, "wayword decode: %s\n", loaded.toString().c_str());
 			return 1;
 		}
 	}

@@ -138,7 +138,14 @@ endif()
 # wayword train on the tiny replay writes a model file the spotter then loads; a
 # missing model file is an error naming it.
 add_test(NAME wayword.train.tiny COMMAND wayword train ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models.txt --every 1)
-set_tests_properties(wayword.train.tiny PROPERTIES PASS_REGULAR_EXPRESSION "train: 10 frames, [0-9]+ models learned" LABELS "apps")
+set_tests_properties(wayword.train.tiny PROPERTIES PASS_REGULAR_EXPRESSION "train: 10 frames, [0-9]+ models learned" FIXTURES_SETUP tiny_models LABELS "apps")
 add_test(NAME wayword.spot.models_missing COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_nomodels
          --models /nonexistent/models.txt)
 set_tests_properties(wayword.spot.models_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/models.txt: cannot open" LABELS "apps")
+# decode takes the models train wrote (the tiny replay's lexicon; the crop: a frame of it), and names a missing file.
+add_test(NAME wayword.decode.models COMMAND wayword decode --lexicon ${tiny}/lexicon.txt --models ${CMAKE_CURRENT_BINARY_DIR}/tiny_models.txt
+         ${tiny}/rgb/1305031102.175304.png)
+set_tests_properties(wayword.decode.models PROPERTIES PASS_REGULAR_EXPRESSION "1305031102.175304.png [A-Z-]+ [0-9.]+" FIXTURES_REQUIRED tiny_models LABELS "apps")
+add_test(NAME wayword.decode.models_missing COMMAND wayword decode --lexicon ${tiny}/lexicon.txt --models /nonexistent/models.txt
+         ${tiny}/rgb/1305031102.175304.png)
+set_tests_properties(wayword.decode.models_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/models.txt: cannot open" LABELS "apps")
