@@ -457,9 +457,9 @@ int trainCommand(const std::vector<std::string> &args)
 	textspot::DecoderConfig config;
 	config.max_models_per_word = 1 << 20;
 	/*
-	 * The second pass mines false readings a little below the acceptance of runs with
-	 * learned models (config/trained-models.yaml: 0.90, 0.96 up to four letters), so
-	 * that readings just under it are counter-examples too. Learning ignores these.
+	 * The second pass mines false readings a little below the pipeline's acceptance
+	 * (0.88, and 0.95 up to four letters), so that readings just under it are
+	 * counter-examples too. Learning ignores these thresholds.
 	 */
 	config.accept_score = 0.86f;
 	config.short_word_score = 0.94f;
