@@ -383,8 +383,8 @@ namespace {
 const std::vector<OptionSpec> kTrainOptions = {
 	{"out", "FILE", "write the decoder models here (required; load them with --models or spotter.models)"},
 	{"every", "K", "train on every K-th frame (default 2)"},
-	{"frames", "N", "at most N frames (default: all)"},
-	{"per-word", "N", "models learned per lexicon word at most (default 48)"},
+	{"frames", "N", "at most N frames of each session (default: all)"},
+	{"per-word", "N", "models (and counter-examples) learned per lexicon word from each session at most (default 48)"},
 	{"no-rendered", nullptr, "leave out the models rendered from TrueType faces"},
 	{"no-rectify", nullptr, "learn the windows as they are, not rectified onto their wall (for spotter.rectify 0)"},
 	{"no-counter-examples", nullptr, "skip the second pass, which learns the walk's false readings as counter-examples"},
@@ -423,7 +423,7 @@ float overlap(const textspot::Proposal &p, const std::array<double, 8> &q)
 
 int trainCommand(const std::vector<std::string> &args)
 {
-	static const char *kUsage = "SESSION_DIR --out MODELS [--every K] [--frames N] [--per-word N] [--no-counter-examples]";
+	static const char *kUsage = "SESSION_DIR... --out MODELS [--every K] [--frames N] [--per-word N] [--no-counter-examples]";
 	static const char *kDescription =
 		"Learns junction-decoder models from a session with ground truth (words.txt), e.g. a\n"
 		"simulated walk: every word window the spotter proposes over a true word (overlap at\n"
@@ -432,27 +432,39 @@ int trainCommand(const std::vector<std::string> &args)
 		"was placed over the whole true word. A second pass reads the walk again with those\n"
 		"models: what they read where the true words hold no such word (a sign not in the\n"
 		"lexicon, a word the frame cuts) is learned as a counter-example of the word read.\n"
-		"Train on another session than the one you evaluate on.";
+		"Several sessions (walks with the same lexicon) are learned from in turn, and all\n"
+		"their models read each in the second pass. Train on other sessions than the ones\n"
+		"you evaluate on.";
 	int exitCode = 0;
 	const std::optional<CommandLine> line = parseCommand({"train", kUsage, kDescription, kTrainOptions}, args, exitCode);
 	if (!line)
 		return exitCode;
 	const Expected<double> every = line->number("every", 2), limit = line->number("frames", 1e12), perWord = line->number("per-word", 48);
-	if (line->positional().size() != 1 || !line->value("out") || !every || !limit || !perWord || *every < 1 || *limit < 1 ||
+	if (line->positional().empty() || !line->value("out") || !every || !limit || !perWord || *every < 1 || *limit < 1 ||
 	    *perWord < 1) {
-		std::fprintf(stderr, "wayword train: expected SESSION_DIR --out MODELS and positive numbers (see --help)\n");
+		std::fprintf(stderr, "wayword train: expected SESSION_DIR... --out MODELS and positive numbers (see --help)\n");
 		return 2;
 	}
-	Expected<hal::ReplayDataset> dataset = hal::ReplayDataset::open(line->positional()[0]);
-	if (!dataset) {
-		std::fprintf(stderr, "wayword train: %s\n", dataset.status().toString().c_str());
-		return 1;
+	std::vector<hal::ReplayDataset> sessions;
+	sessions.reserve(line->positional().size()); /* the rectifiers below hold references into it */
+	for (const std::string &directory : line->positional()) {
+		Expected<hal::ReplayDataset> dataset = hal::ReplayDataset::open(directory);
+		if (!dataset) {
+			std::fprintf(stderr, "wayword train: %s\n", dataset.status().toString().c_str());
+			return 1;
+		}
+		if (!dataset->hasWords() || !dataset->hasLexicon()) {
+			std::fprintf(stderr, "wayword train: %s has no words.txt or lexicon.txt: nothing to learn from\n", dataset->directory().c_str());
+			return 1;
+		}
+		if (!sessions.empty() && dataset->lexicon() != sessions.front().lexicon()) {
+			std::fprintf(stderr, "wayword train: %s: its lexicon differs from %s's (models are learned for one lexicon)\n",
+				     dataset->directory().c_str(), sessions.front().directory().c_str());
+			return 1;
+		}
+		sessions.push_back(std::move(*dataset));
 	}
-	if (!dataset->hasWords() || !dataset->hasLexicon()) {
-		std::fprintf(stderr, "wayword train: %s has no words.txt or lexicon.txt: nothing to learn from\n", dataset->directory().c_str());
-		return 1;
-	}
-	const std::vector<std::string> &lexicon = dataset->lexicon();
+	const std::vector<std::string> &lexicon = sessions.front().lexicon();
 	textspot::TextSpotter spotter(lexicon);
 	textspot::DecoderConfig config;
 	config.max_models_per_word = 1 << 20;
@@ -468,13 +480,10 @@ int trainCommand(const std::vector<std::string> &args)
 	if (line->has("no-rendered"))
 		trained.clearModels();
 	std::vector<int> learned(lexicon.size(), 0);
-	const auto &words = dataset->words();
-	std::size_t nextWord = 0;
-	long frames = 0;
+	long frames = 0, refused = 0, counterExamples = 0;
 	const long maxFrames = static_cast<long>(*limit);
 	const int cap = static_cast<int>(*perWord);
-	const auto &rgb = dataset->rgb();
-	long refused = 0;
+	const std::size_t step = static_cast<std::size_t>(*every);
 #ifdef WAYWORD_HAVE_PIPELINE
 	/*
 	 * Windows are learned as the pipeline decodes them: rectified onto their wall from
@@ -482,72 +491,88 @@ int trainCommand(const std::vector<std::string> &args)
 	 */
 	textspot::RectifierConfig wallConfig;
 	wallConfig.assumed_walls = {0.0f};
-	pipeline::ReplayRectifier walls(*dataset, !line->has("no-rectify"), wallConfig);
 #endif
-	for (std::size_t i = 0; i < rgb.size() && frames < maxFrames; i += static_cast<std::size_t>(*every)) {
-		const cv::Mat gray = cv::imread(dataset->imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
+	/* First pass, session by session: each window over a true word becomes a model of it (at most `cap` a word and session). */
+	for (const hal::ReplayDataset &dataset : sessions) {
+		const auto &words = dataset.words();
+		const auto &rgb = dataset.rgb();
+		std::vector<int> here(lexicon.size(), 0);
+		std::size_t nextWord = 0;
+		long sessionFrames = 0;
 #ifdef WAYWORD_HAVE_PIPELINE
-		textspot::WallRectifier *wall = walls.at(rgb[i].timestamp);
-		if (gray.empty() || !spotter.spot(gray, wall)) {
-#else
-		if (gray.empty() || !spotter.spot(gray)) {
+		pipeline::ReplayRectifier walls(dataset, !line->has("no-rectify"), wallConfig);
 #endif
-			std::fprintf(stderr, "\nwayword train: %s: cannot read, or larger than 1280x720\n", dataset->imagePath(rgb[i]).c_str());
-			return 1;
-		}
-		++frames;
-		while (nextWord < words.size() && words[nextWord].timestamp < rgb[i].timestamp)
-			++nextWord;
-		for (std::size_t w = nextWord; w < words.size() && words[w].timestamp == rgb[i].timestamp; ++w) {
-			const auto it = std::find(lexicon.begin(), lexicon.end(), words[w].text);
-			if (it == lexicon.end())
-				continue;
-			const std::size_t index = static_cast<std::size_t>(it - lexicon.begin());
-			for (const textspot::Proposal &p : spotter.proposer().proposals()) {
-				if (learned[index] >= cap || overlap(p, words[w].quad) < 0.5f)
-					continue;
-				bool rectified = false;
+		for (std::size_t i = 0; i < rgb.size() && sessionFrames < maxFrames; i += step) {
+			const cv::Mat gray = cv::imread(dataset.imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
 #ifdef WAYWORD_HAVE_PIPELINE
-				cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
-				if (!rectified && wall && wall->assumedWalls() > 0)
-					rectified = wall->rectifyAssumed(gray, p, 0, crop);
-				/* Only where the word was placed over the whole true word: a model of part of it reads parts. */
-				const auto coversTrueWord = [&](float from, float to) {
-					return textspot::placementCoversWord(placedInImage(*wall, crop, from, to), words[w].quad);
-				};
-				const std::function<bool(float, float)> keep = rectified ? std::function<bool(float, float)>(coversTrueWord) : nullptr;
+			textspot::WallRectifier *wall = walls.at(rgb[i].timestamp);
+			if (gray.empty() || !spotter.spot(gray, wall)) {
 #else
-				const cv::Mat crop = gray(cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
-							  cv::Rect(0, 0, gray.cols, gray.rows));
-				const std::function<bool(float, float)> keep;
+			if (gray.empty() || !spotter.spot(gray)) {
 #endif
-				const Status learnt = trained.learn(crop, static_cast<int>(index), rectified, keep);
-				learned[index] += learnt.isOk();
-				refused += learnt.code() == StatusCode::kFailedPrecondition;
+				std::fprintf(stderr, "\nwayword train: %s: cannot read, or larger than 1280x720\n", dataset.imagePath(rgb[i]).c_str());
+				return 1;
 			}
+			++frames, ++sessionFrames;
+			while (nextWord < words.size() && words[nextWord].timestamp < rgb[i].timestamp)
+				++nextWord;
+			for (std::size_t w = nextWord; w < words.size() && words[w].timestamp == rgb[i].timestamp; ++w) {
+				const auto it = std::find(lexicon.begin(), lexicon.end(), words[w].text);
+				if (it == lexicon.end())
+					continue;
+				const std::size_t index = static_cast<std::size_t>(it - lexicon.begin());
+				for (const textspot::Proposal &p : spotter.proposer().proposals()) {
+					if (here[index] >= cap || overlap(p, words[w].quad) < 0.5f)
+						continue;
+					bool rectified = false;
+#ifdef WAYWORD_HAVE_PIPELINE
+					cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
+					if (!rectified && wall && wall->assumedWalls() > 0)
+						rectified = wall->rectifyAssumed(gray, p, 0, crop);
+					/* Only where the word was placed over the whole true word: a model of part of it reads parts. */
+					const auto coversTrueWord = [&](float from, float to) {
+						return textspot::placementCoversWord(placedInImage(*wall, crop, from, to), words[w].quad);
+					};
+					const std::function<bool(float, float)> keep = rectified ? std::function<bool(float, float)>(coversTrueWord) : nullptr;
+#else
+					const cv::Mat crop = gray(cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
+								  cv::Rect(0, 0, gray.cols, gray.rows));
+					const std::function<bool(float, float)> keep;
+#endif
+					const Status learnt = trained.learn(crop, static_cast<int>(index), rectified, keep);
+					here[index] += learnt.isOk();
+					learned[index] += learnt.isOk();
+					refused += learnt.code() == StatusCode::kFailedPrecondition;
+				}
+			}
+			if (sessionFrames % 20 == 0)
+				std::fprintf(stderr, "\rtrain: %s, frame %ld, %d models learned   ", dataset.directory().c_str(), sessionFrames,
+					     std::accumulate(learned.begin(), learned.end(), 0));
 		}
-		if (frames % 20 == 0)
-			std::fprintf(stderr, "\rtrain: frame %ld, %d models learned", frames, std::accumulate(learned.begin(), learned.end(), 0));
 	}
-	long counterExamples = 0;
 #ifdef WAYWORD_HAVE_PIPELINE
 	/*
-	 * Second pass, with the models just learned: every searched window the decoder now
-	 * accepts where the true words hold no such word (a sign not in the lexicon, a
+	 * Second pass, with all the models just learned: every searched window the decoder
+	 * now accepts where the true words hold no such word (a sign not in the lexicon, a
 	 * word the frame or a nearer surface cuts) becomes a counter-example of the word it
 	 * read. Learned models lift those readings as much as the true ones.
 	 */
-	if (!line->has("no-counter-examples") && !line->has("no-rectify")) {
-		pipeline::ReplayRectifier again(*dataset, true, wallConfig);
-		std::vector<int> counted(lexicon.size(), 0);
-		nextWord = 0;
-		long pass = 0;
-		for (std::size_t i = 0; i < rgb.size() && pass < maxFrames; i += static_cast<std::size_t>(*every)) {
-			const cv::Mat gray = cv::imread(dataset->imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
-			textspot::WallRectifier *wall = again.at(rgb[i].timestamp);
+	const bool mine = !line->has("no-counter-examples") && !line->has("no-rectify");
+	for (const hal::ReplayDataset &dataset : sessions) {
+		if (!mine)
+			break;
+		const auto &words = dataset.words();
+		const auto &rgb = dataset.rgb();
+		pipeline::ReplayRectifier walls(dataset, true, wallConfig);
+		std::vector<int> here(lexicon.size(), 0);
+		std::size_t nextWord = 0;
+		long sessionFrames = 0;
+		for (std::size_t i = 0; i < rgb.size() && sessionFrames < maxFrames; i += step) {
+			const cv::Mat gray = cv::imread(dataset.imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
+			textspot::WallRectifier *wall = walls.at(rgb[i].timestamp);
 			if (gray.empty() || !wall || !spotter.spot(gray, wall))
 				continue;
-			++pass;
+			++sessionFrames;
 			while (nextWord < words.size() && words[nextWord].timestamp < rgb[i].timestamp)
 				++nextWord;
 			for (const textspot::Proposal &p : spotter.proposer().proposals()) {
@@ -558,19 +583,20 @@ int trainCommand(const std::vector<std::string> &args)
 				if (!rectified)
 					continue;
 				const textspot::Decoded d = trained.decode(crop, true);
-				if (d.word < 0 || counted[static_cast<std::size_t>(d.word)] >= cap)
+				if (d.word < 0 || here[static_cast<std::size_t>(d.word)] >= cap)
 					continue;
 				const std::array<double, 8> placed = placedInImage(*wall, crop, d.from, d.to);
 				bool there = false;
 				for (std::size_t w = nextWord; w < words.size() && words[w].timestamp == rgb[i].timestamp && !there; ++w)
 					there = words[w].text == lexicon[static_cast<std::size_t>(d.word)] && textspot::boxOverlap(placed, words[w].quad) >= 0.3;
 				if (!there && trained.learnCounterExample(crop, d.word)) {
-					++counted[static_cast<std::size_t>(d.word)];
+					++here[static_cast<std::size_t>(d.word)];
 					++counterExamples;
 				}
 			}
-			if (pass % 20 == 0)
-				std::fprintf(stderr, "\rtrain: counter-examples, frame %ld, %ld learned   ", pass, counterExamples);
+			if (sessionFrames % 20 == 0)
+				std::fprintf(stderr, "\rtrain: %s, counter-examples, frame %ld, %ld learned   ", dataset.directory().c_str(), sessionFrames,
+					     counterExamples);
 		}
 	}
 #endif

@@ -142,6 +142,9 @@ set_tests_properties(wayword.train.tiny PROPERTIES PASS_REGULAR_EXPRESSION "trai
 add_test(NAME wayword.spot.models_missing COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_nomodels
          --models /nonexistent/models.txt)
 set_tests_properties(wayword.spot.models_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/models.txt: cannot open" LABELS "apps")
+# Several sessions are learned from in turn (here the tiny replay twice: twice the frames).
+add_test(NAME wayword.train.two_sessions COMMAND wayword train ${tiny} ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_twice.txt --every 1)
+set_tests_properties(wayword.train.two_sessions PROPERTIES PASS_REGULAR_EXPRESSION "train: 20 frames, [0-9]+ models learned" LABELS "apps")
 # decode takes the models train wrote (the tiny replay's lexicon; the crop: a frame of it), and names a missing file.
 add_test(NAME wayword.decode.models COMMAND wayword decode --lexicon ${tiny}/lexicon.txt --models ${CMAKE_CURRENT_BINARY_DIR}/tiny_models.txt
          ${tiny}/rgb/1305031102.175304.png)
