@@ -579,6 +579,20 @@ TEST(JunctionDecoder, ACounterExampleRefusesWhatItIsNearestTo)
 	EXPECT_EQ(loaded.counterExampleCount(0), 1);
 	EXPECT_EQ(loaded.counterExampleCount(1), 0);
 	EXPECT_FALSE(decoder.learnCounterExample(yearn, 2).isOk()) << "not a lexicon word";
+	/* A file's counter-example of one of the site's other words is refused, naming the line. */
+	DecoderConfig withOthers;
+	withOthers.other_words = {"EXIT"};
+	JunctionDecoder others({"YEARS"}, withOthers);
+	{
+		std::ofstream bad(path);
+		bad << "# wayword junction decoder models v2: WORD n v1 .. vn\n!EXIT " << 4 * 54;
+		for (int v = 0; v < 4 * 54; ++v)
+			bad << " 0.1";
+		bad << "\n";
+	}
+	const Status refusedFile = others.loadModels(path);
+	EXPECT_EQ(refusedFile.code(), StatusCode::kParseError);
+	EXPECT_NE(refusedFile.message().find(":2: a counter-example of 'EXIT', which is not a lexicon word"), std::string::npos) << refusedFile.toString();
 	std::remove(path.c_str());
 }
 
