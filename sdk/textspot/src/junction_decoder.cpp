@@ -110,6 +110,8 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 			}
 	renderedModels_.resize(words_.size());
 	counterExamples_.resize(words_.size());
+	if (!config_.search_scales.empty())
+		narrowestScale_ = *std::min_element(config_.search_scales.begin(), config_.search_scales.end());
 	for (std::size_t w = 0; w < words_.size(); ++w) {
 		learnRendered(static_cast<int>(w));
 		renderedModels_[w] = models_[w].size();
@@ -652,8 +654,7 @@ float JunctionDecoder::searchedScore(int word, int from, int to, const std::vect
 	 * shorter one's ink (FOUR onto the OUR its window cut) reads as anything.
 	 */
 	if (config_.score_on_ink && !config_.search_scales.empty()) {
-		const float narrowest = *std::min_element(config_.search_scales.begin(), config_.search_scales.end());
-		const int minSpan = std::max(kMinPlacement, static_cast<int>(std::lround(nominalWidth(word) * narrowest)));
+		const int minSpan = std::max(kMinPlacement, static_cast<int>(std::lround(nominalWidth(word) * narrowestScale_)));
 		int inkFrom = from, inkTo = to;
 		snapToInk(static_cast<int>(words_[w].size()), inkFrom, inkTo);
 		if ((inkFrom != from || inkTo != to) && inkTo - inkFrom >= minSpan && placementAllowed(word, inkFrom, inkTo - inkFrom)) {

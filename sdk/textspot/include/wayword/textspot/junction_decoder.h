@@ -299,6 +299,7 @@ private:
 	std::vector<int> wordWidth_;      /* per word: the width the current crop is read at */
 	std::vector<int> distinctWidths_; /* the widths to prepare for the current crop */
 	int nativeWidth_ = 0;
+	float narrowestScale_ = 0.0f; /* the smallest of config.search_scales (computed once: searchedScore runs per placed word) */
 	std::vector<JunctionCode> codes_;  /* per pixel of the crop (segments 0: none) */
 	std::vector<std::string> faces_;
 	std::vector<float> scratch_; /* one descriptor of the longest word */
