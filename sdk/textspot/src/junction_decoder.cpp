@@ -444,18 +444,25 @@ Status JunctionDecoder::learn(const cv::Mat &crop, int word, bool search, const 
 		return makeError(StatusCode::kResourceExhausted, "junction decoder: '", words_[static_cast<std::size_t>(word)], "' has ",
 				 config_.max_models_per_word, " models already (max_models_per_word)");
 	if (search && !means_[static_cast<std::size_t>(word)].empty()) {
-		int from = 0, to = width_;
-		if (!placeWord(word, from, to))
-			return makeError(StatusCode::kInvalidArgument, "junction decoder: no place for '", words_[static_cast<std::size_t>(word)], "' in the crop");
-		if (keep && !keep(static_cast<float>(from) / static_cast<float>(width_), static_cast<float>(to) / static_cast<float>(width_)))
-			return makeError(StatusCode::kFailedPrecondition, "junction decoder: '", words_[static_cast<std::size_t>(word)], "' placed where the trainer refused it");
-		models.emplace_back(std::max<std::size_t>(1, words_[static_cast<std::size_t>(word)].size()) * kCellFeatures);
-		describeRange(word, from, to, models.back().data());
+		WAYWORD_RETURN_IF_ERROR(addPlaced(word, keep, models));
 	} else {
 		models.push_back(describe(word));
+		normalise(models.back());
 	}
-	normalise(models.back());
 	updateMean(word);
+	return Status::ok();
+}
+
+Status JunctionDecoder::addPlaced(int word, const std::function<bool(float from, float to)> &keep, std::vector<Descriptor> &into)
+{
+	int from = 0, to = width_;
+	if (!placeWord(word, from, to))
+		return makeError(StatusCode::kInvalidArgument, "junction decoder: no place for '", words_[static_cast<std::size_t>(word)], "' in the crop");
+	if (keep && !keep(static_cast<float>(from) / static_cast<float>(width_), static_cast<float>(to) / static_cast<float>(width_)))
+		return makeError(StatusCode::kFailedPrecondition, "junction decoder: '", words_[static_cast<std::size_t>(word)], "' placed where the trainer refused it");
+	into.emplace_back(std::max<std::size_t>(1, words_[static_cast<std::size_t>(word)].size()) * kCellFeatures);
+	describeRange(word, from, to, into.back().data());
+	normalise(into.back());
 	return Status::ok();
 }
 
@@ -470,13 +477,7 @@ Status JunctionDecoder::learnCounterExample(const cv::Mat &crop, int word)
 		return makeError(StatusCode::kResourceExhausted, "junction decoder: '", words_[static_cast<std::size_t>(word)], "' has ",
 				 config_.max_models_per_word, " counter-examples already (max_models_per_word)");
 	prepareAt(nativeWidth_);
-	int from = 0, to = width_;
-	if (!placeWord(word, from, to))
-		return makeError(StatusCode::kInvalidArgument, "junction decoder: no place for '", words_[static_cast<std::size_t>(word)], "' in the crop");
-	counter.emplace_back(std::max<std::size_t>(1, words_[static_cast<std::size_t>(word)].size()) * kCellFeatures);
-	describeRange(word, from, to, counter.back().data());
-	normalise(counter.back());
-	return Status::ok();
+	return addPlaced(word, {}, counter);
 }
 
 void JunctionDecoder::clearModels()

@@ -258,6 +258,8 @@ private:
 	float nominalWidth(int word) const;
 	/* The word's score at a placement, or with its ends on the word's ink where better (config.score_on_ink); -1: no junction. */
 	float searchedScore(int word, int from, int to, const std::vector<Descriptor> *models = nullptr);
+	/* Places `word` along the prepared crop and appends its descriptor there to `into` (learn, learnCounterExample); `keep` may refuse the place. */
+	Status addPlaced(int word, const std::function<bool(float from, float to)> &keep, std::vector<Descriptor> &into);
 	/* Junction pixels of the prepared crop in columns [from, to) (clamped). */
 	int junctionsIn(int from, int to) const;
 	/* The best cosine of the descriptor in scratch_ with the word's models; -1 when it holds no junction. */
