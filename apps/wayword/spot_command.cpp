@@ -392,31 +392,21 @@ const std::vector<OptionSpec> kTrainOptions = {
 };
 
 #ifdef WAYWORD_HAVE_PIPELINE
-/* Columns [from, to) of a rectified crop (fractions of its width), at the text's three quarters of its height, in the image. */
+/* Where the decoder placed a word on the last rectified crop, in the image (as the spotter's detections are). */
 std::array<double, 8> placedInImage(const textspot::WallRectifier &wall, const cv::Mat &crop, float from, float to)
 {
+	const std::array<float, 8> quad = wall.textQuadInImage(crop, from, to);
 	std::array<double, 8> placed{};
-	const float x[4] = {from, to, to, from}, y[4] = {0.125f, 0.125f, 0.875f, 0.875f};
-	for (std::size_t c = 0; c < 4; ++c) {
-		float u = 0.0f, v = 0.0f;
-		wall.toImage(x[c] * static_cast<float>(crop.cols), y[c] * static_cast<float>(crop.rows), u, v);
-		placed[2 * c] = u, placed[2 * c + 1] = v;
-	}
+	std::copy(quad.begin(), quad.end(), placed.begin());
 	return placed;
 }
 #endif
 
+/* A proposal window's overlap with a true word's quad (IoU of their boxes). */
 float overlap(const textspot::Proposal &p, const std::array<double, 8> &q)
 {
-	const double x0 = std::min({q[0], q[2], q[4], q[6]}), x1 = std::max({q[0], q[2], q[4], q[6]});
-	const double y0 = std::min({q[1], q[3], q[5], q[7]}), y1 = std::max({q[1], q[3], q[5], q[7]});
-	const double px = p.x, py = p.y, pw = p.width, ph = p.height;
-	const double ix = std::min(x1, px + pw) - std::max(x0, px);
-	const double iy = std::min(y1, py + ph) - std::max(y0, py);
-	if (ix <= 0 || iy <= 0)
-		return 0.0f;
-	const double inter = ix * iy;
-	return static_cast<float>(inter / ((x1 - x0) * (y1 - y0) + pw * ph - inter));
+	const double x0 = p.x, y0 = p.y, x1 = x0 + static_cast<double>(p.width), y1 = y0 + static_cast<double>(p.height);
+	return static_cast<float>(textspot::boxOverlap({x0, y0, x1, y0, x1, y1, x0, y1}, q));
 }
 
 } /* namespace */

@@ -168,14 +168,8 @@ void TextSpotter::quadOf(const Decoded &d, const cv::Rect &box, const cv::Mat &c
 	quad = {static_cast<float>(box.x), static_cast<float>(box.y), static_cast<float>(box.x + box.width), static_cast<float>(box.y),
 		static_cast<float>(box.x + box.width), static_cast<float>(box.y + box.height), static_cast<float>(box.x), static_cast<float>(box.y + box.height)};
 #ifdef WAYWORD_HAVE_RECTIFIER
-	if (rectified) {
-		/* Text fills about three quarters of the crop's height, as in the models. */
-		const float x0 = d.from * static_cast<float>(crop.cols), x1 = d.to * static_cast<float>(crop.cols);
-		const float y0 = 0.125f * static_cast<float>(crop.rows), y1 = 0.875f * static_cast<float>(crop.rows);
-		const float corners[8] = {x0, y0, x1, y0, x1, y1, x0, y1};
-		for (std::size_t c = 0; c < 4; ++c)
-			rectifier_->toImage(corners[2 * c], corners[2 * c + 1], quad[2 * c], quad[2 * c + 1]);
-	}
+	if (rectified)
+		quad = rectifier_->textQuadInImage(crop, d.from, d.to);
 #else
 	(void)d, (void)crop, (void)rectified;
 #endif

@@ -218,4 +218,15 @@ void WallRectifier::toImage(float x, float y, float &u, float &v) const
 	v = static_cast<float>(p[1] / p[2]);
 }
 
+std::array<float, 8> WallRectifier::textQuadInImage(const cv::Mat &crop, float from, float to) const
+{
+	const float x0 = from * static_cast<float>(crop.cols), x1 = to * static_cast<float>(crop.cols);
+	const float y0 = 0.125f * static_cast<float>(crop.rows), y1 = 0.875f * static_cast<float>(crop.rows);
+	const float corners[8] = {x0, y0, x1, y0, x1, y1, x0, y1};
+	std::array<float, 8> quad{};
+	for (std::size_t c = 0; c < 4; ++c)
+		toImage(corners[2 * c], corners[2 * c + 1], quad[2 * c], quad[2 * c + 1]);
+	return quad;
+}
+
 } /* namespace wayword::textspot */

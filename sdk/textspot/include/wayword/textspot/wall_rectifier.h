@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -106,6 +107,12 @@ public:
 
 	/* A point of the last frontal crop (pixels) in the image it came from. */
 	void toImage(float x, float y, float &u, float &v) const;
+	/*
+	 * Columns [from, to) of the last frontal crop (fractions of its width), over the
+	 * text's three quarters of its height (as the framing leaves it and the models
+	 * are rendered), as a quad in the image: u0 v0 .. u3 v3, top-left first, clockwise.
+	 */
+	std::array<float, 8> textQuadInImage(const cv::Mat &crop, float from, float to) const;
 
 	std::uint64_t rectified() const { return rectified_; }
 	std::uint64_t unrectified() const { return unrectified_; }
