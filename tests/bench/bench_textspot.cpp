@@ -53,7 +53,7 @@ Proposal boundsOf(const Detection &d)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--occluder-gap M] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--occluder-gap M] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--grow F] [--grow-vertical F] [--text-fraction F] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -115,6 +115,9 @@ int main(int argc, char **argv)
 #ifdef WAYWORD_HAVE_RECTIFIER
 		else if (key == "--regions-without-depth") config.regions.keep_without_depth = std::atoi(argv[i + 1]) != 0;
 #ifdef WAYWORD_BENCH_RECTIFY
+		else if (key == "--grow-vertical") rectifierConfig.grow_vertical = static_cast<float>(std::atof(argv[i + 1]));
+		else if (key == "--grow") rectifierConfig.grow = static_cast<float>(std::atof(argv[i + 1]));
+		else if (key == "--text-fraction") rectifierConfig.text_fraction = static_cast<float>(std::atof(argv[i + 1]));
 		else if (key == "--assume-walls") {
 			if (const wayword::Status parsed = parseAssumedWalls(argv[i + 1], rectifierConfig.assumed_walls); !parsed) {
 				std::fprintf(stderr, "bench_textspot: --assume-walls: %s\n", parsed.message().c_str());
@@ -182,6 +185,13 @@ int main(int argc, char **argv)
 	int detections = 0, correctDetections = 0, wordTruths = 0, wordsFound = 0, readableTruths = 0, readableFound = 0;
 	/* Per width-shown bin (tenths; the last holds 1.0 and more): true words >= 24 px, and those the spotter read. */
 	int shownWords[11] = {}, shownRead[11] = {};
+	/*
+	 * Per sign (each lexicon word is one sign of the session, landmarks_gt.txt): the
+	 * first processed frame it is >= 24 px tall in, and the first it is read in. What a
+	 * walker needs is every sign read as it is passed, not every oblique view of it.
+	 */
+	std::map<std::string, std::pair<int, int>> signSeenRead;
+	std::map<std::string, std::pair<float, float>> signBestView; /* tallest view (px), widest share of its width shown */
 	std::vector<double> centreAcross, centreUp;
 	std::vector<double> nJunctions, nProposals, nWindows, nCandidates, nKeypoints;
 	std::vector<double> nRegionPixels, nRegions, nLetters, nRegionProposals, nPriorNormals;
@@ -254,6 +264,11 @@ int main(int argc, char **argv)
 				read = read || (t.text == lexicon[static_cast<std::size_t>(d.word)] && iou(box, t) >= 0.5f);
 			}
 			wordsFound += read;
+			auto sign = signSeenRead.try_emplace(t.text, processed, -1).first;
+			if (read && sign->second.second < 0)
+				sign->second.second = processed;
+			auto &best = signBestView[t.text];
+			best = {std::max(best.first, t.height), std::max(best.second, session.widthShown(t))};
 			const int bin = std::clamp(static_cast<int>(session.widthShown(t) * 10.0f), 0, 10);
 			++shownWords[bin];
 			shownRead[bin] += read;
@@ -419,6 +434,22 @@ int main(int argc, char **argv)
 	std::printf("right detections' centres off their word's: median %+.3f of its width across, %+.3f of its height up\n", median(centreAcross), median(centreUp));
 	std::printf("recall of words >= 24 px seen at >= half their width (at most 60 degrees off): %d / %d = %.3f\n", readableFound,
 		    readableTruths, readableTruths ? static_cast<double>(readableFound) / readableTruths : 0.0);
+	{
+		int signsRead = 0;
+		std::vector<double> framesToRead;
+		for (const auto &[text, seenRead] : signSeenRead)
+			if (seenRead.second >= 0) {
+				++signsRead;
+				framesToRead.push_back(seenRead.second - seenRead.first);
+			}
+		std::printf("signs (lexicon words of the session) >= 24 px in some frame and read in at least one: %d / %zu = %.3f; median %.0f processed frames from the first >= 24 px view to the first reading\n",
+			    signsRead, signSeenRead.size(), signSeenRead.empty() ? 0.0 : static_cast<double>(signsRead) / static_cast<double>(signSeenRead.size()),
+			    median(framesToRead));
+		for (const auto &[text, seenRead] : signSeenRead)
+			if (seenRead.second < 0)
+				std::printf("  never read: %s (tallest view %.0f px, at most %.2f of its width shown)\n", text.c_str(),
+					    static_cast<double>(signBestView[text].first), static_cast<double>(signBestView[text].second));
+	}
 	std::printf("| width shown (foreshortening) | true words >= 24 px | read by the spotter |\n|---|---|---|\n");
 	for (int b = 0; b <= 10; ++b)
 		if (shownWords[b])
