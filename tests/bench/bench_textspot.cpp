@@ -192,6 +192,13 @@ int main(int argc, char **argv)
 	 */
 	std::map<std::string, std::pair<int, int>> signSeenRead;
 	std::map<std::string, std::pair<float, float>> signBestView; /* tallest view (px), widest share of its width shown */
+	/* Each true word >= 24 px: its text, time (s), whether read; for where the unread views lie around the readings. */
+	struct View {
+		std::string text;
+		double t;
+		bool read;
+	};
+	std::vector<View> views;
 	std::vector<double> centreAcross, centreUp;
 	std::vector<double> nJunctions, nProposals, nWindows, nCandidates, nKeypoints;
 	std::vector<double> nRegionPixels, nRegions, nLetters, nRegionProposals, nPriorNormals;
@@ -267,6 +274,7 @@ int main(int argc, char **argv)
 			auto sign = signSeenRead.try_emplace(t.text, processed, -1).first;
 			if (read && sign->second.second < 0)
 				sign->second.second = processed;
+			views.push_back({t.text, std::atof(rgb[f].first.c_str()), read});
 			auto &best = signBestView[t.text];
 			best = {std::max(best.first, t.height), std::max(best.second, session.widthShown(t))};
 			const int bin = std::clamp(static_cast<int>(session.widthShown(t) * 10.0f), 0, 10);
@@ -449,6 +457,26 @@ int main(int argc, char **argv)
 			if (seenRead.second < 0)
 				std::printf("  never read: %s (tallest view %.0f px, at most %.2f of its width shown)\n", text.c_str(),
 					    static_cast<double>(signBestView[text].first), static_cast<double>(signBestView[text].second));
+	}
+	{
+		/* The unread views of signs: how many come within 3 s after a reading of the sign (a tracker could carry them), within 3 s before one, or neither. */
+		int after = 0, before = 0, neither = 0, unread = 0;
+		for (const View &v : views) {
+			if (v.read)
+				continue;
+			++unread;
+			bool readBefore = false, readAfter = false;
+			for (const View &r : views)
+				if (r.read && r.text == v.text) {
+					readBefore = readBefore || (r.t < v.t && v.t - r.t <= 3.0);
+					readAfter = readAfter || (r.t > v.t && r.t - v.t <= 3.0);
+				}
+			after += readBefore;
+			before += !readBefore && readAfter;
+			neither += !readBefore && !readAfter;
+		}
+		std::printf("unread true words >= 24 px: %d; within 3 s after a reading of their sign %d, only within 3 s before one %d, neither %d\n", unread, after, before,
+			    neither);
 	}
 	std::printf("| width shown (foreshortening) | true words >= 24 px | read by the spotter |\n|---|---|---|\n");
 	for (int b = 0; b <= 10; ++b)
