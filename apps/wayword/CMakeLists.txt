@@ -3,6 +3,7 @@ add_executable(wayword
   main.cpp
   command_line.cpp
   result_format.cpp
+  run_labels.cpp
   inspect_command.cpp
   spot_command.cpp
 )

@@ -19,6 +19,7 @@
 #include "command_line.h"
 #include "commands.h"
 #include "result_format.h"
+#include "run_labels.h"
 #include "wayword/hal/replay_dataset.h"
 #ifdef WAYWORD_HAVE_PIPELINE
 #include "wayword/pipeline/replay_rectifier.h"
@@ -388,6 +389,8 @@ const std::vector<OptionSpec> kTrainOptions = {
 	{"no-rendered", nullptr, "leave out the models rendered from TrueType faces"},
 	{"no-rectify", nullptr, "learn the windows as they are, not rectified onto their wall (for spotter.rectify 0)"},
 	{"no-counter-examples", nullptr, "skip the second pass, which learns the walk's false readings as counter-examples"},
+	{"labels", "RUN_DIRS", "comma-separated `wayword run` output directories, one per session in order: the readings their map kept are the labels, instead of words.txt (a site without ground truth)"},
+	{"min-readings", "N", "with --labels: readings of landmarks read fewer times are not labels (default 3; two readings may be a misread plate)"},
 	{"help", nullptr, "show this help"},
 };
 
@@ -413,7 +416,7 @@ float overlap(const textspot::Proposal &p, const std::array<double, 8> &q)
 
 int trainCommand(const std::vector<std::string> &args)
 {
-	static const char *kUsage = "SESSION_DIR... --out MODELS [--every K] [--frames N] [--per-word N] [--no-counter-examples]";
+	static const char *kUsage = "SESSION_DIR... --out MODELS [--every K] [--frames N] [--per-word N] [--no-counter-examples] [--labels RUN_DIR,...]";
 	static const char *kDescription =
 		"Learns junction-decoder models from a session with ground truth (words.txt), e.g. a\n"
 		"simulated walk: every word window the spotter proposes over a true word (overlap at\n"
@@ -424,14 +427,21 @@ int trainCommand(const std::vector<std::string> &args)
 		"lexicon, a word the frame cuts) is learned as a counter-example of the word read.\n"
 		"Several sessions (walks with the same lexicon) are learned from in turn, and all\n"
 		"their models read each in the second pass. Train on other sessions than the ones\n"
-		"you evaluate on.";
+		"you evaluate on.\n"
+		"\n"
+		"A site without ground truth: run the pipeline on its walk first (`wayword run\n"
+		"SESSION --out RUN`), then `wayword train SESSION --labels RUN`: the readings the\n"
+		"map kept (placed on a landmark read at least --min-readings times) stand for\n"
+		"words.txt, and the second pass learns as counter-examples only readings of words\n"
+		"the map holds no landmark of.";
 	int exitCode = 0;
 	const std::optional<CommandLine> line = parseCommand({"train", kUsage, kDescription, kTrainOptions}, args, exitCode);
 	if (!line)
 		return exitCode;
-	const Expected<double> every = line->number("every", 2), limit = line->number("frames", 1e12), perWord = line->number("per-word", 48);
-	if (line->positional().empty() || !line->value("out") || !every || !limit || !perWord || *every < 1 || *limit < 1 ||
-	    *perWord < 1) {
+	const Expected<double> every = line->number("every", 2), limit = line->number("frames", 1e12), perWord = line->number("per-word", 48),
+			       minReadings = line->number("min-readings", 3);
+	if (line->positional().empty() || !line->value("out") || !every || !limit || !perWord || !minReadings || *every < 1 || *limit < 1 ||
+	    *perWord < 1 || *minReadings < 1) {
 		std::fprintf(stderr, "wayword train: expected SESSION_DIR... --out MODELS and positive numbers (see --help)\n");
 		return 2;
 	}
@@ -443,8 +453,9 @@ int trainCommand(const std::vector<std::string> &args)
 			std::fprintf(stderr, "wayword train: %s\n", dataset.status().toString().c_str());
 			return 1;
 		}
-		if (!dataset->hasWords() || !dataset->hasLexicon()) {
-			std::fprintf(stderr, "wayword train: %s has no words.txt or lexicon.txt: nothing to learn from\n", dataset->directory().c_str());
+		if (!dataset->hasLexicon() || (!dataset->hasWords() && !line->has("labels"))) {
+			std::fprintf(stderr, "wayword train: %s has no %s: nothing to learn from%s\n", dataset->directory().c_str(),
+				     dataset->hasLexicon() ? "words.txt" : "lexicon.txt", dataset->hasLexicon() ? " (--labels takes a run's map instead)" : "");
 			return 1;
 		}
 		if (!sessions.empty() && dataset->lexicon() != sessions.front().lexicon()) {
@@ -454,6 +465,33 @@ int trainCommand(const std::vector<std::string> &args)
 		}
 		sessions.push_back(std::move(*dataset));
 	}
+	/* The labels: each session's words.txt, or the readings a run of it mapped. */
+	std::vector<RunLabels> runLabels;
+	if (const std::optional<std::string> runs = line->value("labels")) {
+		std::vector<std::string> dirs;
+		for (std::size_t start = 0; start <= runs->size();) {
+			const std::size_t comma = std::min(runs->find(',', start), runs->size());
+			dirs.push_back(runs->substr(start, comma - start));
+			start = comma + 1;
+		}
+		if (dirs.size() != sessions.size()) {
+			std::fprintf(stderr, "wayword train: --labels names %zu run directories for %zu sessions (one each, in order)\n", dirs.size(), sessions.size());
+			return 2;
+		}
+		for (std::size_t k = 0; k < dirs.size(); ++k) {
+			Expected<RunLabels> read = readRunLabels(dirs[k], static_cast<int>(*minReadings));
+			if (!read) {
+				std::fprintf(stderr, "wayword train: --labels: %s\n", read.status().toString().c_str());
+				return 1;
+			}
+			std::printf("train: labels for %s from %s: %zu of its %llu readings, on %zu signs (%llu not kept by the map, %llu of landmarks read fewer than %d times)\n",
+				    sessions[k].directory().c_str(), dirs[k].c_str(), read->words.size(), static_cast<unsigned long long>(read->readings),
+				    read->map_texts.size(), static_cast<unsigned long long>(read->without_landmark), static_cast<unsigned long long>(read->weak_landmark),
+				    static_cast<int>(*minReadings));
+			runLabels.push_back(std::move(*read));
+		}
+	}
+	const auto truthOf = [&](std::size_t k) -> const std::vector<hal::WordTruth> & { return runLabels.empty() ? sessions[k].words() : runLabels[k].words; };
 	const std::vector<std::string> &lexicon = sessions.front().lexicon();
 	textspot::TextSpotter spotter(lexicon);
 	textspot::DecoderConfig config;
@@ -483,8 +521,9 @@ int trainCommand(const std::vector<std::string> &args)
 	wallConfig.assumed_walls = {0.0f};
 #endif
 	/* First pass, session by session: each window over a true word becomes a model of it (at most `cap` a word and session). */
-	for (const hal::ReplayDataset &dataset : sessions) {
-		const auto &words = dataset.words();
+	for (std::size_t k = 0; k < sessions.size(); ++k) {
+		const hal::ReplayDataset &dataset = sessions[k];
+		const std::vector<hal::WordTruth> &words = truthOf(k);
 		const auto &rgb = dataset.rgb();
 		std::vector<int> here(lexicon.size(), 0);
 		std::size_t nextWord = 0;
@@ -548,10 +587,11 @@ int trainCommand(const std::vector<std::string> &args)
 	 * read. Learned models lift those readings as much as the true ones.
 	 */
 	const bool mine = !line->has("no-counter-examples") && !line->has("no-rectify");
-	for (const hal::ReplayDataset &dataset : sessions) {
-		if (!mine)
-			break;
-		const auto &words = dataset.words();
+	for (std::size_t k = 0; k < sessions.size() && mine; ++k) {
+		const hal::ReplayDataset &dataset = sessions[k];
+		const std::vector<hal::WordTruth> &words = truthOf(k);
+		/* With a run's labels only a word the map holds no landmark of is known to be false where read. */
+		const std::vector<std::string> *mapped = runLabels.empty() ? nullptr : &runLabels[k].map_texts;
 		const auto &rgb = dataset.rgb();
 		pipeline::ReplayRectifier walls(dataset, true, wallConfig);
 		std::vector<int> here(lexicon.size(), 0);
@@ -576,7 +616,7 @@ int trainCommand(const std::vector<std::string> &args)
 				if (d.word < 0 || here[static_cast<std::size_t>(d.word)] >= cap)
 					continue;
 				const std::array<double, 8> placed = placedInImage(*wall, crop, d.from, d.to);
-				bool there = false;
+				bool there = mapped && std::find(mapped->begin(), mapped->end(), lexicon[static_cast<std::size_t>(d.word)]) != mapped->end();
 				for (std::size_t w = nextWord; w < words.size() && words[w].timestamp == rgb[i].timestamp && !there; ++w)
 					there = words[w].text == lexicon[static_cast<std::size_t>(d.word)] && textspot::boxOverlap(placed, words[w].quad) >= 0.3;
 				if (!there && trained.learnCounterExample(crop, d.word)) {

@@ -135,6 +135,12 @@ if(TARGET wayword::pipeline AND TARGET wayword::pubsub AND WAYWORD_HAVE_SIM)
   set_tests_properties(wayword.companion.help wayword.run.with_companion PROPERTIES LABELS "apps" TIMEOUT 300)
 endif()
 
+# The reader of a run's map for `wayword train --labels` (an app source, tested as a unit).
+wayword_add_gtest(run_labels_test LABEL portable
+  SOURCES run_labels_test.cpp ${PROJECT_SOURCE_DIR}/apps/wayword/run_labels.cpp
+  LIBRARIES wayword::hal wayword::core)
+target_include_directories(run_labels_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/wayword)
+
 # wayword train on the tiny replay writes a model file the spotter then loads; a
 # missing model file is an error naming it.
 add_test(NAME wayword.train.tiny COMMAND wayword train ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models.txt --every 1)
@@ -145,6 +151,16 @@ set_tests_properties(wayword.spot.models_missing PROPERTIES PASS_REGULAR_EXPRESS
 # Several sessions are learned from in turn (here the tiny replay twice: twice the frames).
 add_test(NAME wayword.train.two_sessions COMMAND wayword train ${tiny} ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_twice.txt --every 1)
 set_tests_properties(wayword.train.two_sessions PROPERTIES PASS_REGULAR_EXPRESSION "train: 20 frames, [0-9]+ models learned" LABELS "apps")
+# Labels from a run's map instead of words.txt (tests/data/tiny_run: FOUR read in the first
+# frame and mapped, AND read without depth); one run directory per session; a missing one named.
+add_test(NAME wayword.train.labels COMMAND wayword train ${tiny} --labels ${CMAKE_CURRENT_SOURCE_DIR}/../data/tiny_run
+         --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_labels.txt --every 1 --min-readings 3)
+set_tests_properties(wayword.train.labels PROPERTIES PASS_REGULAR_EXPRESSION "1 of its 2 readings, on 1 signs \\(1 not kept by the map.*train: 10 frames" LABELS "apps")
+add_test(NAME wayword.train.labels_per_session COMMAND wayword train ${tiny} ${tiny} --labels ${CMAKE_CURRENT_SOURCE_DIR}/../data/tiny_run
+         --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_labels2.txt)
+set_tests_properties(wayword.train.labels_per_session PROPERTIES PASS_REGULAR_EXPRESSION "--labels names 1 run directories for 2 sessions" LABELS "apps")
+add_test(NAME wayword.train.labels_missing COMMAND wayword train ${tiny} --labels /nonexistent/run --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_labels3.txt)
+set_tests_properties(wayword.train.labels_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/run/landmarks.txt: cannot open" LABELS "apps")
 # decode takes the models train wrote (the tiny replay's lexicon; the crop: a frame of it), and names a missing file.
 add_test(NAME wayword.decode.models COMMAND wayword decode --lexicon ${tiny}/lexicon.txt --models ${CMAKE_CURRENT_BINARY_DIR}/tiny_models.txt
          ${tiny}/rgb/1305031102.175304.png)
