@@ -370,6 +370,46 @@ TEST(JunctionDecoder, ReadsAPlateBesideAWallAtTheLettersLevel)
 }
 
 /*
+ * A long word between two search scales, on a plate that ends close beside it (a wall
+ * left of it, the crop's edge right of it): the nearer-scale placement cuts a letter,
+ * which the boundary test refuses, and the wider one takes in the wall. Long words
+ * are therefore also slid between the scales (DecoderConfig::fine_search_letters).
+ */
+TEST(JunctionDecoder, SlidesLongWordsBetweenTheSearchScales)
+{
+	const std::vector<std::string> lexicon = {"PROPOSITION", "CONTINENT", "DEDICATED", "CONCEIVED", "LIBERTY", "FATHERS", "BROUGHT", "CREATED", "NATION", "FOUR"};
+	ASSERT_EQ(DecoderConfig{}.fine_search_letters, 7) << "on by default";
+	DecoderConfig coarseConfig;
+	coarseConfig.fine_search_letters = 0;
+	JunctionDecoder coarse(lexicon, coarseConfig), fine(lexicon);
+	learnHersheyOnly(coarse, lexicon);
+	learnHersheyOnly(fine, lexicon);
+	int coarseRead = 0, fineRead = 0, shortSame = 0, shortWords = 0;
+	for (const std::string &word : lexicon)
+		for (const double stretch : {0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4}) {
+			cv::Mat text = render(word, cv::FONT_HERSHEY_DUPLEX, 4), stretched;
+			cv::resize(text(cv::Rect(4, 0, text.cols - 8, text.rows)), stretched, cv::Size(static_cast<int>(text.cols * stretch), text.rows), 0, 0, cv::INTER_AREA);
+			/* Light letters on a dark plate, 3 px of plate each side, a light wall left of it. */
+			cv::Mat plate, crop;
+			cv::copyMakeBorder(250 - stretched, plate, 0, 0, 3, 3, cv::BORDER_CONSTANT, cv::Scalar(35));
+			cv::copyMakeBorder(plate, crop, 0, 0, plate.cols / 3, 0, cv::BORDER_CONSTANT, cv::Scalar(205));
+			const int index = fine.wordIndex(word);
+			const Decoded c = coarse.decode(crop, true), f = fine.decode(crop, true);
+			EXPECT_TRUE(f.word == index || f.word == -1) << word << " x" << stretch << " read as " << f.word;
+			if (word.size() >= 7) {
+				coarseRead += c.word == index ? 1 : 0;
+				fineRead += f.word == index ? 1 : 0;
+			} else {
+				/* Shorter words are searched as before. */
+				++shortWords;
+				shortSame += c.word == f.word && c.score == f.score ? 1 : 0;
+			}
+		}
+	EXPECT_GT(fineRead, coarseRead + 3) << "of 56 long-word crops; coarse scales read " << coarseRead;
+	EXPECT_EQ(shortSame, shortWords);
+}
+
+/*
  * The search places a word at three widths 1.25x apart, in steps of a sixteenth of the
  * word: a word whose width falls between two of them is placed with its letter cells
  * astride its letters, and its score falls below acceptance. Scored again with the

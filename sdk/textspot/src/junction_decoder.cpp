@@ -675,10 +675,10 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 	float best = -1.0f;
 	/* The mean model's cosine with the placement [x, x + span), or -1 where ink just beside it refuses the placement. */
 	auto scoreAt = [&](int x, int span) { return placementAllowed(word, x, span) ? placementScore(word, x, x + span, mean.data()) : -1.0f; };
-	for (const float scale : config_.search_scales) {
+	const auto slideAt = [&](float scale) {
 		/* A word wider than the crop is not all in it: squeezed, it would read as anything. */
 		if (nominal * scale > static_cast<float>(width_))
-			continue;
+			return;
 		const int span = std::max(kMinPlacement, static_cast<int>(std::lround(nominal * scale)));
 		/* Steps of a sixteenth of the word: coarser ones refined around their best let textures find better placements. */
 		const int step = std::max(2, span / 16);
@@ -688,7 +688,17 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 				best = score, from = x, to = x + span;
 			if (x + span >= width_)
 				break;
+			/* The last step flush with the crop's right end, which the grid would step over. */
+			if (x + step + span > width_ && x + span < width_)
+				x = width_ - span - step;
 		}
+	};
+	/* Long words also between the scales: there a scale's step is two letters or more (config.fine_search_letters). */
+	const bool fine = config_.fine_search_letters > 0 && words_[static_cast<std::size_t>(word)].size() >= static_cast<std::size_t>(config_.fine_search_letters);
+	for (std::size_t k = 0; k < config_.search_scales.size(); ++k) {
+		slideAt(config_.search_scales[k]);
+		if (fine && k + 1 < config_.search_scales.size())
+			slideAt(std::sqrt(config_.search_scales[k] * config_.search_scales[k + 1]));
 	}
 	return best > 0.0f;
 }

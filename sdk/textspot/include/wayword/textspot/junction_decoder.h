@@ -118,6 +118,14 @@ struct DecoderConfig {
 	 * more than half their width, {0.88, 1, 1.14} 0.43 and {1.2, 1.4, 1.65} 0.68.
 	 */
 	std::vector<float> search_scales = {1.0f, 1.25f, 1.56f};
+	/*
+	 * Words of at least this many letters are also slid at the geometric mean of each
+	 * two neighbouring scales (0: never). A quarter of a long word's width is two
+	 * letters or more: between two scales it is either cut, which the boundary test
+	 * refuses, or takes in the wall beside its plate (PROPOSITION, never read on two
+	 * simulated walks, fitted neither 1.25 nor 1.56 of its width).
+	 */
+	int fine_search_letters = 7;
 	/* Models learned per word at most (learn() beyond it is refused): decoding cost grows with them. */
 	int max_models_per_word = 256;
 	JunctionParams jbp = {16, 3, 5, 128, 4, true}; /* on the binarised crop: any change is an edge */
