@@ -488,6 +488,17 @@ int trainCommand(const std::vector<std::string> &args)
 				    sessions[k].directory().c_str(), dirs[k].c_str(), read->words.size(), static_cast<unsigned long long>(read->readings),
 				    read->map_texts.size(), static_cast<unsigned long long>(read->without_landmark), static_cast<unsigned long long>(read->weak_landmark),
 				    static_cast<int>(*minReadings));
+			/* A run of another session labels none of this one's frames: say so rather than learn nothing. */
+			const auto &rgb = sessions[k].rgb();
+			const bool anyFrame = std::any_of(read->words.begin(), read->words.end(), [&](const hal::WordTruth &w) {
+				const auto at = std::lower_bound(rgb.begin(), rgb.end(), w.timestamp, [](const hal::ImageEntry &e, Timestamp t) { return e.timestamp < t; });
+				return at != rgb.end() && at->timestamp == w.timestamp;
+			});
+			if (!read->words.empty() && !anyFrame) {
+				std::fprintf(stderr, "wayword train: --labels: no reading of %s is at a frame of %s (a run of another session?)\n", dirs[k].c_str(),
+					     sessions[k].directory().c_str());
+				return 1;
+			}
 			runLabels.push_back(std::move(*read));
 		}
 	}

@@ -159,6 +159,13 @@ set_tests_properties(wayword.train.labels PROPERTIES PASS_REGULAR_EXPRESSION "1 
 add_test(NAME wayword.train.labels_per_session COMMAND wayword train ${tiny} ${tiny} --labels ${CMAKE_CURRENT_SOURCE_DIR}/../data/tiny_run
          --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_labels2.txt)
 set_tests_properties(wayword.train.labels_per_session PROPERTIES PASS_REGULAR_EXPRESSION "--labels names 1 run directories for 2 sessions" LABELS "apps")
+add_test(NAME wayword.train.labels_other_session COMMAND wayword train ${CMAKE_CURRENT_SOURCE_DIR}/../data/tiny_replay --labels ${CMAKE_CURRENT_BINARY_DIR}/other_run
+         --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_labels4.txt --min-readings 1)
+set_tests_properties(wayword.train.labels_other_session PROPERTIES PASS_REGULAR_EXPRESSION "no reading of .*other_run is at a frame of" LABELS "apps"
+  FIXTURES_REQUIRED other_run)
+add_test(NAME wayword.train.labels_other_session_setup COMMAND ${CMAKE_COMMAND} -DFROM=${CMAKE_CURRENT_SOURCE_DIR}/../data/tiny_run
+         -DTO=${CMAKE_CURRENT_BINARY_DIR}/other_run -P ${CMAKE_CURRENT_SOURCE_DIR}/shift_run_times.cmake)
+set_tests_properties(wayword.train.labels_other_session_setup PROPERTIES FIXTURES_SETUP other_run LABELS "apps")
 add_test(NAME wayword.train.labels_missing COMMAND wayword train ${tiny} --labels /nonexistent/run --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_labels3.txt)
 set_tests_properties(wayword.train.labels_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/run/landmarks.txt: cannot open" LABELS "apps")
 # decode takes the models train wrote (the tiny replay's lexicon; the crop: a frame of it), and names a missing file.
