@@ -191,8 +191,11 @@ int main(int argc, char **argv)
 	 * first processed frame it is >= 24 px tall in, and the first it is read in. What a
 	 * walker needs is every sign read as it is passed, not every oblique view of it.
 	 */
-	std::map<std::string, std::pair<int, int>> signSeenRead;
-	std::map<std::string, std::pair<float, float>> signBestView; /* tallest view (px), widest share of its width shown */
+	struct Sign {
+		int firstSeen = 0, firstRead = -1; /* processed frames */
+		float tallest = 0.0f, widest = 0.0f; /* px; share of its width shown */
+	};
+	std::map<std::string, Sign> signs;
 	/* Each true word >= 24 px: its text, time (s), whether read; for where the unread views lie around the readings. */
 	struct View {
 		std::string text;
@@ -272,12 +275,12 @@ int main(int argc, char **argv)
 				read = read || (t.text == lexicon[static_cast<std::size_t>(d.word)] && iou(box, t) >= 0.5f);
 			}
 			wordsFound += read;
-			auto sign = signSeenRead.try_emplace(t.text, processed, -1).first;
-			if (read && sign->second.second < 0)
-				sign->second.second = processed;
+			Sign &sign = signs.try_emplace(t.text, Sign{processed}).first->second;
+			if (read && sign.firstRead < 0)
+				sign.firstRead = processed;
+			sign.tallest = std::max(sign.tallest, t.height);
+			sign.widest = std::max(sign.widest, session.widthShown(t));
 			views.push_back({t.text, std::atof(rgb[f].first.c_str()), read});
-			auto &best = signBestView[t.text];
-			best = {std::max(best.first, t.height), std::max(best.second, session.widthShown(t))};
 			const int bin = std::clamp(static_cast<int>(session.widthShown(t) * 10.0f), 0, 10);
 			++shownWords[bin];
 			shownRead[bin] += read;
@@ -446,18 +449,18 @@ int main(int argc, char **argv)
 	{
 		int signsRead = 0;
 		std::vector<double> framesToRead;
-		for (const auto &[text, seenRead] : signSeenRead)
-			if (seenRead.second >= 0) {
+		for (const auto &[text, sign] : signs)
+			if (sign.firstRead >= 0) {
 				++signsRead;
-				framesToRead.push_back(seenRead.second - seenRead.first);
+				framesToRead.push_back(sign.firstRead - sign.firstSeen);
 			}
 		std::printf("signs (lexicon words of the session) >= 24 px in some frame and read in at least one: %d / %zu = %.3f; median %.0f processed frames from the first >= 24 px view to the first reading\n",
-			    signsRead, signSeenRead.size(), signSeenRead.empty() ? 0.0 : static_cast<double>(signsRead) / static_cast<double>(signSeenRead.size()),
+			    signsRead, signs.size(), signs.empty() ? 0.0 : static_cast<double>(signsRead) / static_cast<double>(signs.size()),
 			    median(framesToRead));
-		for (const auto &[text, seenRead] : signSeenRead)
-			if (seenRead.second < 0)
-				std::printf("  never read: %s (tallest view %.0f px, at most %.2f of its width shown)\n", text.c_str(),
-					    static_cast<double>(signBestView[text].first), static_cast<double>(signBestView[text].second));
+		for (const auto &[text, sign] : signs)
+			if (sign.firstRead < 0)
+				std::printf("  never read: %s (tallest view %.0f px, at most %.2f of its width shown)\n", text.c_str(), static_cast<double>(sign.tallest),
+					    static_cast<double>(sign.widest));
 	}
 	{
 		/* The unread views of signs: how many come within 3 s after a reading of the sign (a tracker could carry them), within 3 s before one, or neither. */
