@@ -6,6 +6,7 @@ add_executable(wayword
   run_labels.cpp
   inspect_command.cpp
   spot_command.cpp
+  train_command.cpp
 )
 target_link_libraries(wayword PRIVATE wayword::hal wayword::textspot wayword::core opencv_imgproc opencv_imgcodecs)
 if(WAYWORD_HAVE_SIM)

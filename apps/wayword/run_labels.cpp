@@ -1,61 +1,47 @@
 #include "run_labels.h"
 
-#include <algorithm>
+#include <array>
 #include <charconv>
-#include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
+#include <string_view>
 #include <utility>
+
+#include "wayword/hal/replay_text.h"
 
 namespace wayword::app {
 namespace {
 
-/* "1448.400000" -> nanoseconds, exactly: digits, optionally a point and at most nine more. */
-bool parseSeconds(const std::string &text, Timestamp &out)
-{
-	const std::size_t point = text.find('.');
-	const std::string whole = text.substr(0, point), fraction = point == std::string::npos ? "" : text.substr(point + 1);
-	if (whole.empty() || fraction.size() > 9 || (point != std::string::npos && fraction.empty()))
-		return false;
-	const auto digits = [](const std::string &s) { return std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }); };
-	if (!digits(whole) || !digits(fraction) || whole.size() > 10)
-		return false;
-	Timestamp seconds = 0, nanos = 0;
-	std::from_chars(whole.data(), whole.data() + whole.size(), seconds);
-	std::string padded = fraction;
-	padded.resize(9, '0');
-	std::from_chars(padded.data(), padded.data() + padded.size(), nanos);
-	out = seconds * kNanosecondsPerSecond + nanos;
-	return true;
-}
+using hal::replay_text::LineCursor;
+using hal::replay_text::parseFiniteDouble;
+using hal::replay_text::parseTimestamp;
+using hal::replay_text::splitFields;
 
-bool parseNumber(const std::string &text, double &out)
+/* The longest line layout of the three files (detections.txt). */
+constexpr std::size_t kMaxFields = 11;
+using Fields = std::array<std::string_view, kMaxFields>;
+
+bool parseInt(std::string_view text, int &out)
 {
 	const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
-	return ec == std::errc() && end == text.data() + text.size() && std::isfinite(out);
+	return ec == std::errc() && end == text.data() + text.size();
 }
 
 /* The fields of each line that is neither blank nor a '#' comment, with its 1-based number. */
 template <typename PerLine>
 Status forEachLine(const std::string &path, std::size_t fieldCount, const char *layout, PerLine perLine)
 {
-	std::ifstream in(path);
-	if (!in)
-		return makeError(StatusCode::kNotFound, path, ": cannot open (a `wayword run` output directory holds it)");
-	std::string line;
-	for (int number = 1; std::getline(in, line); ++number) {
-		if (line.empty() || line[0] == '#')
-			continue;
-		std::istringstream split(line);
-		std::vector<std::string> fields;
-		for (std::string f; split >> f;)
-			fields.push_back(f);
-		if (fields.empty())
-			continue;
-		if (fields.size() != fieldCount)
-			return makeError(StatusCode::kParseError, path, ":", number, ": expected ", fieldCount, " fields '", layout, "', found ", fields.size());
+	const Expected<std::string> content = hal::replay_text::readFile(path);
+	if (!content)
+		return makeError(content.status().code(), content.status().message(), " (a `wayword run` output directory holds it)");
+	LineCursor cursor(*content);
+	std::string_view line;
+	int number = 0;
+	Fields fields;
+	while (cursor.next(line, number)) {
+		const std::size_t found = splitFields(line, fields);
+		if (found != fieldCount)
+			return makeError(StatusCode::kParseError, path, ":", number, ": expected ", fieldCount, " fields '", layout, "', found ", found);
 		WAYWORD_RETURN_IF_ERROR(perLine(fields, number));
 	}
 	return Status::ok();
@@ -68,12 +54,11 @@ Expected<RunLabels> readRunLabels(const std::string &runDir, int minReadings)
 	/* The landmarks of the final map. */
 	std::map<int, std::string> landmarks;
 	const std::string landmarksPath = runDir + "/landmarks.txt";
-	WAYWORD_RETURN_IF_ERROR(forEachLine(landmarksPath, 8, "id TEXT x y z sxx syy szz", [&](const std::vector<std::string> &f, int line) -> Status {
+	WAYWORD_RETURN_IF_ERROR(forEachLine(landmarksPath, 8, "id TEXT x y z sxx syy szz", [&](const Fields &f, int line) -> Status {
 		int id = -1;
-		const auto [end, ec] = std::from_chars(f[0].data(), f[0].data() + f[0].size(), id);
-		if (ec != std::errc() || end != f[0].data() + f[0].size() || id < 0)
+		if (!parseInt(f[0], id) || id < 0)
 			return makeError(StatusCode::kParseError, landmarksPath, ":", line, ": landmark id '", f[0], "' is not a non-negative integer");
-		landmarks[id] = f[1];
+		landmarks[id] = std::string(f[1]);
 		return Status::ok();
 	}));
 
@@ -81,20 +66,19 @@ Expected<RunLabels> readRunLabels(const std::string &runDir, int minReadings)
 	std::map<std::pair<Timestamp, std::string>, std::vector<int>> placed;
 	std::map<int, int> readingsOf;
 	const std::string associationsPath = runDir + "/associations.txt";
-	WAYWORD_RETURN_IF_ERROR(forEachLine(associationsPath, 8, "timestamp OUTCOME landmark TEXT mahalanobis2 x y z", [&](const std::vector<std::string> &f, int line) -> Status {
+	WAYWORD_RETURN_IF_ERROR(forEachLine(associationsPath, 8, "timestamp OUTCOME landmark TEXT mahalanobis2 x y z", [&](const Fields &f, int line) -> Status {
 		Timestamp t = 0;
-		if (!parseSeconds(f[0], t))
+		if (!parseTimestamp(f[0], t))
 			return makeError(StatusCode::kParseError, associationsPath, ":", line, ": timestamp '", f[0], "' is not a decimal number of seconds");
-		const std::string &outcome = f[1];
+		const std::string_view outcome = f[1];
 		if (outcome != "mapped" && outcome != "loop_closure" && outcome != "promoted" && outcome != "rejected")
 			return makeError(StatusCode::kParseError, associationsPath, ":", line, ": outcome '", outcome, "' is not mapped, loop_closure, promoted or rejected");
 		int id = -1;
-		const auto [end, ec] = std::from_chars(f[2].data(), f[2].data() + f[2].size(), id);
-		if (ec != std::errc() || end != f[2].data() + f[2].size())
+		if (!parseInt(f[2], id))
 			return makeError(StatusCode::kParseError, associationsPath, ":", line, ": landmark '", f[2], "' is not an integer");
 		/* A gated-out reading is kept in the order, as no landmark, so later readings of the frame still pair up. */
 		const bool kept = outcome != "rejected";
-		placed[{t, f[3]}].push_back(kept ? id : -1);
+		placed[{t, std::string(f[3])}].push_back(kept ? id : -1);
 		if (kept)
 			++readingsOf[id];
 		return Status::ok();
@@ -104,17 +88,17 @@ Expected<RunLabels> readRunLabels(const std::string &runDir, int minReadings)
 	std::set<std::string> used;
 	std::map<std::pair<Timestamp, std::string>, std::size_t> taken;
 	const std::string detectionsPath = runDir + "/detections.txt";
-	WAYWORD_RETURN_IF_ERROR(forEachLine(detectionsPath, 11, "timestamp TEXT score u0 v0 u1 v1 u2 v2 u3 v3", [&](const std::vector<std::string> &f, int line) -> Status {
+	WAYWORD_RETURN_IF_ERROR(forEachLine(detectionsPath, 11, "timestamp TEXT score u0 v0 u1 v1 u2 v2 u3 v3", [&](const Fields &f, int line) -> Status {
 		hal::WordTruth word;
-		if (!parseSeconds(f[0], word.timestamp))
+		if (!parseTimestamp(f[0], word.timestamp))
 			return makeError(StatusCode::kParseError, detectionsPath, ":", line, ": timestamp '", f[0], "' is not a decimal number of seconds");
 		double score = 0.0;
-		if (!parseNumber(f[2], score))
+		if (!parseFiniteDouble(f[2], score))
 			return makeError(StatusCode::kParseError, detectionsPath, ":", line, ": score '", f[2], "' is not a finite number");
 		for (std::size_t k = 0; k < 8; ++k)
-			if (!parseNumber(f[3 + k], word.quad[k]))
+			if (!parseFiniteDouble(f[3 + k], word.quad[k]))
 				return makeError(StatusCode::kParseError, detectionsPath, ":", line, ": corner coordinate '", f[3 + k], "' is not a finite number");
-		word.text = f[1];
+		word.text = std::string(f[1]);
 		++labels.readings;
 		/* Readings without depth have no association: they are not labels. */
 		const auto key = std::make_pair(word.timestamp, word.text);

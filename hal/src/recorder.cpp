@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "replay_text.h"
+#include "wayword/hal/replay_text.h"
 
 namespace wayword::hal {
 

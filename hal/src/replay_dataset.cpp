@@ -6,7 +6,7 @@
 #include <functional>
 #include <limits>
 
-#include "replay_text.h"
+#include "wayword/hal/replay_text.h"
 
 namespace wayword::hal {
 

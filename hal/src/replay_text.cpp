@@ -1,4 +1,4 @@
-#include "replay_text.h"
+#include "wayword/hal/replay_text.h"
 
 #include <charconv>
 #include <cmath>

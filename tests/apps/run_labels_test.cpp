@@ -91,7 +91,7 @@ TEST(RunLabels, MalformedLinesAreRefusedNamingFileAndLine)
 		{"associations.txt", "10.0 merged 0 AND 0 0 0 2", "associations.txt:2: outcome 'merged'"},
 		{"associations.txt", "ten promoted 0 AND 0 0 0 2", "associations.txt:2: timestamp 'ten'"},
 		{"associations.txt", "10.0 promoted zero AND 0 0 0 2", "associations.txt:2: landmark 'zero'"},
-		{"associations.txt", "10.1234567890 promoted 0 AND 0 0 0 2", "associations.txt:2: timestamp"},
+		{"associations.txt", "10.0.5 promoted 0 AND 0 0 0 2", "associations.txt:2: timestamp '10.0.5'"},
 		{"detections.txt", "10.0 AND high 10 10 50 10 50 30 10 30", "detections.txt:2: score 'high'"},
 		{"detections.txt", "10.0 AND 0.9 10 10 50 10 50 30 10 nan", "detections.txt:2: corner coordinate 'nan'"},
 		{"detections.txt", "10.0 AND 0.9 10 10", "detections.txt:2: expected 11 fields"},

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "replay_text.h"
+#include "wayword/hal/replay_text.h"
 
 namespace wayword::hal::replay_text {
 namespace {

@@ -1,7 +1,10 @@
 #pragma once
 
-// Text primitives of REPLAY_FORMAT.md shared by the replay reader and the recorder:
-// exact decimal-second timestamps, finite numbers, and whitespace-separated fields.
+// Text primitives of REPLAY_FORMAT.md: exact decimal-second timestamps, finite
+// numbers, whitespace-separated fields and commented line walking. Shared by the replay
+// reader, the recorder and the readers of a run's result files, so that every reader
+// of the format accepts and refuses the same text. Stateless functions; LineCursor
+// is a view over content the caller owns and keeps alive.
 
 #include <array>
 #include <cstddef>

@@ -1,0 +1,379 @@
+// wayword train: junction-decoder models learned from walks, labelled by their ground
+// truth (words.txt) or by the map a run of the pipeline made of them (run_labels.h).
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <functional>
+#include <numeric>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "command_line.h"
+#include "commands.h"
+#include "run_labels.h"
+#include "wayword/hal/replay_dataset.h"
+#ifdef WAYWORD_HAVE_PIPELINE
+#include "wayword/pipeline/replay_rectifier.h"
+#endif
+#include "wayword/textspot/placement_check.h"
+#include "wayword/textspot/text_spotter.h"
+
+namespace wayword::app {
+
+namespace {
+
+const std::vector<OptionSpec> kTrainOptions = {
+	{"out", "FILE", "write the decoder models here (required; load them with --models or spotter.models)"},
+	{"every", "K", "train on every K-th frame (default 2)"},
+	{"frames", "N", "at most N frames of each session (default: all)"},
+	{"per-word", "N", "models (and counter-examples) learned per lexicon word from each session at most (default 48)"},
+	{"no-rendered", nullptr, "leave out the models rendered from TrueType faces"},
+	{"no-rectify", nullptr, "learn the windows as they are, not rectified onto their wall (for spotter.rectify 0)"},
+	{"no-counter-examples", nullptr, "skip the second pass, which learns the walk's false readings as counter-examples"},
+	{"labels", "RUN_DIRS", "comma-separated `wayword run` output directories, one per session in order: the readings their map kept are the labels, instead of words.txt (a site without ground truth)"},
+	{"min-readings", "N", "with --labels: readings of landmarks read fewer times are not labels (default 3; two readings may be a misread plate)"},
+	{"help", nullptr, "show this help"},
+};
+
+#ifdef WAYWORD_HAVE_PIPELINE
+using Wall = textspot::WallRectifier;
+#else
+/* Without the pipeline (and its depth rectifier) windows are learned as they are. */
+struct Wall {};
+#endif
+
+/* How much of each session is learned from. */
+struct Walk {
+	std::size_t step = 2;   /* every step-th frame */
+	long max_frames = 0;    /* of each session */
+	int cap = 48;           /* models, and counter-examples, per word and session */
+	bool rectify = true;    /* onto the wall the depth frame shows (or the head-on one assumed) */
+};
+
+/* One frame being learned from: its image, its wall (null where there is none) and the labels at its time. */
+struct LabelledFrame {
+	const cv::Mat &gray;
+	Wall *wall;
+	const hal::WordTruth *words;
+	std::size_t word_count;
+	long number; /* frames of this session walked so far, this one included */
+};
+
+/*
+ * Spots each walked frame of a session and hands it with its labels to perFrame. Both
+ * passes walk a session through here, so the second reads exactly the frames the
+ * first learned from. An unreadable or oversized frame stops the walk with an error
+ * naming it: a model set learned from part of a walk would be silently weaker.
+ */
+template <typename PerFrame>
+Status walkSession(const hal::ReplayDataset &dataset, const std::vector<hal::WordTruth> &labels, const Walk &walk,
+		   textspot::TextSpotter &spotter, PerFrame perFrame)
+{
+#ifdef WAYWORD_HAVE_PIPELINE
+	/* Windows are learned as the pipeline decodes them: onto the depth frame's wall, or a head-on one where it shows none. */
+	textspot::RectifierConfig wallConfig;
+	wallConfig.assumed_walls = {0.0f};
+	pipeline::ReplayRectifier walls(dataset, walk.rectify, wallConfig);
+#endif
+	const auto &rgb = dataset.rgb();
+	std::size_t nextLabel = 0;
+	long number = 0;
+	for (std::size_t i = 0; i < rgb.size() && number < walk.max_frames; i += walk.step) {
+		const cv::Mat gray = cv::imread(dataset.imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
+#ifdef WAYWORD_HAVE_PIPELINE
+		Wall *wall = walls.at(rgb[i].timestamp);
+		const bool spotted = !gray.empty() && spotter.spot(gray, wall);
+#else
+		Wall *wall = nullptr;
+		const bool spotted = !gray.empty() && spotter.spot(gray);
+#endif
+		if (!spotted)
+			return makeError(StatusCode::kInvalidArgument, dataset.imagePath(rgb[i]), ": cannot read, or larger than 1280x720");
+		while (nextLabel < labels.size() && labels[nextLabel].timestamp < rgb[i].timestamp)
+			++nextLabel;
+		std::size_t count = 0;
+		while (nextLabel + count < labels.size() && labels[nextLabel + count].timestamp == rgb[i].timestamp)
+			++count;
+		perFrame(LabelledFrame{gray, wall, labels.data() + nextLabel, count, ++number});
+	}
+	return Status::ok();
+}
+
+/* A proposal window's overlap with a true word's quad (IoU of their boxes). */
+float overlap(const textspot::Proposal &p, const std::array<double, 8> &q)
+{
+	const double x0 = p.x, y0 = p.y, x1 = x0 + static_cast<double>(p.width), y1 = y0 + static_cast<double>(p.height);
+	return static_cast<float>(textspot::boxOverlap({x0, y0, x1, y0, x1, y1, x0, y1}, q));
+}
+
+#ifdef WAYWORD_HAVE_PIPELINE
+/* Where the decoder placed a word on the last rectified crop, in the image (as the spotter's detections are). */
+std::array<double, 8> placedInImage(const Wall &wall, const cv::Mat &crop, float from, float to)
+{
+	const std::array<float, 8> quad = wall.textQuadInImage(crop, from, to);
+	std::array<double, 8> placed{};
+	std::copy(quad.begin(), quad.end(), placed.begin());
+	return placed;
+}
+#endif
+
+/* What the decoder reads for a window, rectified where a wall (seen or assumed) is under it. */
+cv::Mat cropOf(textspot::TextSpotter &spotter, const cv::Mat &gray, const textspot::Proposal &p, Wall *wall, bool &rectified)
+{
+	rectified = false;
+#ifdef WAYWORD_HAVE_PIPELINE
+	cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
+	if (!rectified && wall && wall->assumedWalls() > 0)
+		rectified = wall->rectifyAssumed(gray, p, 0, crop);
+	return crop;
+#else
+	(void)spotter, (void)wall;
+	return gray(cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
+		    cv::Rect(0, 0, gray.cols, gray.rows));
+#endif
+}
+
+/* "a,b,c" -> {"a", "b", "c"} (an empty name stays, and is refused as a missing directory). */
+std::vector<std::string> splitCommas(const std::string &list)
+{
+	std::vector<std::string> parts;
+	for (std::size_t start = 0; start <= list.size();) {
+		const std::size_t comma = std::min(list.find(',', start), list.size());
+		parts.push_back(list.substr(start, comma - start));
+		start = comma + 1;
+	}
+	return parts;
+}
+
+/* The labels of each session from the map of a run of it (dirs[k] for sessions[k]). */
+Expected<std::vector<RunLabels>> readLabels(const std::vector<std::string> &dirs, const std::vector<hal::ReplayDataset> &sessions, int minReadings)
+{
+	std::vector<RunLabels> runLabels;
+	for (std::size_t k = 0; k < dirs.size(); ++k) {
+		Expected<RunLabels> read = readRunLabels(dirs[k], minReadings);
+		if (!read)
+			return makeError(read.status().code(), "--labels: ", read.status().message());
+		std::printf("train: labels for %s from %s: %zu of its %llu readings, on %zu signs (%llu not kept by the map, %llu of landmarks read fewer than %d times)\n",
+			    sessions[k].directory().c_str(), dirs[k].c_str(), read->words.size(), static_cast<unsigned long long>(read->readings),
+			    read->map_texts.size(), static_cast<unsigned long long>(read->without_landmark), static_cast<unsigned long long>(read->weak_landmark),
+			    minReadings);
+		/* A run of another session labels none of this one's frames: say so rather than learn nothing. */
+		const auto &rgb = sessions[k].rgb();
+		const bool anyFrame = std::any_of(read->words.begin(), read->words.end(), [&](const hal::WordTruth &w) {
+			const auto at = std::lower_bound(rgb.begin(), rgb.end(), w.timestamp, [](const hal::ImageEntry &e, Timestamp t) { return e.timestamp < t; });
+			return at != rgb.end() && at->timestamp == w.timestamp;
+		});
+		if (!read->words.empty() && !anyFrame)
+			return makeError(StatusCode::kInvalidArgument, "--labels: no reading of ", dirs[k], " is at a frame of ", sessions[k].directory(),
+					 " (a run of another session?)");
+		runLabels.push_back(std::move(*read));
+	}
+	return runLabels;
+}
+
+/* What the two passes learned, for the summary line. */
+struct Learned {
+	std::vector<int> models; /* per lexicon word */
+	long frames = 0, refused = 0, counter_examples = 0;
+	int total() const { return std::accumulate(models.begin(), models.end(), 0); }
+};
+
+/* First pass: each window over a labelled word becomes a model of it (at most walk.cap a word and session). */
+Status learnLabelledWords(const hal::ReplayDataset &dataset, const std::vector<hal::WordTruth> &labels, const Walk &walk,
+			  textspot::TextSpotter &spotter, textspot::JunctionDecoder &trained, Learned &learned)
+{
+	const std::vector<std::string> &lexicon = dataset.lexicon();
+	std::vector<int> here(lexicon.size(), 0);
+	return walkSession(dataset, labels, walk, spotter, [&](const LabelledFrame &frame) {
+		++learned.frames;
+		for (std::size_t w = 0; w < frame.word_count; ++w) {
+			const hal::WordTruth &truth = frame.words[w];
+			const auto it = std::find(lexicon.begin(), lexicon.end(), truth.text);
+			if (it == lexicon.end())
+				continue;
+			const std::size_t index = static_cast<std::size_t>(it - lexicon.begin());
+			for (const textspot::Proposal &p : spotter.proposer().proposals()) {
+				if (here[index] >= walk.cap || overlap(p, truth.quad) < 0.5f)
+					continue;
+				bool rectified = false;
+				const cv::Mat crop = cropOf(spotter, frame.gray, p, frame.wall, rectified);
+				std::function<bool(float, float)> keep;
+#ifdef WAYWORD_HAVE_PIPELINE
+				/* Only where the word was placed over the whole true word: a model of part of it reads parts. */
+				if (rectified)
+					keep = [&](float from, float to) { return textspot::placementCoversWord(placedInImage(*frame.wall, crop, from, to), truth.quad); };
+#endif
+				const Status learnt = trained.learn(crop, static_cast<int>(index), rectified, keep);
+				here[index] += learnt.isOk();
+				learned.models[index] += learnt.isOk();
+				learned.refused += learnt.code() == StatusCode::kFailedPrecondition;
+			}
+		}
+		if (frame.number % 20 == 0)
+			std::fprintf(stderr, "\rtrain: %s, frame %ld, %d models learned   ", dataset.directory().c_str(), frame.number, learned.total());
+	});
+}
+
+#ifdef WAYWORD_HAVE_PIPELINE
+/*
+ * Second pass, with all the models just learned: every searched window the decoder
+ * now accepts where the labels hold no such word (a sign not in the lexicon, a word
+ * the frame or a nearer surface cuts) becomes a counter-example of the word it read.
+ * Learned models lift those readings as much as the true ones. With a run's labels
+ * only a word the map holds no landmark of (`mapped`) is known to be false where read.
+ */
+Status mineCounterExamples(const hal::ReplayDataset &dataset, const std::vector<hal::WordTruth> &labels, const std::vector<std::string> *mapped,
+			   const Walk &walk, textspot::TextSpotter &spotter, textspot::JunctionDecoder &trained, Learned &learned)
+{
+	const std::vector<std::string> &lexicon = dataset.lexicon();
+	std::vector<int> here(lexicon.size(), 0);
+	return walkSession(dataset, labels, walk, spotter, [&](const LabelledFrame &frame) {
+		for (const textspot::Proposal &p : frame.wall ? spotter.proposer().proposals() : std::span<const textspot::Proposal>{}) {
+			bool rectified = false;
+			const cv::Mat crop = cropOf(spotter, frame.gray, p, frame.wall, rectified);
+			if (!rectified)
+				continue;
+			const textspot::Decoded d = trained.decode(crop, true);
+			if (d.word < 0 || here[static_cast<std::size_t>(d.word)] >= walk.cap)
+				continue;
+			const std::string &read = lexicon[static_cast<std::size_t>(d.word)];
+			const std::array<double, 8> placed = placedInImage(*frame.wall, crop, d.from, d.to);
+			bool there = mapped && std::find(mapped->begin(), mapped->end(), read) != mapped->end();
+			for (std::size_t w = 0; w < frame.word_count && !there; ++w)
+				there = frame.words[w].text == read && textspot::boxOverlap(placed, frame.words[w].quad) >= 0.3;
+			if (!there && trained.learnCounterExample(crop, d.word)) {
+				++here[static_cast<std::size_t>(d.word)];
+				++learned.counter_examples;
+			}
+		}
+		if (frame.number % 20 == 0)
+			std::fprintf(stderr, "\rtrain: %s, counter-examples, frame %ld, %ld learned   ", dataset.directory().c_str(), frame.number,
+				     learned.counter_examples);
+	});
+}
+#endif
+
+} /* namespace */
+
+int trainCommand(const std::vector<std::string> &args)
+{
+	static const char *kUsage = "SESSION_DIR... --out MODELS [--every K] [--frames N] [--per-word N] [--no-counter-examples] [--labels RUN_DIR,...]";
+	static const char *kDescription =
+		"Learns junction-decoder models from a session with ground truth (words.txt), e.g. a\n"
+		"simulated walk: every word window the spotter proposes over a true word (overlap at\n"
+		"least a half) becomes a model of that word, so the decoder knows words as its own\n"
+		"proposals cut them, loose edges, blur and perspective included, where the word\n"
+		"was placed over the whole true word. A second pass reads the walk again with those\n"
+		"models: what they read where the true words hold no such word (a sign not in the\n"
+		"lexicon, a word the frame cuts) is learned as a counter-example of the word read.\n"
+		"Several sessions (walks with the same lexicon) are learned from in turn, and all\n"
+		"their models read each in the second pass. Train on other sessions than the ones\n"
+		"you evaluate on.\n"
+		"\n"
+		"A site without ground truth: run the pipeline on its walk first (`wayword run\n"
+		"SESSION --out RUN`), then `wayword train SESSION --labels RUN`: the readings the\n"
+		"map kept (placed on a landmark read at least --min-readings times) stand for\n"
+		"words.txt, and the second pass learns as counter-examples only readings of words\n"
+		"the map holds no landmark of.";
+	int exitCode = 0;
+	const std::optional<CommandLine> line = parseCommand({"train", kUsage, kDescription, kTrainOptions}, args, exitCode);
+	if (!line)
+		return exitCode;
+	const Expected<double> every = line->number("every", 2), limit = line->number("frames", 1e12), perWord = line->number("per-word", 48),
+			       minReadings = line->number("min-readings", 3);
+	if (line->positional().empty() || !line->value("out") || !every || !limit || !perWord || !minReadings || *every < 1 || *limit < 1 ||
+	    *perWord < 1 || *minReadings < 1) {
+		std::fprintf(stderr, "wayword train: expected SESSION_DIR... --out MODELS and positive numbers (see --help)\n");
+		return 2;
+	}
+	std::vector<hal::ReplayDataset> sessions;
+	for (const std::string &directory : line->positional()) {
+		Expected<hal::ReplayDataset> dataset = hal::ReplayDataset::open(directory);
+		if (!dataset) {
+			std::fprintf(stderr, "wayword train: %s\n", dataset.status().toString().c_str());
+			return 1;
+		}
+		if (!dataset->hasLexicon() || (!dataset->hasWords() && !line->has("labels"))) {
+			std::fprintf(stderr, "wayword train: %s has no %s: nothing to learn from%s\n", dataset->directory().c_str(),
+				     dataset->hasLexicon() ? "words.txt" : "lexicon.txt", dataset->hasLexicon() ? " (--labels takes a run's map instead)" : "");
+			return 1;
+		}
+		if (!sessions.empty() && dataset->lexicon() != sessions.front().lexicon()) {
+			std::fprintf(stderr, "wayword train: %s: its lexicon differs from %s's (models are learned for one lexicon)\n",
+				     dataset->directory().c_str(), sessions.front().directory().c_str());
+			return 1;
+		}
+		sessions.push_back(std::move(*dataset));
+	}
+	/* The labels: each session's words.txt, or the readings a run of it mapped. */
+	const std::vector<std::string> runDirs = line->value("labels") ? splitCommas(*line->value("labels")) : std::vector<std::string>{};
+	if (line->value("labels") && runDirs.size() != sessions.size()) {
+		std::fprintf(stderr, "wayword train: --labels names %zu run directories for %zu sessions (one each, in order)\n", runDirs.size(), sessions.size());
+		return 2;
+	}
+	const Expected<std::vector<RunLabels>> runLabels = readLabels(runDirs, sessions, static_cast<int>(*minReadings));
+	if (!runLabels) {
+		std::fprintf(stderr, "wayword train: %s\n", runLabels.status().message().c_str());
+		return 1;
+	}
+	const auto labelsOf = [&](std::size_t k) -> const std::vector<hal::WordTruth> & { return runLabels->empty() ? sessions[k].words() : (*runLabels)[k].words; };
+
+	const std::vector<std::string> &lexicon = sessions.front().lexicon();
+	textspot::TextSpotter spotter(lexicon);
+	textspot::DecoderConfig config;
+	config.max_models_per_word = 1 << 20;
+	/*
+	 * The second pass mines false readings a little below the pipeline's acceptance
+	 * (0.88, and 0.95 up to four letters), so that readings just under it are
+	 * counter-examples too. Learning ignores these thresholds.
+	 */
+	config.accept_score = 0.86f;
+	config.short_word_score = 0.94f;
+	config.short_word_letters = 4;
+	textspot::JunctionDecoder trained(lexicon, config);
+	if (line->has("no-rendered"))
+		trained.clearModels();
+	Walk walk;
+	walk.step = static_cast<std::size_t>(*every);
+	walk.max_frames = static_cast<long>(*limit);
+	walk.cap = static_cast<int>(*perWord);
+	walk.rectify = !line->has("no-rectify");
+	Learned learned;
+	learned.models.assign(lexicon.size(), 0);
+	for (std::size_t k = 0; k < sessions.size(); ++k) {
+		const Status status = learnLabelledWords(sessions[k], labelsOf(k), walk, spotter, trained, learned);
+		if (!status) {
+			std::fprintf(stderr, "\nwayword train: %s\n", status.message().c_str());
+			return 1;
+		}
+	}
+#ifdef WAYWORD_HAVE_PIPELINE
+	const bool mine = !line->has("no-counter-examples") && walk.rectify;
+	for (std::size_t k = 0; k < sessions.size() && mine; ++k) {
+		const std::vector<std::string> *mapped = runLabels->empty() ? nullptr : &(*runLabels)[k].map_texts;
+		const Status status = mineCounterExamples(sessions[k], labelsOf(k), mapped, walk, spotter, trained, learned);
+		if (!status) {
+			std::fprintf(stderr, "\nwayword train: %s\n", status.message().c_str());
+			return 1;
+		}
+	}
+#endif
+	Status saved = trained.saveModels(*line->value("out"), true); /* the rendered ones every decoder renders itself */
+	if (!saved) {
+		std::fprintf(stderr, "\nwayword train: %s\n", saved.toString().c_str());
+		return 1;
+	}
+	std::fprintf(stderr, "\n");
+	const long none = std::count(learned.models.begin(), learned.models.end(), 0);
+	std::printf("train: %ld frames, %d models learned (%ld lexicon words without any; %ld windows refused: the word placed "
+		    "over part of the true word), %ld counter-examples, written to %s\n",
+		    learned.frames, learned.total(), none, learned.refused, learned.counter_examples, line->value("out")->c_str());
+	return 0;
+}
+
+} /* namespace wayword::app */
