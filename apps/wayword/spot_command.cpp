@@ -284,6 +284,18 @@ int spotCommand(const std::vector<std::string> &args)
 	std::fprintf(stats, "  \"words_occluded\": %llu,\n  \"readings_refused_letter_count\": %llu,\n", static_cast<unsigned long long>(spotter.occluded()),
 		     static_cast<unsigned long long>(spotter.decoder().refusedByLetterCount()));
 	std::fprintf(stats, "  \"readings_refused_counter_example\": %llu,\n", static_cast<unsigned long long>(spotter.decoder().refusedByCounterExample()));
+#ifdef WAYWORD_HAVE_PIPELINE
+	/* Windows decoded as they are for want of a wall under them, by reason (no depth: beyond range, too grazing, outside its view). */
+	const textspot::WallRectifier &wall = walls.rectifier();
+	std::fprintf(stats, "  \"windows_rectified\": %llu,\n  \"windows_on_assumed_walls\": %llu,\n  \"windows_without_wall\": {",
+		     static_cast<unsigned long long>(wall.rectified()), static_cast<unsigned long long>(wall.assumed()));
+	for (int m = 0; m < textspot::kRectifyMisses; ++m) {
+		std::string key = textspot::rectifyMissName(static_cast<textspot::RectifyMiss>(m));
+		std::replace(key.begin(), key.end(), ' ', '_');
+		std::fprintf(stats, "%s\"%s\": %llu", m ? ", " : "", key.c_str(), static_cast<unsigned long long>(wall.unrectified(static_cast<textspot::RectifyMiss>(m))));
+	}
+	std::fprintf(stats, "},\n");
+#endif
 	std::fprintf(stats, "  \"stages\": {\n");
 	writeStageTiming(stats, spotter.junctionTimer(), ",");
 	writeStageTiming(stats, spotter.proposalTimer(), ",");

@@ -53,7 +53,7 @@ Proposal boundsOf(const Detection &d)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--occluder-gap M] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--grow F] [--grow-vertical F] [--text-fraction F] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--occluder-gap M] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--grow F] [--grow-vertical F] [--text-fraction F] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -106,6 +106,7 @@ int main(int argc, char **argv)
 		else if (key == "--score-on-ink") config.decoder.score_on_ink = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--counter-examples") config.decoder.counter_examples = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--fine-letters") config.decoder.fine_search_letters = std::atoi(argv[i + 1]);
+		else if (key == "--fine-steps") config.decoder.fine_search_steps = std::atoi(argv[i + 1]);
 		else if (key == "--occluder-gap") config.occluder_gap = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--proposals") {
 			if (!parseProposalSource(argv[i + 1], config.source)) {
@@ -168,6 +169,9 @@ int main(int argc, char **argv)
 					  "its word best but rejected (score, margin, evidence)", "read, but the found quad overlaps it by less than half", "read"};
 	int losses[2][kLosses] = {}; /* [0]: seen at >= half their width, [1]: less */
 #ifdef WAYWORD_BENCH_RECTIFY
+	int noWall[2][kRectifyMisses] = {}; /* words lost for want of a wall: why the furthest-got window found none */
+#endif
+#ifdef WAYWORD_BENCH_RECTIFY
 	/* Windows rectified onto their wall from the depth frames, as the pipeline decodes them. */
 	wayword::bench::SessionWalls walls;
 	if (rectify)
@@ -186,6 +190,14 @@ int main(int argc, char **argv)
 	int detections = 0, correctDetections = 0, wordTruths = 0, wordsFound = 0, readableTruths = 0, readableFound = 0;
 	/* Per width-shown bin (tenths; the last holds 1.0 and more): true words >= 24 px, and those the spotter read. */
 	int shownWords[11] = {}, shownRead[11] = {};
+	/*
+	 * Per image width a letter (the word's box width over its letters, px), all true
+	 * words >= 24 px and those at less than half their width: whether an oblique view
+	 * is unreadable for want of pixels or for want of a better decoder.
+	 */
+	constexpr float kLetterWidthEdges[] = {4, 6, 8, 10, 12, 16};
+	constexpr int kLetterBins = 7;
+	int letterWords[2][kLetterBins] = {}, letterRead[2][kLetterBins] = {};
 	/*
 	 * Per sign (each lexicon word is one sign of the session, landmarks_gt.txt): the
 	 * first processed frame it is >= 24 px tall in, and the first it is read in. What a
@@ -284,6 +296,12 @@ int main(int argc, char **argv)
 			const int bin = std::clamp(static_cast<int>(session.widthShown(t) * 10.0f), 0, 10);
 			++shownWords[bin];
 			shownRead[bin] += read;
+			const float perLetter = (t.x1 - t.x0) / static_cast<float>(std::max<std::size_t>(1, t.text.size()));
+			const int letterBin = static_cast<int>(std::upper_bound(std::begin(kLetterWidthEdges), std::end(kLetterWidthEdges), perLetter) - std::begin(kLetterWidthEdges));
+			for (int oblique = 0; oblique <= (session.widthShown(t) < 0.5f ? 1 : 0); ++oblique) {
+				++letterWords[oblique][letterBin];
+				letterRead[oblique][letterBin] += read;
+			}
 			if (session.widthShown(t) >= 0.5f) {
 				++readableTruths;
 				readableFound += read;
@@ -314,7 +332,7 @@ int main(int argc, char **argv)
 			bool read = false;
 			for (const Detection &d : spotter.detections())
 				read = read || (d.word == index && iou(boundsOf(d), t) >= 0.5f);
-			int outcome = kNoWindow;
+			int outcome = kNoWindow, missed = -1;
 			for (const Proposal &p : read ? std::span<const Proposal>{} : spotter.windows()) {
 				if (iou(p, t) < 0.5f)
 					continue;
@@ -323,6 +341,8 @@ int main(int argc, char **argv)
 				const Decoded d = spotter.decoder().decode(crop, rectified);
 				int here = !rectified && wall ? kNotRectified : d.best != index ? kWrongWord : d.word != index ? kBelowAccept : kMisplaced;
 				outcome = std::max(outcome, here);
+				if (!rectified && wall)
+					missed = std::max(missed, static_cast<int>(wall->lastMiss()));
 				if (std::getenv("BENCH_WHY_DIR")) {
 					char name[256];
 					std::snprintf(name, sizeof name, "%s/%s_%s_%d_w%.2f_h%.0f_%s_%.3f_%.3f_iou%.2f.png", std::getenv("BENCH_WHY_DIR"), rgb[f].first.c_str(), t.text.c_str(), here,
@@ -332,6 +352,13 @@ int main(int argc, char **argv)
 				}
 			}
 			++losses[session.widthShown(t) < 0.5f][read ? kRead : outcome];
+			if (!read && outcome == kNotRectified && missed >= 0)
+				++noWall[session.widthShown(t) < 0.5f][missed];
+			/* BENCH_UNREAD=1: each unread word, with where it was lost, for listing them by size and angle. */
+			if (!read && std::getenv("BENCH_UNREAD"))
+				std::printf("unread %s %s: %s%s%s, %.2f of its width shown, %.0f px tall, %.1f px a letter\n", rgb[f].first.c_str(), t.text.c_str(), lossNames[outcome],
+					    outcome == kNotRectified && missed >= 0 ? ", " : "", outcome == kNotRectified && missed >= 0 ? rectifyMissName(static_cast<RectifyMiss>(missed)) : "", static_cast<double>(session.widthShown(t)),
+					    static_cast<double>(t.height), static_cast<double>(t.x1 - t.x0) / static_cast<double>(t.text.size()));
 		}
 #endif
 		for (const Truth &t : truth[rgb[f].first]) {
@@ -486,6 +513,21 @@ int main(int argc, char **argv)
 	for (int b = 0; b <= 10; ++b)
 		if (shownWords[b])
 			std::printf("| %.1f-%.1f | %d | %.2f |\n", b / 10.0, (b + 1) / 10.0, shownWords[b], static_cast<double>(shownRead[b]) / shownWords[b]);
+	std::printf("| image width a letter (px) | true words >= 24 px | read | of them at < half their width | read |\n|---|---|---|---|---|\n");
+	for (int b = 0; b < kLetterBins; ++b) {
+		if (!letterWords[0][b])
+			continue;
+		char range[32];
+		if (b == 0)
+			std::snprintf(range, sizeof(range), "< %.0f", static_cast<double>(kLetterWidthEdges[0]));
+		else if (b == kLetterBins - 1)
+			std::snprintf(range, sizeof(range), ">= %.0f", static_cast<double>(kLetterWidthEdges[b - 1]));
+		else
+			std::snprintf(range, sizeof(range), "%.0f-%.0f", static_cast<double>(kLetterWidthEdges[b - 1]), static_cast<double>(kLetterWidthEdges[b]));
+		const auto share = [](int part, int whole) { return whole ? static_cast<double>(part) / whole : 0.0; };
+		std::printf("| %s | %d | %.2f | %d | %.2f |\n", range, letterWords[0][b], share(letterRead[0][b], letterWords[0][b]), letterWords[1][b],
+			    share(letterRead[1][b], letterWords[1][b]));
+	}
 	if (oracle) {
 		std::printf("| width shown | true words >= 24 px | read from their box | read from their rectified quad |\n|---|---|---|---|\n");
 		for (int b = 0; b <= 10; ++b)
@@ -497,6 +539,12 @@ int main(int argc, char **argv)
 		std::printf("| where true words >= 24 px went (best window outcome) | seen at >= half their width | at less |\n|---|---|---|\n");
 		for (int l = 0; l < kLosses; ++l)
 			std::printf("| %s | %d | %d |\n", lossNames[l], losses[0][l], losses[1][l]);
+#ifdef WAYWORD_BENCH_RECTIFY
+		std::printf("| why no wall (the furthest-got window of each such word) | seen at >= half their width | at less |\n|---|---|---|\n");
+		for (int m = 0; m < kRectifyMisses; ++m)
+			if (noWall[0][m] + noWall[1][m])
+				std::printf("| %s | %d | %d |\n", rectifyMissName(static_cast<RectifyMiss>(m)), noWall[0][m], noWall[1][m]);
+#endif
 	}
 	std::printf("proposal recall at IoU >= 0.5, words >= 24 px: %d / %d = %.3f\n", found, truths,
 		    truths ? static_cast<double>(found) / truths : 0.0);

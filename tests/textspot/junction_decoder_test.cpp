@@ -379,12 +379,15 @@ TEST(JunctionDecoder, SlidesLongWordsBetweenTheSearchScales)
 {
 	const std::vector<std::string> lexicon = {"PROPOSITION", "CONTINENT", "DEDICATED", "CONCEIVED", "LIBERTY", "FATHERS", "BROUGHT", "CREATED", "NATION", "FOUR"};
 	ASSERT_EQ(DecoderConfig{}.fine_search_letters, 7) << "on by default";
-	DecoderConfig coarseConfig;
+	ASSERT_EQ(DecoderConfig{}.fine_search_steps, 2);
+	DecoderConfig coarseConfig, oneStepConfig;
 	coarseConfig.fine_search_letters = 0;
-	JunctionDecoder coarse(lexicon, coarseConfig), fine(lexicon);
+	oneStepConfig.fine_search_steps = 1;
+	JunctionDecoder coarse(lexicon, coarseConfig), oneStep(lexicon, oneStepConfig), fine(lexicon);
 	learnHersheyOnly(coarse, lexicon);
+	learnHersheyOnly(oneStep, lexicon);
 	learnHersheyOnly(fine, lexicon);
-	int coarseRead = 0, fineRead = 0, shortSame = 0, shortWords = 0;
+	int coarseRead = 0, oneStepRead = 0, fineRead = 0, shortSame = 0, shortWords = 0;
 	for (const std::string &word : lexicon)
 		for (const double stretch : {0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4}) {
 			cv::Mat text = render(word, cv::FONT_HERSHEY_DUPLEX, 4), stretched;
@@ -394,19 +397,23 @@ TEST(JunctionDecoder, SlidesLongWordsBetweenTheSearchScales)
 			cv::copyMakeBorder(250 - stretched, plate, 0, 0, 3, 3, cv::BORDER_CONSTANT, cv::Scalar(35));
 			cv::copyMakeBorder(plate, crop, 0, 0, plate.cols / 3, 0, cv::BORDER_CONSTANT, cv::Scalar(205));
 			const int index = fine.wordIndex(word);
-			const Decoded c = coarse.decode(crop, true), f = fine.decode(crop, true);
+			const Decoded c = coarse.decode(crop, true), o = oneStep.decode(crop, true), f = fine.decode(crop, true);
 			EXPECT_TRUE(f.word == index || f.word == -1) << word << " x" << stretch << " read as " << f.word;
+			EXPECT_TRUE(o.word == index || o.word == -1) << word << " x" << stretch << " read as " << o.word;
 			if (word.size() >= 7) {
 				coarseRead += c.word == index ? 1 : 0;
+				oneStepRead += o.word == index ? 1 : 0;
 				fineRead += f.word == index ? 1 : 0;
 			} else {
-				/* Shorter words are searched as before. */
+				/* Shorter words are read as before (a long word's extra placements may score higher on them, under acceptance). */
 				++shortWords;
-				shortSame += c.word == f.word && c.score == f.score ? 1 : 0;
+				shortSame += c.word == f.word ? 1 : 0;
 			}
 		}
-	EXPECT_GT(fineRead, coarseRead + 3) << "of 56 long-word crops; coarse scales read " << coarseRead;
+	EXPECT_GT(oneStepRead, coarseRead + 3) << "of 56 long-word crops; coarse scales read " << coarseRead;
+	EXPECT_GE(fineRead, oneStepRead) << "of 56 long-word crops; two scales between each two read " << fineRead << ", one " << oneStepRead;
 	EXPECT_EQ(shortSame, shortWords);
+	std::printf("long-word crops read: %d coarse, %d with one scale between, %d with two (of 56)\n", coarseRead, oneStepRead, fineRead);
 }
 
 /*
@@ -417,10 +424,12 @@ TEST(JunctionDecoder, SlidesLongWordsBetweenTheSearchScales)
  */
 TEST(JunctionDecoder, ScoresASearchedWordWithItsEndsOnItsInk)
 {
-	DecoderConfig placedOnly;
+	DecoderConfig placedOnly, onInkConfig;
 	placedOnly.score_on_ink = false;
-	ASSERT_TRUE(DecoderConfig{}.score_on_ink) << "on by default";
-	JunctionDecoder plain(kLexicon, placedOnly), onInk(kLexicon);
+	ASSERT_TRUE(onInkConfig.score_on_ink) << "on by default";
+	/* The three widths alone: the finer ones for long words (SlidesLongWordsBetweenTheSearchScales) place many of these well anyway. */
+	placedOnly.fine_search_letters = onInkConfig.fine_search_letters = 0;
+	JunctionDecoder plain(kLexicon, placedOnly), onInk(kLexicon, onInkConfig);
 	learnHersheyOnly(plain, kLexicon);
 	learnHersheyOnly(onInk, kLexicon);
 	/* A serif face the duplex models do not hold, three weights, narrower and wider than it is. */

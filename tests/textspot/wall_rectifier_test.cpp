@@ -207,13 +207,30 @@ TEST(WallRectifier, LeavesWindowsWithoutAWallAlone)
 	cv::Mat frontal;
 	rectifier.setDepth({nullptr, 0, 0, 1000.0});
 	EXPECT_FALSE(rectifier.rectify(scene.image, window, frontal)) << "no depth frame";
+	EXPECT_EQ(rectifier.lastMiss(), RectifyMiss::kNoDepthFrame);
 	const std::vector<std::uint16_t> none(scene.depthPixels.size(), 0);
 	rectifier.setDepth({none.data(), scene.depth.width, scene.depth.height, 1000.0});
 	EXPECT_FALSE(rectifier.rectify(scene.image, window, frontal)) << "no readings";
+	EXPECT_EQ(rectifier.lastMiss(), RectifyMiss::kNoDepth);
+	/* One distance everywhere but a strip: readings on a line span no plane. */
+	std::vector<std::uint16_t> strip(scene.depthPixels.size(), 0);
+	for (int u = 0; u < scene.depth.width; ++u)
+		strip[static_cast<std::size_t>(scene.depth.height / 2 * scene.depth.width + u)] = 1500;
+	rectifier.setDepth({strip.data(), scene.depth.width, scene.depth.height, 1000.0});
+	const bool onStrip = rectifier.rectify(scene.image, window, frontal);
 	rectifier.setDepth(scene.depthView());
 	EXPECT_TRUE(rectifier.rectify(scene.image, window, frontal));
 	EXPECT_EQ(rectifier.rectified(), 1u);
-	EXPECT_EQ(rectifier.unrectified(), 2u);
+	EXPECT_EQ(rectifier.unrectified(), 3u);
+	EXPECT_FALSE(onStrip);
+	/* Every window without a wall is counted under its reason. */
+	std::uint64_t byReason = 0;
+	for (int m = 0; m < kRectifyMisses; ++m)
+		byReason += rectifier.unrectified(static_cast<RectifyMiss>(m));
+	EXPECT_EQ(byReason, rectifier.unrectified());
+	EXPECT_EQ(rectifier.unrectified(RectifyMiss::kNoDepthFrame), 1u);
+	EXPECT_EQ(rectifier.unrectified(RectifyMiss::kNoDepth) + rectifier.unrectified(RectifyMiss::kNoPlane), 2u) << "the strip: too few readings or no plane";
+	EXPECT_STREQ(rectifyMissName(RectifyMiss::kNoPlane), "no plane");
 }
 
 /*

@@ -697,8 +697,11 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 	const bool fine = config_.fine_search_letters > 0 && words_[static_cast<std::size_t>(word)].size() >= static_cast<std::size_t>(config_.fine_search_letters);
 	for (std::size_t k = 0; k < config_.search_scales.size(); ++k) {
 		slideAt(config_.search_scales[k]);
-		if (fine && k + 1 < config_.search_scales.size())
-			slideAt(std::sqrt(config_.search_scales[k] * config_.search_scales[k + 1]));
+		if (!fine || k + 1 == config_.search_scales.size())
+			continue;
+		const float ratio = config_.search_scales[k + 1] / config_.search_scales[k];
+		for (int j = 1; j <= config_.fine_search_steps; ++j)
+			slideAt(config_.search_scales[k] * std::pow(ratio, static_cast<float>(j) / static_cast<float>(config_.fine_search_steps + 1)));
 	}
 	return best > 0.0f;
 }

@@ -81,17 +81,43 @@ bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat
 	const float sx0 = std::max(0.0f, window.x - config_.grow * window.height), sx1 = std::min(static_cast<float>(gray.cols - 1), window.x + window.width + config_.grow * window.height);
 	const float sy0 = std::max(0.0f, window.y - config_.plane_support * window.height), sy1 = std::min(static_cast<float>(gray.rows - 1), window.y + window.height + config_.plane_support * window.height);
 	const float quad[8] = {sx0, sy0, sx1, sy0, sx1, sy1, sx0, sy1};
+	if (!depth_.pixels)
+		return miss(RectifyMiss::kNoDepthFrame);
 	geometry::WordPoint point;
-	if (!depth_.pixels || points_.estimate(quad, depth_, point) != geometry::WordPointOutcome::kOk || point.normal_camera.isZero()) {
-		++unrectified_;
-		return false;
+	switch (points_.estimate(quad, depth_, point)) {
+	case geometry::WordPointOutcome::kOk: break;
+	case geometry::WordPointOutcome::kNoDepth: return miss(RectifyMiss::kNoDepth);
+	case geometry::WordPointOutcome::kDepthEdge: return miss(RectifyMiss::kDepthEdge);
+	case geometry::WordPointOutcome::kBadQuad: return miss(RectifyMiss::kBadQuad);
 	}
-	if (!warpOnto(gray, window, point.normal_camera.normalized(), point.point_camera, out)) {
-		++unrectified_;
-		return false;
-	}
+	if (point.normal_camera.isZero())
+		return miss(RectifyMiss::kNoPlane);
+	if (!warpOnto(gray, window, point.normal_camera.normalized(), point.point_camera, out))
+		return miss(RectifyMiss::kNoFit);
 	++rectified_;
 	return true;
+}
+
+bool WallRectifier::miss(RectifyMiss why)
+{
+	++unrectified_;
+	++misses_[static_cast<std::size_t>(why)];
+	lastMiss_ = why;
+	return false;
+}
+
+const char *rectifyMissName(RectifyMiss miss)
+{
+	switch (miss) {
+	case RectifyMiss::kNoDepthFrame: return "no depth frame";
+	case RectifyMiss::kNoDepth: return "no depth";
+	case RectifyMiss::kDepthEdge: return "depth edge";
+	case RectifyMiss::kBadQuad: return "ray misses the surface";
+	case RectifyMiss::kNoPlane: return "no plane";
+	case RectifyMiss::kNoFit: return "footprint does not fit";
+	case RectifyMiss::kCount: break;
+	}
+	return "?";
 }
 
 bool WallRectifier::rectifyAssumed(const cv::Mat &gray, const Proposal &window, int k, cv::Mat &out)

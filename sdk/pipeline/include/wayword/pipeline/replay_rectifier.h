@@ -27,6 +27,8 @@ public:
 
 	/* The rectifier holding the depth frame of the RGB frame at t; null when disabled or without depth frames. */
 	textspot::WallRectifier *at(Timestamp t);
+	/* The rectifier itself, for its counts (windows rectified, and without a wall by reason). */
+	const textspot::WallRectifier &rectifier() const { return rectifier_; }
 
 private:
 	const hal::ReplayDataset &dataset_;

@@ -126,6 +126,13 @@ struct DecoderConfig {
 	 * simulated walks, fitted neither 1.25 nor 1.56 of its width).
 	 */
 	int fine_search_letters = 7;
+	/*
+	 * How many scales, evenly spaced in ratio, a long word is also slid at between two
+	 * neighbouring ones: two make steps of 1.077 (under one letter of eleven), where
+	 * one (the geometric mean, 1.118) still cut PROPOSITION or took in its wall on
+	 * another walk.
+	 */
+	int fine_search_steps = 2;
 	/* Models learned per word at most (learn() beyond it is refused): decoding cost grows with them. */
 	int max_models_per_word = 256;
 	JunctionParams jbp = {16, 3, 5, 128, 4, true}; /* on the binarised crop: any change is an edge */

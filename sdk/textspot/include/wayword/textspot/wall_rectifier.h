@@ -52,6 +52,19 @@ struct RectifierConfig {
 	std::vector<float> assumed_walls;
 };
 
+/* Why a window found no wall under it (WallRectifier::rectify), most hopeless first. */
+enum class RectifyMiss : std::uint8_t {
+	kNoDepthFrame, /* none registered with this frame */
+	kNoDepth,      /* too few readings under the window: beyond range, past the grazing limit, outside the depth camera's view */
+	kDepthEdge,    /* readings spread too much (a depth discontinuity, or a wall too grazing for the spread allowed) */
+	kBadQuad,      /* the window's ray misses the surface fitted */
+	kNoPlane,      /* readings that span no plane (a strip or a blob), or a plane past 80 degrees of incidence */
+	kNoFit,        /* a plane, but the window's footprint on it is too wide or not upright (a floor, a ceiling) */
+	kCount
+};
+constexpr int kRectifyMisses = static_cast<int>(RectifyMiss::kCount);
+const char *rectifyMissName(RectifyMiss miss);
+
 /* "0" or "0,60,-60" (degrees, each within -80..80) into `turns`; "" or "none" clears them. Errors name the item. */
 Status parseAssumedWalls(const std::string &list, std::vector<float> &turns);
 
@@ -116,6 +129,9 @@ public:
 
 	std::uint64_t rectified() const { return rectified_; }
 	std::uint64_t unrectified() const { return unrectified_; }
+	/* Windows without a wall, by reason (their sum is unrectified()); and the last window's reason. */
+	std::uint64_t unrectified(RectifyMiss why) const { return misses_[static_cast<std::size_t>(why)]; }
+	RectifyMiss lastMiss() const { return lastMiss_; }
 	std::uint64_t assumed() const { return assumed_; } /* crops made on assumed walls */
 	std::uint64_t framed() const { return framed_; } /* rectified crops whose text line was framed */
 	/* The last rectified crop was looked at for a text line and held none (framing on). */
@@ -138,6 +154,10 @@ private:
 	cv::Mat buffer_;
 	cv::Matx33d toImage_ = cv::Matx33d::eye(); /* the last crop's homography, crop -> image */
 	std::uint64_t rectified_ = 0, unrectified_ = 0, framed_ = 0, assumed_ = 0;
+	std::array<std::uint64_t, kRectifyMisses> misses_{};
+	RectifyMiss lastMiss_ = RectifyMiss::kNoDepthFrame;
+	/* Counts a window without a wall; returns false for rectify() to return. */
+	bool miss(RectifyMiss why);
 	bool lastWithoutLine_ = false;
 };
 
