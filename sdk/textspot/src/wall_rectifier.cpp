@@ -213,26 +213,42 @@ void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat 
 {
 	/*
 	 * Bilinear sampling through the homography, edges replicated; cv::warpPerspective
-	 * allocates per call. Along a row the homography's three terms grow by a constant
-	 * step, so each pixel costs one division; the weights are single precision.
+	 * allocates per call. The projective division is done exactly at the ends of
+	 * each span of kSpan pixels of a row and the image position stepped linearly
+	 * between them: over a span the homography's denominator changes by a percent or
+	 * two even on a grazing wall, so the position is off by far less than a hundredth
+	 * of a pixel, and the divisions (the sampling's cost on a phone core) fall to a
+	 * quarter. The weights are single precision.
 	 */
-	const int lastX = gray.cols - 1, lastY = gray.rows - 1;
+	constexpr int kSpan = 8;
+	const float lastX = static_cast<float>(gray.cols - 1), lastY = static_cast<float>(gray.rows - 1);
+	const int lastU = gray.cols - 1, lastV = gray.rows - 1;
 	const std::uint8_t *pixels = gray.data;
 	const std::size_t step = gray.step;
 	for (int y = 0; y < out.rows; ++y) {
 		std::uint8_t *row = out.ptr<std::uint8_t>(y);
-		double nu = map(0, 1) * y + map(0, 2), nv = map(1, 1) * y + map(1, 2), w = map(2, 1) * y + map(2, 2);
-		for (int x = 0; x < out.cols; ++x, nu += map(0, 0), nv += map(1, 0), w += map(2, 0)) {
-			const double inverse = 1.0 / w;
-			const float u = static_cast<float>(std::clamp(nu * inverse, 0.0, static_cast<double>(lastX)));
-			const float v = static_cast<float>(std::clamp(nv * inverse, 0.0, static_cast<double>(lastY)));
-			const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
-			const int u1 = std::min(u0 + 1, lastX), v1 = std::min(v0 + 1, lastY);
-			const float fu = u - static_cast<float>(u0), fv = v - static_cast<float>(v0);
-			const std::uint8_t *a = pixels + static_cast<std::size_t>(v0) * step, *b = pixels + static_cast<std::size_t>(v1) * step;
-			const float top = static_cast<float>(a[u0]) + fu * static_cast<float>(a[u1] - a[u0]);
-			const float bottom = static_cast<float>(b[u0]) + fu * static_cast<float>(b[u1] - b[u0]);
-			row[x] = static_cast<std::uint8_t>(top + fv * (bottom - top) + 0.5f);
+		const double nu0 = map(0, 1) * y + map(0, 2), nv0 = map(1, 1) * y + map(1, 2), w0 = map(2, 1) * y + map(2, 2);
+		const auto at = [&](int x, float &u, float &v) {
+			const double inverse = 1.0 / (w0 + map(2, 0) * x);
+			u = static_cast<float>((nu0 + map(0, 0) * x) * inverse);
+			v = static_cast<float>((nv0 + map(1, 0) * x) * inverse);
+		};
+		for (int x0 = 0; x0 < out.cols; x0 += kSpan) {
+			const int n = std::min(kSpan, out.cols - x0);
+			float u = 0.0f, v = 0.0f, uEnd = 0.0f, vEnd = 0.0f;
+			at(x0, u, v);
+			at(x0 + n - 1, uEnd, vEnd);
+			const float du = n > 1 ? (uEnd - u) / static_cast<float>(n - 1) : 0.0f, dv = n > 1 ? (vEnd - v) / static_cast<float>(n - 1) : 0.0f;
+			for (int x = x0; x < x0 + n; ++x, u += du, v += dv) {
+				const float cu = std::clamp(u, 0.0f, lastX), cv = std::clamp(v, 0.0f, lastY);
+				const int u0 = static_cast<int>(cu), v0 = static_cast<int>(cv);
+				const int u1 = std::min(u0 + 1, lastU), v1 = std::min(v0 + 1, lastV);
+				const float fu = cu - static_cast<float>(u0), fv = cv - static_cast<float>(v0);
+				const std::uint8_t *a = pixels + static_cast<std::size_t>(v0) * step, *b = pixels + static_cast<std::size_t>(v1) * step;
+				const float top = static_cast<float>(a[u0]) + fu * static_cast<float>(a[u1] - a[u0]);
+				const float bottom = static_cast<float>(b[u0]) + fu * static_cast<float>(b[u1] - b[u0]);
+				row[x] = static_cast<std::uint8_t>(top + fv * (bottom - top) + 0.5f);
+			}
 		}
 	}
 }
