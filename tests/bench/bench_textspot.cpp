@@ -188,6 +188,12 @@ int main(int argc, char **argv)
 	const JunctionDetector &detector = spotter.junctions();
 	const WordProposer &proposer = spotter.proposer();
 	int detections = 0, correctDetections = 0, wordTruths = 0, wordsFound = 0, readableTruths = 0, readableFound = 0;
+	/*
+	 * Words of the size the target names in both directions: >= 24 px tall and >= 12
+	 * px a letter wide, half the height, as a frontal capital of 24 px is 14-17 px
+	 * wide. A word foreshortened below it has lost its letters' widths, not its height.
+	 */
+	int legibleTruths = 0, legibleFound = 0;
 	/* Per width-shown bin (tenths; the last holds 1.0 and more): true words >= 24 px, and those the spotter read. */
 	int shownWords[11] = {}, shownRead[11] = {};
 	/*
@@ -305,6 +311,10 @@ int main(int argc, char **argv)
 			if (session.widthShown(t) >= 0.5f) {
 				++readableTruths;
 				readableFound += read;
+			}
+			if (perLetter >= 12.0f) {
+				++legibleTruths;
+				legibleFound += read;
 			}
 		}
 #ifdef WAYWORD_BENCH_RECTIFY
@@ -473,6 +483,8 @@ int main(int argc, char **argv)
 	std::printf("right detections' centres off their word's: median %+.3f of its width across, %+.3f of its height up\n", median(centreAcross), median(centreUp));
 	std::printf("recall of words >= 24 px seen at >= half their width (at most 60 degrees off): %d / %d = %.3f\n", readableFound,
 		    readableTruths, readableTruths ? static_cast<double>(readableFound) / readableTruths : 0.0);
+	std::printf("recall of words >= 24 px tall and >= 12 px a letter wide in the image: %d / %d = %.3f\n", legibleFound, legibleTruths,
+		    legibleTruths ? static_cast<double>(legibleFound) / legibleTruths : 0.0);
 	{
 		int signsRead = 0;
 		std::vector<double> framesToRead;
