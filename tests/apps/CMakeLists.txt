@@ -97,6 +97,10 @@ if(TARGET wayword::pipeline)
   set_tests_properties(wayword.spot.assumed_walls_on_images PROPERTIES PASS_REGULAR_EXPRESSION "--assume-walls needs a replay directory")
   set_tests_properties(wayword.spot.assumed_walls wayword.spot.no_assumed_walls wayword.spot.bad_assumed_walls wayword.spot.assumed_walls_on_images
     PROPERTIES LABELS "apps")
+  # stats.json counts the windows rectified, on assumed walls, and those without a wall by reason.
+  add_test(NAME wayword.spot.stats_walls COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/spot_assumed/stats.json)
+  set_tests_properties(wayword.spot.stats_walls PROPERTIES DEPENDS wayword.spot.assumed_walls LABELS "apps" PASS_REGULAR_EXPRESSION
+    "\"windows_rectified\": [0-9]+,.*\"windows_on_assumed_walls\": [0-9]+,.*\"windows_without_wall\": {\"no_depth_frame\": [0-9]+, \"no_depth\": [0-9]+, \"depth_edge\": [0-9]+, \"ray_misses_the_surface\": [0-9]+, \"no_plane\": [0-9]+, \"footprint_does_not_fit\": [0-9]+}")
 endif()
 
 if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
