@@ -59,8 +59,7 @@ struct Walk {
 struct LabelledFrame {
 	const cv::Mat &gray;
 	Wall *wall;
-	const hal::WordTruth *words;
-	std::size_t word_count;
+	std::span<const hal::WordTruth> words;
 	long number; /* frames of this session walked so far, this one included */
 };
 
@@ -99,7 +98,7 @@ Status walkSession(const hal::ReplayDataset &dataset, const std::vector<hal::Wor
 		std::size_t count = 0;
 		while (nextLabel + count < labels.size() && labels[nextLabel + count].timestamp == rgb[i].timestamp)
 			++count;
-		perFrame(LabelledFrame{gray, wall, labels.data() + nextLabel, count, ++number});
+		perFrame(LabelledFrame{gray, wall, std::span<const hal::WordTruth>(labels).subspan(nextLabel, count), ++number});
 	}
 	return Status::ok();
 }
@@ -191,8 +190,7 @@ Status learnLabelledWords(const hal::ReplayDataset &dataset, const std::vector<h
 	std::vector<int> here(lexicon.size(), 0);
 	return walkSession(dataset, labels, walk, spotter, [&](const LabelledFrame &frame) {
 		++learned.frames;
-		for (std::size_t w = 0; w < frame.word_count; ++w) {
-			const hal::WordTruth &truth = frame.words[w];
+		for (const hal::WordTruth &truth : frame.words) {
 			const auto it = std::find(lexicon.begin(), lexicon.end(), truth.text);
 			if (it == lexicon.end())
 				continue;
@@ -233,10 +231,10 @@ Status mineCounterExamples(const hal::ReplayDataset &dataset, const std::vector<
 	const std::vector<std::string> &lexicon = dataset.lexicon();
 	std::vector<int> here(lexicon.size(), 0);
 	return walkSession(dataset, labels, walk, spotter, [&](const LabelledFrame &frame) {
-		for (const textspot::Proposal &p : frame.wall ? spotter.proposer().proposals() : std::span<const textspot::Proposal>{}) {
+		for (const textspot::Proposal &p : spotter.proposer().proposals()) {
 			bool rectified = false;
 			const cv::Mat crop = cropOf(spotter, frame.gray, p, frame.wall, rectified);
-			if (!rectified)
+			if (!rectified) /* only windows on a wall, seen or assumed, are searched (none without a rectifier) */
 				continue;
 			const textspot::Decoded d = trained.decode(crop, true);
 			if (d.word < 0 || here[static_cast<std::size_t>(d.word)] >= walk.cap)
@@ -244,8 +242,8 @@ Status mineCounterExamples(const hal::ReplayDataset &dataset, const std::vector<
 			const std::string &read = lexicon[static_cast<std::size_t>(d.word)];
 			const std::array<double, 8> placed = placedInImage(*frame.wall, crop, d.from, d.to);
 			bool there = mapped && std::find(mapped->begin(), mapped->end(), read) != mapped->end();
-			for (std::size_t w = 0; w < frame.word_count && !there; ++w)
-				there = frame.words[w].text == read && textspot::boxOverlap(placed, frame.words[w].quad) >= 0.3;
+			for (const hal::WordTruth &truth : frame.words)
+				there = there || (truth.text == read && textspot::boxOverlap(placed, truth.quad) >= 0.3);
 			if (!there && trained.learnCounterExample(crop, d.word)) {
 				++here[static_cast<std::size_t>(d.word)];
 				++learned.counter_examples;

@@ -48,6 +48,12 @@ Proposal boundsOf(const Detection &d)
 	return Proposal{b.x, b.y, b.width, b.height, d.word, d.score};
 }
 
+/* A true word's image width a letter (its box width over its letters), px: what a foreshortened view leaves each letter. */
+float widthALetter(const Truth &t)
+{
+	return (t.x1 - t.x0) / static_cast<float>(std::max<std::size_t>(1, t.text.size()));
+}
+
 } /* namespace */
 
 int main(int argc, char **argv)
@@ -302,7 +308,7 @@ int main(int argc, char **argv)
 			const int bin = std::clamp(static_cast<int>(session.widthShown(t) * 10.0f), 0, 10);
 			++shownWords[bin];
 			shownRead[bin] += read;
-			const float perLetter = (t.x1 - t.x0) / static_cast<float>(std::max<std::size_t>(1, t.text.size()));
+			const float perLetter = widthALetter(t);
 			const int letterBin = static_cast<int>(std::upper_bound(std::begin(kLetterWidthEdges), std::end(kLetterWidthEdges), perLetter) - std::begin(kLetterWidthEdges));
 			for (int oblique = 0; oblique <= (session.widthShown(t) < 0.5f ? 1 : 0); ++oblique) {
 				++letterWords[oblique][letterBin];
@@ -368,7 +374,7 @@ int main(int argc, char **argv)
 			if (!read && std::getenv("BENCH_UNREAD"))
 				std::printf("unread %s %s: %s%s%s, %.2f of its width shown, %.0f px tall, %.1f px a letter\n", rgb[f].first.c_str(), t.text.c_str(), lossNames[outcome],
 					    outcome == kNotRectified && missed >= 0 ? ", " : "", outcome == kNotRectified && missed >= 0 ? rectifyMissName(static_cast<RectifyMiss>(missed)) : "", static_cast<double>(session.widthShown(t)),
-					    static_cast<double>(t.height), static_cast<double>(t.x1 - t.x0) / static_cast<double>(t.text.size()));
+					    static_cast<double>(t.height), static_cast<double>(widthALetter(t)));
 		}
 #endif
 		for (const Truth &t : truth[rgb[f].first]) {

@@ -100,7 +100,6 @@ bool WallRectifier::rectify(const cv::Mat &gray, const Proposal &window, cv::Mat
 
 bool WallRectifier::miss(RectifyMiss why)
 {
-	++unrectified_;
 	++misses_[static_cast<std::size_t>(why)];
 	lastMiss_ = why;
 	return false;

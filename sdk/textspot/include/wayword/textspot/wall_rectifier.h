@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -128,7 +129,7 @@ public:
 	std::array<float, 8> textQuadInImage(const cv::Mat &crop, float from, float to) const;
 
 	std::uint64_t rectified() const { return rectified_; }
-	std::uint64_t unrectified() const { return unrectified_; }
+	std::uint64_t unrectified() const { return std::accumulate(misses_.begin(), misses_.end(), std::uint64_t{0}); }
 	/* Windows without a wall, by reason (their sum is unrectified()); and the last window's reason. */
 	std::uint64_t unrectified(RectifyMiss why) const { return misses_[static_cast<std::size_t>(why)]; }
 	RectifyMiss lastMiss() const { return lastMiss_; }
@@ -153,7 +154,7 @@ private:
 	bool surfacesStale_ = true;
 	cv::Mat buffer_;
 	cv::Matx33d toImage_ = cv::Matx33d::eye(); /* the last crop's homography, crop -> image */
-	std::uint64_t rectified_ = 0, unrectified_ = 0, framed_ = 0, assumed_ = 0;
+	std::uint64_t rectified_ = 0, framed_ = 0, assumed_ = 0;
 	std::array<std::uint64_t, kRectifyMisses> misses_{};
 	RectifyMiss lastMiss_ = RectifyMiss::kNoDepthFrame;
 	/* Counts a window without a wall; returns false for rectify() to return. */
