@@ -84,6 +84,33 @@ TEST(WordPoint, FrontalAndSlantedWalls)
 }
 
 /*
+ * A near word's region holds a thousand depth pixels and more; with a visit budget
+ * they are looked at on a coarser grid, and the wall found is the same.
+ */
+TEST(WordPoint, AVisitBudgetFindsTheSameWallFromFewerReadings)
+{
+	const PinholeCamera rgb = rgbCamera(), depth = depthCamera();
+	WordPointConfig budget;
+	budget.max_visits = 200;
+	WordPointEstimator every(rgb, depth, rgbFromDepth()), coarse(rgb, depth, rgbFromDepth(), budget);
+	const double angle = 0.9; /* 52 degrees of incidence */
+	const Eigen::Vector3d normalRgb(std::sin(angle), 0.0, -std::cos(angle));
+	const Eigen::Vector3d centre(0.1, 0.0, 1.0); /* near: a large region */
+	const Eigen::Isometry3d T = rgbFromDepth();
+	const std::vector<std::uint16_t> pixels =
+		planeDepth(T.rotation().transpose() * normalRgb, normalRgb.dot(centre) - normalRgb.dot(T.translation()), depth);
+	const std::array<float, 8> quad = quadOf(centre, Eigen::Vector3d(0, 1, 0).cross(normalRgb).normalized(), rgb);
+	WordPoint all, some;
+	ASSERT_EQ(every.estimate(quad.data(), {pixels.data(), depth.width, depth.height, 1000.0}, all), WordPointOutcome::kOk);
+	ASSERT_EQ(coarse.estimate(quad.data(), {pixels.data(), depth.width, depth.height, 1000.0}, some), WordPointOutcome::kOk);
+	EXPECT_GT(all.samples, 600) << "the region is large";
+	EXPECT_LE(some.samples, 200);
+	EXPECT_GT(some.samples, 30) << "the grid still covers the region";
+	EXPECT_LT((some.point_camera - all.point_camera).norm(), 0.005);
+	EXPECT_GT(some.normal_camera.dot(all.normal_camera), std::cos(1.0 * M_PI / 180.0));
+}
+
+/*
  * At a grazing angle a centre-pixel error slides the point along the wall: the
  * covariance must hold the displacement a shifted quad really causes (a model with
  * pixel noise across the ray only puts it at many sigmas, and gates re-readings out).

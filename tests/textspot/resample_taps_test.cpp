@@ -49,6 +49,32 @@ TEST(ResampleTaps, GiveThePlainFormulasValuesExactly)
 	EXPECT_GT(compared, 1000);
 }
 
+/*
+ * The single-precision unit weights the decoder applies: each output's sum to 1, and
+ * values within a hundredth of a level of the plain formula on 8-bit samples (the
+ * crop is rounded to levels after).
+ */
+TEST(ResampleTaps, UnitWeightsGiveThePlainValuesToAHundredthOfALevel)
+{
+	std::mt19937 random(11);
+	std::vector<float> samples(4096);
+	for (float &v : samples)
+		v = static_cast<float>(random() % 256);
+	ResampleTaps taps(4096, 480);
+	for (const auto &[n, m] : std::vector<std::pair<int, int>>{{36, 30}, {30, 30}, {29, 30}, {8, 30}, {1, 30}, {4096, 480}, {480, 479}, {97, 13}, {13, 97}}) {
+		ASSERT_TRUE(taps.build(n, m)) << n << " -> " << m;
+		for (int i = 0; i < m; ++i) {
+			float total = 0.0f;
+			for (int t = taps.firstTap(i); t < taps.endTap(i); ++t)
+				total += taps.unitWeight(t);
+			ASSERT_NEAR(total, 1.0f, 1e-5f) << n << " -> " << m << ", output " << i;
+			const float unit = taps.applyUnit([&samples](int k) { return samples[static_cast<std::size_t>(k)]; }, i);
+			const double plain = ResampleTaps::sampleAt([&samples](int k) { return static_cast<double>(samples[static_cast<std::size_t>(k)]); }, n, m, i);
+			ASSERT_NEAR(unit, plain, 0.01) << n << " -> " << m << ", output " << i;
+		}
+	}
+}
+
 TEST(ResampleTaps, RefuseWhatExceedsTheirCapacityAndBuildWithoutAllocating)
 {
 	ResampleTaps taps(100, 30);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -195,6 +196,56 @@ TEST(WallRectifier, FramesTheTextLineOfALooseWindow)
 	ASSERT_TRUE(lines.find(frontal, line));
 	EXPECT_LT(line.height, 0.5f * static_cast<float>(frontal.rows));
 	EXPECT_EQ(plain.framed(), 0u);
+}
+
+/*
+ * Each crop pixel is the image bilinearly sampled where toImage() puts the pixel's
+ * centre, edges replicated: the sampler steps linearly between exact projections
+ * and skips the clamping where a span lies inside the image, which must change no
+ * pixel by more than a level. A window in the middle, and one at the image's left
+ * edge whose widened footprint reaches outside it.
+ */
+TEST(WallRectifier, SamplesThroughTheHomographyPixelByPixel)
+{
+	SlantedSign scene("SCORE", 50.0 * M_PI / 180.0, 4);
+	/* Texture everywhere, as sharp as a camera's (every sample is tested): noise blurred over a pixel or two. */
+	cv::randu(scene.image, 0, 256);
+	cv::GaussianBlur(scene.image, scene.image, cv::Size(0, 0), 1.5);
+	cv::normalize(scene.image, scene.image, 0, 255, cv::NORM_MINMAX);
+	RectifierConfig config;
+	config.frame_text_line = false; /* one pass, whose homography toImage() holds */
+	WallRectifier rectifier(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
+	rectifier.setDepth(scene.depthView());
+	const auto bilinear = [&scene](float u, float v) {
+		const float cu = std::clamp(u, 0.0f, 1279.0f), cv = std::clamp(v, 0.0f, 719.0f);
+		const int u0 = static_cast<int>(cu), v0 = static_cast<int>(cv), u1 = std::min(u0 + 1, 1279), v1 = std::min(v0 + 1, 719);
+		const float fu = cu - static_cast<float>(u0), fv = cv - static_cast<float>(v0);
+		const auto at = [&scene](int x, int y) { return static_cast<float>(scene.image.at<std::uint8_t>(y, x)); };
+		const float top = at(u0, v0) + fu * (at(u1, v0) - at(u0, v0)), bottom = at(u0, v1) + fu * (at(u1, v1) - at(u0, v1));
+		return top + fv * (bottom - top);
+	};
+	/* The word's window; the same size at the image's left edge; and in its top-left corner, where the footprint's rectangle on the wall reaches outside the image. */
+	const cv::Point2f places[3] = {{static_cast<float>(scene.bounds.x), static_cast<float>(scene.bounds.y)}, {2.0f, static_cast<float>(scene.bounds.y)}, {2.0f, 2.0f}};
+	for (const cv::Point2f &place : places) {
+		Proposal window;
+		window.x = place.x, window.y = place.y;
+		window.width = static_cast<float>(scene.bounds.width), window.height = static_cast<float>(scene.bounds.height);
+		cv::Mat crop;
+		ASSERT_TRUE(rectifier.rectify(scene.image, window, crop)) << "window at " << place;
+		int worst = 0, outside = 0;
+		for (int y = 0; y < crop.rows; ++y)
+			for (int x = 0; x < crop.cols; ++x) {
+				float u = 0.0f, v = 0.0f;
+				rectifier.toImage(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, u, v);
+				outside += u < 0.0f || v < 0.0f;
+				const int expected = static_cast<int>(std::lround(bilinear(u, v)));
+				worst = std::max(worst, std::abs(expected - static_cast<int>(crop.at<std::uint8_t>(y, x))));
+			}
+		EXPECT_LE(worst, 1) << "window at " << place << ": " << crop.cols << " x " << crop.rows;
+		if (place.y < 10.0f) {
+			EXPECT_GT(outside, 0) << "the footprint reaches past the image's corner";
+		}
+	}
 }
 
 TEST(WallRectifier, LeavesWindowsWithoutAWallAlone)

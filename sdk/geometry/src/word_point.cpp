@@ -109,10 +109,17 @@ WordPointOutcome WordPointEstimator::estimate(const float *quad, const DepthImag
 	const Eigen::Matrix3d R = T_rgb_depth_.rotation();
 	const Eigen::Vector3d t = T_rgb_depth_.translation();
 	const ConvexQuad innerQuad(inner);
+	int stride = 1;
+	if (config_.max_visits > 0 && u1 >= u0 && v1 >= v0) {
+		const double area = static_cast<double>(u1 - u0 + 1) * static_cast<double>(v1 - v0 + 1);
+		stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(area / config_.max_visits))));
+	}
+	/* The grid is centred on the region, so its samples cover the region evenly. */
+	const int uFirst = u0 + ((u1 - u0) % stride) / 2, vFirst = v0 + ((v1 - v0) % stride) / 2;
 	int count = 0;
-	for (int v = v0; v <= v1 && count < config_.max_samples; ++v) {
+	for (int v = vFirst; v <= v1 && count < config_.max_samples; v += stride) {
 		const std::uint16_t *row = depth.pixels + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.width);
-		for (int u = u0; u <= u1 && count < config_.max_samples; ++u) {
+		for (int u = uFirst; u <= u1 && count < config_.max_samples; u += stride) {
 			if (row[u] == 0)
 				continue;
 			const double z = row[u] / depth.scale;

@@ -21,24 +21,21 @@ namespace wayword::textspot {
 void JunctionDecoder::resampleRows(const cv::Mat &src)
 {
 	/*
-	 * The vertical pass once per crop, into float columns: each width is then one cheap
-	 * horizontal pass. Row by row of the source, so the inner loop runs along memory.
+	 * The vertical pass once per crop, into float rows: each width is then one cheap
+	 * horizontal pass. Row by row of the source, so the inner loop runs along memory
+	 * (and the compiler vectorises it); the taps' unit weights need no division.
 	 */
 	(void)rowTaps_.build(src.rows, config_.height); /* load() keeps src.rows within kMaxCropHeight */
 	const std::size_t stride = static_cast<std::size_t>(kMaxCropWidth);
-	double *sum = columnAccumulator_.data();
 	for (int y = 0; y < config_.height; ++y) {
-		std::fill_n(sum, src.cols, 0.0);
+		float *out = &rows_[static_cast<std::size_t>(y) * stride];
+		std::fill_n(out, src.cols, 0.0f);
 		for (int t = rowTaps_.firstTap(y); t < rowTaps_.endTap(y); ++t) {
 			const std::uint8_t *in = src.ptr<std::uint8_t>(rowTaps_.source(t));
-			const double w = rowTaps_.weight(t);
+			const float w = rowTaps_.unitWeight(t);
 			for (int x = 0; x < src.cols; ++x)
-				sum[x] += static_cast<double>(in[x]) * w;
+				out[x] += static_cast<float>(in[x]) * w;
 		}
-		const double divisor = rowTaps_.divisor(y);
-		float *out = &rows_[static_cast<std::size_t>(y) * stride];
-		for (int x = 0; x < src.cols; ++x)
-			out[x] = static_cast<float>(sum[x] / divisor);
 	}
 	sourceWidth_ = src.cols;
 }
@@ -51,7 +48,7 @@ void JunctionDecoder::resampleColumns(cv::Mat &dst)
 		const float *row = &rows_[static_cast<std::size_t>(y) * stride];
 		std::uint8_t *out = dst.ptr<std::uint8_t>(y);
 		for (int x = 0; x < dst.cols; ++x) {
-			const float v = static_cast<float>(columnTaps_.apply([row](int k) { return static_cast<double>(row[k]); }, x));
+			const float v = columnTaps_.applyUnit([row](int k) { return row[k]; }, x);
 			out[x] = static_cast<std::uint8_t>(std::clamp(v + 0.5f, 0.0f, 255.0f));
 		}
 	}
@@ -77,7 +74,6 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 	  rowTaps_(kMaxCropHeight, config.height),
 	  columnTaps_(kMaxCropWidth, config.max_width), letters_(config.max_width, config.height)
 {
-	columnAccumulator_.resize(static_cast<std::size_t>(kMaxCropWidth));
 	const int margin = encoder_.margin() + 1;
 	normalized_.create(config_.height, config_.max_width, CV_8UC1);
 	binary_.create(config_.height, config_.max_width, CV_8UC1);

@@ -8,6 +8,7 @@ ResampleTaps::ResampleTaps(int max_inputs, int max_outputs) : maxInputs_(std::ma
 	const std::size_t taps = static_cast<std::size_t>(maxInputs_) + 2 * static_cast<std::size_t>(maxOutputs_);
 	source_.resize(taps);
 	weight_.resize(taps);
+	unit_.resize(taps);
 	divisor_.resize(static_cast<std::size_t>(maxOutputs_));
 }
 
@@ -40,6 +41,9 @@ bool ResampleTaps::build(int n, int m)
 		}
 	}
 	first_[static_cast<std::size_t>(m)] = tap;
+	for (int i = 0; i < m; ++i)
+		for (int t = first_[static_cast<std::size_t>(i)]; t < first_[static_cast<std::size_t>(i) + 1]; ++t)
+			unit_[static_cast<std::size_t>(t)] = static_cast<float>(weight_[static_cast<std::size_t>(t)] / divisor_[static_cast<std::size_t>(i)]);
 	return true;
 }
 

@@ -19,6 +19,7 @@ namespace {
 geometry::WordPointConfig planeConfig(geometry::WordPointConfig points, const RectifierConfig &config)
 {
 	points.max_relative_spread = std::max(points.max_relative_spread, static_cast<double>(config.plane_max_relative_spread));
+	points.max_visits = config.plane_max_visits;
 	return points;
 }
 
@@ -213,31 +214,57 @@ void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat 
 	/*
 	 * Bilinear sampling through the homography, edges replicated; cv::warpPerspective
 	 * allocates per call. The projective division is done exactly at the ends of
-	 * each span of kSpan pixels of a row and the image position stepped linearly
-	 * between them: over a span the homography's denominator changes by a percent or
-	 * two even on a grazing wall, so the position is off by far less than a hundredth
-	 * of a pixel, and the divisions (the sampling's cost on a phone core) fall to a
-	 * quarter. The weights are single precision.
+	 * spans of a row and the image position stepped linearly between them, which
+	 * saves most divisions (the sampling's cost on a phone core). Along a row
+	 * u(x) = (a + b x) / W(x), W = w0 + d x, so u'' = -2 d u' / W and u' = (b w0 - d a) / W^2:
+	 * a span of h pixels is off the true position by at most |d| |b w0 - d a| h^2 / (4 |W|^3)
+	 * (and so for v), which sets each row's span to keep it under kTolerance. A
+	 * crop shrinking a grazing wall gets spans of a few pixels, a frontal one the
+	 * longest. The weights are single precision.
 	 */
-	constexpr int kSpan = 8;
+	constexpr int kMaxSpan = 32;
+	constexpr double kTolerance = 1.0 / 64.0; /* px */
 	const float lastX = static_cast<float>(gray.cols - 1), lastY = static_cast<float>(gray.rows - 1);
 	const int lastU = gray.cols - 1, lastV = gray.rows - 1;
 	const std::uint8_t *pixels = gray.data;
 	const std::size_t step = gray.step;
+	const double d = map(2, 0);
 	for (int y = 0; y < out.rows; ++y) {
 		std::uint8_t *row = out.ptr<std::uint8_t>(y);
 		const double nu0 = map(0, 1) * y + map(0, 2), nv0 = map(1, 1) * y + map(1, 2), w0 = map(2, 1) * y + map(2, 2);
 		const auto at = [&](int x, float &u, float &v) {
-			const double inverse = 1.0 / (w0 + map(2, 0) * x);
+			const double inverse = 1.0 / (w0 + d * x);
 			u = static_cast<float>((nu0 + map(0, 0) * x) * inverse);
 			v = static_cast<float>((nv0 + map(1, 0) * x) * inverse);
 		};
-		for (int x0 = 0; x0 < out.cols; x0 += kSpan) {
-			const int n = std::min(kSpan, out.cols - x0);
+		const double wEdge = std::min(std::abs(w0), std::abs(w0 + d * (out.cols - 1)));
+		const double bend = std::abs(d) * (std::abs(map(0, 0) * w0 - d * nu0) + std::abs(map(1, 0) * w0 - d * nv0));
+		int span = kMaxSpan;
+		if (bend > 0.0)
+			span = static_cast<int>(std::clamp(1.0 + std::sqrt(4.0 * kTolerance * wEdge * wEdge * wEdge / bend), 1.0, static_cast<double>(kMaxSpan)));
+		for (int x0 = 0; x0 < out.cols; x0 += span) {
+			const int n = std::min(span, out.cols - x0);
 			float u = 0.0f, v = 0.0f, uEnd = 0.0f, vEnd = 0.0f;
 			at(x0, u, v);
 			at(x0 + n - 1, uEnd, vEnd);
 			const float du = n > 1 ? (uEnd - u) / static_cast<float>(n - 1) : 0.0f, dv = n > 1 ? (vEnd - v) / static_cast<float>(n - 1) : 0.0f;
+			/*
+			 * The span's positions lie on the segment between its ends: with both ends
+			 * a pixel inside the image (the usual case), none needs clamping. The
+			 * margin of a hundredth of a pixel covers the stepping's rounding.
+			 */
+			const float lo = 0.01f, hiU = lastX - 1.01f, hiV = lastY - 1.01f;
+			if (std::min(u, uEnd) >= lo && std::max(u, uEnd) <= hiU && std::min(v, vEnd) >= lo && std::max(v, vEnd) <= hiV) {
+				for (int x = x0; x < x0 + n; ++x, u += du, v += dv) {
+					const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
+					const float fu = u - static_cast<float>(u0), fv = v - static_cast<float>(v0);
+					const std::uint8_t *a = pixels + static_cast<std::size_t>(v0) * step + u0, *b = a + step;
+					const float top = static_cast<float>(a[0]) + fu * static_cast<float>(a[1] - a[0]);
+					const float bottom = static_cast<float>(b[0]) + fu * static_cast<float>(b[1] - b[0]);
+					row[x] = static_cast<std::uint8_t>(top + fv * (bottom - top) + 0.5f);
+				}
+				continue;
+			}
 			for (int x = x0; x < x0 + n; ++x, u += du, v += dv) {
 				const float cu = std::clamp(u, 0.0f, lastX), cv = std::clamp(v, 0.0f, lastY);
 				const int u0 = static_cast<int>(cu), v0 = static_cast<int>(cv);

@@ -27,6 +27,12 @@ struct DepthImageView {
 
 struct WordPointConfig {
 	int max_samples = 8192;        /* depth pixels gathered per word at most */
+	/*
+	 * Depth pixels looked at per word at most: a region with more is visited on a grid
+	 * just coarse enough (every 2nd, 3rd, ... pixel of every 2nd, 3rd, ... row), so a
+	 * plane fitted to a wide region costs what a small one does. 0: every pixel.
+	 */
+	int max_visits = 0;
 	int min_samples = 6;           /* fewer readings inside the word: no depth */
 	double inner_fraction = 0.7;   /* only the central part of the quad is sampled (edges bleed) */
 	double min_depth = 0.3;        /* m: readings outside are ignored */

@@ -328,7 +328,6 @@ private:
 	std::vector<float> rows_;    /* the crop resampled vertically (height x kMaxCropWidth), before the horizontal pass */
 	int sourceWidth_ = 0;
 	ResampleTaps rowTaps_, columnTaps_;      /* the crop's vertical taps (per crop) and horizontal ones (per width) */
-	std::vector<double> columnAccumulator_;  /* kMaxCropWidth sums of the vertical pass */
 	LetterCounter letters_; /* sized for the normalised height and max_width */
 	std::uint64_t refusedByLetterCount_ = 0;
 	std::uint64_t refusedByCounterExample_ = 0;

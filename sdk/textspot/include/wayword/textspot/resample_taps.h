@@ -47,6 +47,22 @@ public:
 	int source(int tap) const { return source_[static_cast<std::size_t>(tap)]; }
 	double weight(int tap) const { return weight_[static_cast<std::size_t>(tap)]; }
 	double divisor(int i) const { return divisor_[static_cast<std::size_t>(i)]; }
+	/*
+	 * weight(tap) / divisor(its output) in single precision: the taps of an output sum
+	 * to 1 within a few float units, so a loop applies them with one multiply-add a
+	 * tap and no division. The decoder rounds its crops to 8 bits, where that is
+	 * exact but for a rare half-level tie.
+	 */
+	float unitWeight(int tap) const { return unit_[static_cast<std::size_t>(tap)]; }
+	/* apply() with unitWeight(): float sums, for 8-bit images. */
+	template<typename Get>
+	float applyUnit(Get get, int i) const
+	{
+		float sum = 0.0f;
+		for (int t = first_[static_cast<std::size_t>(i)]; t < first_[static_cast<std::size_t>(i) + 1]; ++t)
+			sum += get(source_[static_cast<std::size_t>(t)]) * unit_[static_cast<std::size_t>(t)];
+		return sum;
+	}
 
 	/* The plain formula for one output, without tables (the reference of the tests). */
 	template<typename Get>
@@ -58,6 +74,7 @@ private:
 	std::vector<int> source_;    /* at most n + 2 m taps */
 	std::vector<double> weight_;
 	std::vector<double> divisor_; /* per output: the covered length (shrinking) or 1 */
+	std::vector<float> unit_;     /* weight_ / divisor_ of each tap's output */
 };
 
 template<typename Get>

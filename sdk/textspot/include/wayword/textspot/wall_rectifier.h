@@ -36,6 +36,12 @@ struct RectifierConfig {
 	float plane_support = 1.0f;
 	float plane_max_relative_spread = 0.25f;
 	/*
+	 * Depth pixels looked at per plane fit at most (WordPointConfig::max_visits): a
+	 * near word's support region holds thousands, and a few hundred readings fix a
+	 * plane as well; the fit was a tenth of the decoder stage's time over every pixel.
+	 */
+	int plane_max_visits = 1024;
+	/*
 	 * The text line found in the frontal crop (TextLineFinder) is brought level and to
 	 * text_fraction of the crop's height, as the decoder's models are rendered: windows
 	 * often frame a sign's border or the wall around its word.
