@@ -370,6 +370,49 @@ TEST(JunctionDecoder, ReadsAPlateBesideAWallAtTheLettersLevel)
 }
 
 /*
+ * A searched crop is scored against every model of only the few words whose mean
+ * model fits best (DecoderConfig::shortlist_words): on words in several faces and
+ * widths the four-word shortlist reads what scoring every word reads, with the same
+ * score. Its margin over the second word is the same but where the second-best word
+ * was left out, and never smaller (the second is the best of fewer words). A
+ * shortlist of one has no second word to hold a margin against.
+ */
+TEST(JunctionDecoder, AShortlistOfWordsReadsAsScoringEveryWordDoes)
+{
+	ASSERT_EQ(DecoderConfig{}.shortlist_words, 4) << "on by default";
+	DecoderConfig everyConfig, oneConfig;
+	everyConfig.shortlist_words = 0;
+	oneConfig.shortlist_words = 1;
+	JunctionDecoder every(kLexicon, everyConfig), shortlist(kLexicon), one(kLexicon, oneConfig);
+	for (JunctionDecoder *decoder : {&every, &shortlist, &one}) {
+		decoder->clearModels();
+		for (const std::string &word : kLexicon)
+			for (const int font : {cv::FONT_HERSHEY_DUPLEX, cv::FONT_HERSHEY_SIMPLEX, cv::FONT_HERSHEY_TRIPLEX})
+				ASSERT_TRUE(decoder->learn(render(word, font, 3), decoder->wordIndex(word))) << word;
+	}
+	int crops = 0, read = 0, sameReading = 0, sameMargin = 0, smallerMargin = 0, oneWithoutMargin = 0;
+	for (const std::string &word : kLexicon)
+		for (const int font : {cv::FONT_HERSHEY_DUPLEX, cv::FONT_HERSHEY_COMPLEX, cv::FONT_HERSHEY_PLAIN})
+			for (const double stretch : {0.8, 1.0, 1.2}) {
+				cv::Mat text = render(word, font, 2), stretched;
+				cv::resize(text, stretched, cv::Size(static_cast<int>(text.cols * stretch), text.rows), 0, 0, cv::INTER_AREA);
+				const cv::Mat crop = onPlate(stretched);
+				const Decoded a = every.decode(crop, true), b = shortlist.decode(crop, true), c = one.decode(crop, true);
+				++crops;
+				read += a.word == every.wordIndex(word);
+				sameReading += a.best == b.best && a.word == b.word && a.score == b.score;
+				sameMargin += a.margin == b.margin;
+				smallerMargin += b.margin < a.margin;
+				oneWithoutMargin += c.best >= 0 && c.margin == c.score;
+			}
+	EXPECT_EQ(sameReading, crops) << "of " << crops << " crops";
+	EXPECT_GE(sameMargin, crops * 19 / 20) << "of " << crops << " crops";
+	EXPECT_EQ(smallerMargin, 0);
+	EXPECT_GT(read, crops / 2) << "the crops are words the decoder reads";
+	EXPECT_GT(oneWithoutMargin, crops / 2) << "a shortlist of one scores no second word";
+}
+
+/*
  * A long word between two search scales, on a plate that ends close beside it (a wall
  * left of it, the crop's edge right of it): the nearer-scale placement cuts a letter,
  * which the boundary test refuses, and the wider one takes in the wall. Long words

@@ -90,10 +90,18 @@ WordPointOutcome WordPointEstimator::estimate(const float *quad, const DepthImag
 	if (!depth.pixels || depth.width != depth_.width || depth.height != depth_.height)
 		return WordPointOutcome::kNoDepth;
 
-	/* The depth pixels that can see the quad lie between its corners' rays at min and max depth. */
+	/*
+	 * The depth pixels that can see the quad lie between its corners' rays at min and
+	 * max depth. Each reading is tested against the inner quad in the RGB camera's
+	 * undistorted image plane: its corners are undistorted once, and a reading needs
+	 * one division there instead of the lens model (at a word's scale the distorted
+	 * quad's edges are straight to far under a pixel).
+	 */
+	Eigen::Vector2d innerNormalized[4];
 	double umin = 1e18, vmin = 1e18, umax = -1e18, vmax = -1e18;
-	for (const Eigen::Vector2d &corner : inner) {
-		const Eigen::Vector2d n = rgb_.undistortPixel(corner);
+	for (int i = 0; i < 4; ++i) {
+		const Eigen::Vector2d n = rgb_.undistortPixel(inner[i]);
+		innerNormalized[i] = n;
 		for (const double z : {config_.min_depth, config_.max_depth}) {
 			const Eigen::Vector3d p_depth = T_depth_rgb_ * Eigen::Vector3d(n.x() * z, n.y() * z, z);
 			if (p_depth.z() <= 1e-6)
@@ -108,7 +116,8 @@ WordPointOutcome WordPointEstimator::estimate(const float *quad, const DepthImag
 
 	const Eigen::Matrix3d R = T_rgb_depth_.rotation();
 	const Eigen::Vector3d t = T_rgb_depth_.translation();
-	const ConvexQuad innerQuad(inner);
+	const ConvexQuad innerQuad(innerNormalized);
+	const double inverseFx = 1.0 / depth_.fx, inverseFy = 1.0 / depth_.fy, inverseScale = 1.0 / depth.scale;
 	int stride = 1;
 	if (config_.max_visits > 0 && u1 >= u0 && v1 >= v0) {
 		const double area = static_cast<double>(u1 - u0 + 1) * static_cast<double>(v1 - v0 + 1);
@@ -119,18 +128,18 @@ WordPointOutcome WordPointEstimator::estimate(const float *quad, const DepthImag
 	int count = 0;
 	for (int v = vFirst; v <= v1 && count < config_.max_samples; v += stride) {
 		const std::uint16_t *row = depth.pixels + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.width);
+		const double y = (v - depth_.cy) * inverseFy;
 		for (int u = uFirst; u <= u1 && count < config_.max_samples; u += stride) {
 			if (row[u] == 0)
 				continue;
-			const double z = row[u] / depth.scale;
+			const double z = row[u] * inverseScale;
 			if (z < config_.min_depth || z > config_.max_depth)
 				continue;
-			const Eigen::Vector3d p_depth((u - depth_.cx) / depth_.fx * z, (v - depth_.cy) / depth_.fy * z, z);
-			const Eigen::Vector3d p_rgb = R * p_depth + t;
+			const Eigen::Vector3d p_rgb = R * Eigen::Vector3d((u - depth_.cx) * inverseFx * z, y * z, z) + t;
 			if (p_rgb.z() <= 0.0)
 				continue;
-			const Eigen::Vector2d pixel = rgb_.project(p_rgb);
-			if (!innerQuad.contains(pixel.x(), pixel.y()))
+			const double toPlane = 1.0 / p_rgb.z();
+			if (!innerQuad.contains(p_rgb.x() * toPlane, p_rgb.y() * toPlane))
 				continue;
 			points_[static_cast<std::size_t>(count)] = p_rgb;
 			scratch_[static_cast<std::size_t>(count)] = p_rgb.z();

@@ -95,6 +95,7 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 	columnSet_.resize(static_cast<std::size_t>(config_.max_width));
 	means_.resize(words_.size());
 	distinctWidths_.resize(words_.size() + 1);
+	placed_.reserve(lexicon_.size());
 	/* Where a longer lexicon word holds a word, its other letters lie before or after it (F before OUR in FOUR). */
 	continuesLeft_.resize(words_.size());
 	continuesRight_.resize(words_.size());
@@ -662,7 +663,7 @@ float JunctionDecoder::searchedScore(int word, int from, int to, const std::vect
 	return score;
 }
 
-bool JunctionDecoder::placeWord(int word, int &from, int &to)
+bool JunctionDecoder::placeWord(int word, int &from, int &to, float *fit)
 {
 	const Descriptor &mean = means_[static_cast<std::size_t>(word)];
 	if (mean.empty())
@@ -699,6 +700,8 @@ bool JunctionDecoder::placeWord(int word, int &from, int &to)
 		for (int j = 1; j <= config_.fine_search_steps; ++j)
 			slideAt(config_.search_scales[k] * std::pow(ratio, static_cast<float>(j) / static_cast<float>(config_.fine_search_steps + 1)));
 	}
+	if (fit)
+		*fit = best;
 	return best > 0.0f;
 }
 
@@ -852,10 +855,20 @@ Decoded JunctionDecoder::decodeSearching()
 	prepareAt(nativeWidth_);
 	float best = -1.0f, second = -1.0f;
 	int bestWord = -1, bestJunctions = 0, bestFrom = 0, bestTo = width_;
+	placed_.clear();
 	for (std::size_t w = 0; w < lexicon_.size(); ++w) {
-		int from = 0, to = width_;
-		if (models_[w].empty() || !placeWord(static_cast<int>(w), from, to))
-			continue;
+		Placed p{static_cast<int>(w), 0, width_, 0.0f};
+		if (!models_[w].empty() && placeWord(p.word, p.from, p.to, &p.fit))
+			placed_.push_back(p);
+	}
+	if (config_.shortlist_words > 0 && placed_.size() > static_cast<std::size_t>(config_.shortlist_words)) {
+		const auto keep = placed_.begin() + config_.shortlist_words;
+		std::nth_element(placed_.begin(), keep - 1, placed_.end(), [](const Placed &a, const Placed &b) { return a.fit > b.fit; });
+		placed_.erase(keep, placed_.end());
+	}
+	for (const Placed &p : placed_) {
+		const std::size_t w = static_cast<std::size_t>(p.word);
+		const int from = p.from, to = p.to;
 		/* The letter count keeps the placement itself: ends grown onto ink beside the word would cut it. */
 		const float score = searchedScore(static_cast<int>(w), from, to);
 		if (score < 0.0f) /* no junction in the placed cells */

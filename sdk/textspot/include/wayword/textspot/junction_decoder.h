@@ -133,6 +133,16 @@ struct DecoderConfig {
 	 * another walk.
 	 */
 	int fine_search_steps = 2;
+	/*
+	 * A searched crop is scored against every model of only the words whose mean
+	 * model fits its placement best, this many of them: the nearest-model search is
+	 * the decoder's cost, growing with the models learned (several training walks make
+	 * thousands), and a word whose mean fits far worse than others' is not the one
+	 * read. The margin over the second word can only grow where the second-best was
+	 * left out (on five walks with 5000 models, four words read what all 25 do within
+	 * two detections). 0: every lexicon word.
+	 */
+	int shortlist_words = 4;
 	/* Models learned per word at most (learn() beyond it is refused): decoding cost grows with them. */
 	int max_models_per_word = 256;
 	JunctionParams jbp = {16, 3, 5, 128, 4, true}; /* on the binarised crop: any change is an edge */
@@ -266,7 +276,7 @@ private:
 	/* The unit mean of a word's models, which places it in a search. */
 	void updateMean(int word);
 	/* Where along the prepared crop the word fits its mean model best: [from, to). */
-	bool placeWord(int word, int &from, int &to);
+	bool placeWord(int word, int &from, int &to, float *fit = nullptr);
 	/* Whether the search may place `word` over [x, x + span): ink, boundaries, crop edges. */
 	bool placementAllowed(int word, int x, int span) const;
 	/* The word's width at the normalised height, the search's scale 1. */
@@ -315,6 +325,11 @@ private:
 	std::vector<float> aspect_;       /* nominal width / height per word */
 	std::vector<int> wordWidth_;      /* per word: the width the current crop is read at */
 	std::vector<int> distinctWidths_; /* the widths to prepare for the current crop */
+	struct Placed {
+		int word, from, to;
+		float fit; /* the mean model's cosine there */
+	};
+	std::vector<Placed> placed_; /* a searched crop's lexicon words where they fit best */
 	int nativeWidth_ = 0;
 	float narrowestScale_ = 0.0f; /* the smallest of config.search_scales (computed once: searchedScore runs per placed word) */
 	std::vector<JunctionCode> codes_;  /* per pixel of the crop (segments 0: none) */

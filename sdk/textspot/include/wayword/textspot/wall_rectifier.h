@@ -37,10 +37,11 @@ struct RectifierConfig {
 	float plane_max_relative_spread = 0.25f;
 	/*
 	 * Depth pixels looked at per plane fit at most (WordPointConfig::max_visits): a
-	 * near word's support region holds thousands, and a few hundred readings fix a
-	 * plane as well; the fit was a tenth of the decoder stage's time over every pixel.
+	 * near word's support region holds up to ten thousand, and a grid of 4096 fits the
+	 * same plane (the main job's landmark error unchanged; 1024 made it 0.044 m
+	 * against 0.035: the plane's tilt moves the word's quad).
 	 */
-	int plane_max_visits = 1024;
+	int plane_max_visits = 4096;
 	/*
 	 * The text line found in the frontal crop (TextLineFinder) is brought level and to
 	 * text_fraction of the crop's height, as the decoder's models are rendered: windows
