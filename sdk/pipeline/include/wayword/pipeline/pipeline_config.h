@@ -63,11 +63,13 @@ struct PipelineConfig {
 		return c;
 	}();
 	geometry::WordPointConfig depth;
-	mapping::MapperConfig mapper = [] {
-		mapping::MapperConfig c;
-		c.confirm_observations = 2; /* with the stricter spotter: 15 of 25 signs mapped, not 7 (docs/RESULTS.md) */
-		return c;
-	}();
+	/*
+	 * The mapper's own defaults: three readings confirm a word. Two were taken while
+	 * the spotter read little (15 of 25 signs mapped against 7), but now it maps all 25
+	 * either way, and with two a plate read twice in two frames as a lexicon word (ROOM
+	 * 219 as YEARS, STORAGE as SCORE) became a landmark with some trainings' models.
+	 */
+	mapping::MapperConfig mapper;
 	/*
 	 * Replays (not live devices) may hold the source back when the spotter is busy
 	 * instead of dropping frames: results then do not depend on machine load.
