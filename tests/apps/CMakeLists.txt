@@ -179,3 +179,10 @@ set_tests_properties(wayword.decode.models PROPERTIES PASS_REGULAR_EXPRESSION "1
 add_test(NAME wayword.decode.models_missing COMMAND wayword decode --lexicon ${tiny}/lexicon.txt --models /nonexistent/models.txt
          ${tiny}/rgb/1305031102.175304.png)
 set_tests_properties(wayword.decode.models_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/models.txt: cannot open" LABELS "apps")
+
+# The models script's arguments (rendering and training walks is the demo's and the
+# benchmarks' work, minutes long): its help, and a walk count it refuses by name.
+add_test(NAME toolchains.train_models.help COMMAND ${PROJECT_SOURCE_DIR}/toolchains/train-models.sh --help)
+set_tests_properties(toolchains.train_models.help PROPERTIES PASS_REGULAR_EXPRESSION "train-models.sh \\[--walks N\\]" LABELS "apps")
+add_test(NAME toolchains.train_models.bad_walks COMMAND ${PROJECT_SOURCE_DIR}/toolchains/train-models.sh --walks 40)
+set_tests_properties(toolchains.train_models.bad_walks PROPERTIES PASS_REGULAR_EXPRESSION "--walks must be 1-16, not '40'" LABELS "apps")
