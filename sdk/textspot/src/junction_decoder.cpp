@@ -867,18 +867,16 @@ Decoded JunctionDecoder::decodeSearching()
 		placed_.erase(keep, placed_.end());
 	}
 	for (const Placed &p : placed_) {
-		const std::size_t w = static_cast<std::size_t>(p.word);
-		const int from = p.from, to = p.to;
 		/* The letter count keeps the placement itself: ends grown onto ink beside the word would cut it. */
-		const float score = searchedScore(static_cast<int>(w), from, to);
+		const float score = searchedScore(p.word, p.from, p.to);
 		if (score < 0.0f) /* no junction in the placed cells */
 			continue;
 		if (score > best) {
 			second = best;
 			best = score;
-			bestWord = static_cast<int>(w);
-			bestFrom = from, bestTo = to;
-			bestJunctions = junctionsIn(from, to);
+			bestWord = p.word;
+			bestFrom = p.from, bestTo = p.to;
+			bestJunctions = junctionsIn(p.from, p.to);
 		} else if (score > second) {
 			second = score;
 		}

@@ -229,6 +229,12 @@ void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat 
 	const std::uint8_t *pixels = gray.data;
 	const std::size_t step = gray.step;
 	const double d = map(2, 0);
+	/* The four pixels around a position, top-left and top-right above bottom-left and bottom-right, at fractions fu, fv. */
+	const auto blend = [](std::uint8_t a0, std::uint8_t a1, std::uint8_t b0, std::uint8_t b1, float fu, float fv) {
+		const float top = static_cast<float>(a0) + fu * static_cast<float>(a1 - a0);
+		const float bottom = static_cast<float>(b0) + fu * static_cast<float>(b1 - b0);
+		return static_cast<std::uint8_t>(top + fv * (bottom - top) + 0.5f);
+	};
 	for (int y = 0; y < out.rows; ++y) {
 		std::uint8_t *row = out.ptr<std::uint8_t>(y);
 		const double nu0 = map(0, 1) * y + map(0, 2), nv0 = map(1, 1) * y + map(1, 2), w0 = map(2, 1) * y + map(2, 2);
@@ -259,9 +265,7 @@ void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat 
 					const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
 					const float fu = u - static_cast<float>(u0), fv = v - static_cast<float>(v0);
 					const std::uint8_t *a = pixels + static_cast<std::size_t>(v0) * step + u0, *b = a + step;
-					const float top = static_cast<float>(a[0]) + fu * static_cast<float>(a[1] - a[0]);
-					const float bottom = static_cast<float>(b[0]) + fu * static_cast<float>(b[1] - b[0]);
-					row[x] = static_cast<std::uint8_t>(top + fv * (bottom - top) + 0.5f);
+					row[x] = blend(a[0], a[1], b[0], b[1], fu, fv);
 				}
 				continue;
 			}
@@ -271,9 +275,7 @@ void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat 
 				const int u1 = std::min(u0 + 1, lastU), v1 = std::min(v0 + 1, lastV);
 				const float fu = cu - static_cast<float>(u0), fv = cv - static_cast<float>(v0);
 				const std::uint8_t *a = pixels + static_cast<std::size_t>(v0) * step, *b = pixels + static_cast<std::size_t>(v1) * step;
-				const float top = static_cast<float>(a[u0]) + fu * static_cast<float>(a[u1] - a[u0]);
-				const float bottom = static_cast<float>(b[u0]) + fu * static_cast<float>(b[u1] - b[u0]);
-				row[x] = static_cast<std::uint8_t>(top + fv * (bottom - top) + 0.5f);
+				row[x] = blend(a[u0], a[u1], b[u0], b[u1], fu, fv);
 			}
 		}
 	}

@@ -17,7 +17,9 @@ namespace wayword::textspot {
  * double-precision terms, summed in the same order: bit for bit unless the compiler
  * fuses multiply-adds differently in the two, as GCC does on arm64), but the index and weight
  * arithmetic is done once per (n, m), not once per row: a crop's 30 rows share
- * their horizontal taps, and its columns their vertical ones.
+ * their horizontal taps, and its columns their vertical ones. The decoder applies
+ * the single-precision unitWeight()s (applyUnit()); apply() is their exact
+ * double-precision reference, which the tests hold to sampleAt().
  *
  * Thread contract: not thread-safe; one per user. Ownership: owns its buffers, sized
  * by the constructor for at most max_inputs and max_outputs; build() allocates nothing.
