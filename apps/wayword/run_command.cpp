@@ -37,7 +37,7 @@ const std::vector<OptionSpec> kRunOptions = {
 	{"decoder", "NAME", "junction (default) or tesseract: overrides spotter.decoder"},
 	{"models", "FILE", "junction-decoder models from `wayword train`: overrides spotter.models"},
 	{"proposals", "SOURCE", "junctions (default), regions or both: word proposals from junction windows, extremal regions on the walls, or both; overrides spotter.proposals"},
-	{"assume-walls", "LIST", "degrees, e.g. 0 or 0,60,-60: walls assumed where the depth shows none under a window (default: 0, head-on; none: no wall); overrides spotter.assumed_walls"},
+	{"assume-walls", "LIST", "degrees, e.g. 0 or 0,77,-77: walls assumed where the depth shows none under a window (default: 0,77,-77, head-on and past the depth camera's grazing limit; none: no wall); overrides spotter.assumed_walls"},
 	{"no-publish", nullptr, "do not publish over DDS (default: pose, detections and map on rt/wayword/...)"},
 	{"prefix", "PREFIX", "DDS topic prefix (default rt/wayword)"},
 	{"quiet", nullptr, "no progress line"},

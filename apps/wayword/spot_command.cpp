@@ -19,6 +19,7 @@
 #include "result_format.h"
 #include "wayword/hal/replay_dataset.h"
 #ifdef WAYWORD_HAVE_PIPELINE
+#include "wayword/pipeline/pipeline_config.h"
 #include "wayword/pipeline/replay_rectifier.h"
 #endif
 #include "wayword/textspot/text_spotter.h"
@@ -37,7 +38,7 @@ const std::vector<OptionSpec> kSpotOptions = {
 	{"models", "FILE", "add junction-decoder models from a file `wayword train` wrote"},
 	{"no-rectify", nullptr, "replay mode: decode windows as they are, not rectified onto their wall (depth)"},
 	{"proposals", "SOURCE", "junctions (default: junction windows, Algorithm 1), regions (extremal regions on the walls the depth shows, Algorithm 2) or both"},
-	{"assume-walls", "LIST", "replay mode: degrees, e.g. 0 or 0,60,-60: walls assumed where the depth shows none under a window (default: 0, head-on; none: no wall)"},
+	{"assume-walls", "LIST", "replay mode: degrees, e.g. 0 or 0,77,-77: walls assumed where the depth shows none under a window, turned ones only on the side the text's taper shows (default: 0,77,-77, head-on and past the depth camera's grazing limit; none: no wall)"},
 	{"debug-dir", "DIR", "write each frame with junctions, letter regions, proposals and decoded words drawn on it"},
 	{"help", nullptr, "show this help"},
 };
@@ -156,7 +157,7 @@ int spotCommand(const std::vector<std::string> &args)
 	}
 #ifdef WAYWORD_HAVE_PIPELINE
 	textspot::RectifierConfig wallConfig;
-	if (Status parsed = textspot::parseAssumedWalls(line->value("assume-walls").value_or("0"), wallConfig.assumed_walls); !parsed) {
+	if (Status parsed = textspot::parseAssumedWalls(line->value("assume-walls").value_or(pipeline::PipelineConfig{}.assumed_walls), wallConfig.assumed_walls); !parsed) {
 		std::fprintf(stderr, "wayword spot: --assume-walls: %s\n", parsed.message().c_str());
 		return 2;
 	}
@@ -295,6 +296,8 @@ int spotCommand(const std::vector<std::string> &args)
 		std::fprintf(stats, "%s\"%s\": %llu", m ? ", " : "", key.c_str(), static_cast<unsigned long long>(wall.unrectified(static_cast<textspot::RectifyMiss>(m))));
 	}
 	std::fprintf(stats, "},\n");
+	std::fprintf(stats, "  \"windows_sided_by_text_taper\": %llu,\n  \"assumed_walls_off_side\": %llu,\n", static_cast<unsigned long long>(wall.sided()),
+		     static_cast<unsigned long long>(wall.offSide()));
 #endif
 	std::fprintf(stats, "  \"stages\": {\n");
 	writeStageTiming(stats, spotter.junctionTimer(), ",");

@@ -13,6 +13,7 @@ add_library(wayword_textspot
   src/resample_taps.cpp
   src/solid_columns.cpp
   src/text_line.cpp
+  src/text_vanishing.cpp
   src/text_spotter.cpp
   src/word_proposals.cpp
 )

@@ -30,6 +30,7 @@ TEST(PipelineConfig, DefaultsAreValidAndRoundTrip)
 	defaults.other_words = "EXIT, NO SMOKING";
 	defaults.column_polarity = 0;
 	defaults.score_on_ink = 0;
+	defaults.walls_on_text_side = 0;
 	ASSERT_TRUE(writePipelineConfig(dir.path() + "/all.yaml", defaults));
 	Expected<PipelineConfig> read = readPipelineConfig(dir.path() + "/all.yaml");
 	ASSERT_TRUE(read) << read.status().toString();
@@ -37,7 +38,9 @@ TEST(PipelineConfig, DefaultsAreValidAndRoundTrip)
 	EXPECT_EQ(read->decoder, "tesseract");
 	EXPECT_EQ(read->assumed_walls, "0,60");
 	EXPECT_EQ(rectifierConfigOf(*read).assumed_walls, (std::vector<float>{0.0f, 60.0f}));
-	EXPECT_EQ(rectifierConfigOf(PipelineConfig{}).assumed_walls, (std::vector<float>{0.0f})) << "a head-on wall assumed by default";
+	EXPECT_EQ(rectifierConfigOf(PipelineConfig{}).assumed_walls, (std::vector<float>{0.0f, 77.0f, -77.0f})) << "head-on and past the grazing limit by default";
+	EXPECT_TRUE(rectifierConfigOf(PipelineConfig{}).assumed_walls_on_text_side);
+	EXPECT_FALSE(rectifierConfigOf(*read).assumed_walls_on_text_side);
 	EXPECT_EQ(read->other_words, "EXIT, NO SMOKING");
 	EXPECT_EQ(spotterConfigOf(*read).decoder.other_words, (std::vector<std::string>{"EXIT", "NO SMOKING"}));
 	EXPECT_TRUE(spotterConfigOf(PipelineConfig{}).decoder.other_words.empty()) << "no other words by default";

@@ -350,3 +350,78 @@ TEST(WallRectifier, AssumedWallListsNameTheBadItem)
 		EXPECT_EQ(kept, std::vector<float>{5.0f}) << "left as it was";
 	}
 }
+
+/*
+ * Where the depth shows nothing, the text's own taper tells which way its wall is
+ * turned: the rows of a sign seen at an angle meet at the vanishing point of the
+ * wall's horizontal direction. Signs turned either way from 20 to 75 degrees,
+ * framed by their bounds: the side is right and the turn within 15 degrees (its
+ * size is coarse: the ends of a word differ by a pixel or two between 65 and 80
+ * degrees). Near head-on it tells no side. Reading it allocates nothing.
+ */
+TEST(WallRectifier, ReadsWhichWayTheWallTurnsFromTheTextsTaper)
+{
+	RectifierConfig config;
+	ASSERT_TRUE(parseAssumedWalls("0,70,-70", config.assumed_walls));
+	for (const double degrees : {-75.0, -60.0, -35.0, -20.0, 0.0, 20.0, 50.0, 70.0, 75.0}) {
+		const SlantedSign scene("FATHERS", degrees * M_PI / 180.0, 8);
+		Proposal window;
+		window.x = static_cast<float>(scene.bounds.x), window.y = static_cast<float>(scene.bounds.y);
+		window.width = static_cast<float>(scene.bounds.width), window.height = static_cast<float>(scene.bounds.height);
+		WallRectifier rectifier(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
+		double turn = 0.0;
+		ASSERT_TRUE(rectifier.turnFromText(scene.image, window, turn)) << degrees;
+		const bool clear = std::abs(degrees) >= 35.0; /* nearer head-on the ends of a word differ by less than a pixel */
+		if (clear) {
+			EXPECT_NEAR(turn * 180.0 / M_PI, degrees, 15.0);
+		}
+		const int side = rectifier.textSide(scene.image, window);
+		const int expected = degrees > 0.0 ? 1 : degrees < 0.0 ? -1 : 0;
+		if (clear) {
+			EXPECT_EQ(side, expected) << degrees << " read as " << turn * 180.0 / M_PI;
+		} else {
+			EXPECT_TRUE(side == 0 || side == expected) << degrees << " read as " << turn * 180.0 / M_PI << ": never the wrong side";
+		}
+		EXPECT_TRUE(rectifier.assumedWallOnSide(0, side)) << "head-on is on either side";
+		EXPECT_EQ(rectifier.assumedWallOnSide(1, side), side >= 0);
+		EXPECT_EQ(rectifier.assumedWallOnSide(2, side), side <= 0);
+		EXPECT_EQ(rectifier.offSide(), side != 0 ? 1u : 0u);
+		wayword::test::AllocationScope scope;
+		ASSERT_TRUE(rectifier.turnFromText(scene.image, window, turn));
+		EXPECT_EQ(scope.allocations(), 0u) << degrees;
+	}
+}
+
+/* No side is read where it would choose nothing: the walls assumed all turn one way, or the choice is off. */
+TEST(WallRectifier, ReadsNoSideWhereThereIsNothingToChoose)
+{
+	const SlantedSign scene("FATHERS", 60.0 * M_PI / 180.0, 8);
+	Proposal window;
+	window.x = static_cast<float>(scene.bounds.x), window.y = static_cast<float>(scene.bounds.y);
+	window.width = static_cast<float>(scene.bounds.width), window.height = static_cast<float>(scene.bounds.height);
+	RectifierConfig config;
+	ASSERT_TRUE(parseAssumedWalls("0,60", config.assumed_walls));
+	WallRectifier oneWay(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
+	EXPECT_EQ(oneWay.textSide(scene.image, window), 0);
+	ASSERT_TRUE(parseAssumedWalls("60,-60", config.assumed_walls));
+	config.assumed_walls_on_text_side = false;
+	WallRectifier off(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
+	EXPECT_EQ(off.textSide(scene.image, window), 0);
+	config.assumed_walls_on_text_side = true;
+	WallRectifier on(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
+	EXPECT_EQ(on.textSide(scene.image, window), 1);
+	EXPECT_EQ(on.sided(), 1u);
+}
+
+/* A plain wall shows no text to read a turn from, nor does a window reaching beyond the frame over nothing. */
+TEST(WallRectifier, ReadsNoTurnWhereTheWindowHoldsNoText)
+{
+	const SlantedSign scene("FATHERS", 0.0);
+	WallRectifier rectifier(scene.rgb, scene.depth, Eigen::Isometry3d::Identity());
+	Proposal window;
+	window.x = 100.0f, window.y = 100.0f, window.width = 200.0f, window.height = 40.0f; /* away from the sign */
+	double turn = 0.0;
+	EXPECT_FALSE(rectifier.turnFromText(scene.image, window, turn));
+	window.x = 1270.0f;
+	EXPECT_FALSE(rectifier.turnFromText(scene.image, window, turn));
+}

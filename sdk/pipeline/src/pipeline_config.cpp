@@ -50,6 +50,7 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"spotter", "regions_max_proposals", &t.regions.max_proposals, 1, 1024, "regions: word proposals per frame at most"},
 		{"spotter", "rectify", &c.rectify, 0, 1, "1: word windows rectified onto their wall (depth) before decoding"},
 		{"spotter", "assumed_walls", &c.assumed_walls, 0, 0, "degrees, comma-separated: walls assumed (turned from facing the camera) where the depth shows none; \"none\" or empty: none"},
+		{"spotter", "walls_on_text_side", &c.walls_on_text_side, 0, 1, "1: turned assumed walls are tried only on the side the text's taper shows (its far end smaller)"},
 		{"spotter", "other_words", &c.other_words, 0, 0, "comma-separated: the site's other sign words; a lexicon word is refused where one of them reads within accept_margin of it"},
 		{"spotter", "frame_margin", &t.frame_margin, 0, 1000, "px: words whose quad comes this near the frame's edge are not accepted (0: off)"},
 		{"spotter", "boundary_ink", &t.decoder.search_boundary_ink, 0, 1, "junction decoder: share of ink columns just beside a placement that refuses it (0: off)"},
@@ -163,6 +164,7 @@ textspot::RectifierConfig rectifierConfigOf(const PipelineConfig &config)
 {
 	textspot::RectifierConfig rectifier;
 	(void)textspot::parseAssumedWalls(config.assumed_walls, rectifier.assumed_walls); /* validated before: none else */
+	rectifier.assumed_walls_on_text_side = config.walls_on_text_side != 0;
 	return rectifier;
 }
 

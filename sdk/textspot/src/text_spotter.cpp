@@ -214,10 +214,11 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 			quadOf(d, box, crop, rectified, quad);
 #ifdef WAYWORD_HAVE_RECTIFIER
 		/* No wall under the window in the depth frame: the walls assumed instead, the best read kept. */
-		if (!rectified && rectifier_)
+		if (!rectified && rectifier_ && rectifier_->assumedWalls() > 0) {
+			const int side = rectifier_->textSide(gray, p);
 			for (int k = 0; k < rectifier_->assumedWalls(); ++k) {
 				cv::Mat assumed;
-				if (!rectifier_->rectifyAssumed(gray, p, k, assumed) || (config_.skip_without_text_line && rectifier_->lastWithoutLine()))
+				if (!rectifier_->assumedWallOnSide(k, side) || !rectifier_->rectifyAssumed(gray, p, k, assumed) || (config_.skip_without_text_line && rectifier_->lastWithoutLine()))
 					continue;
 				const Decoded a = decodeCrop(assumed, true);
 				if (a.word < 0 || (d.word >= 0 && a.score <= d.score))
@@ -225,6 +226,7 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 				d = a;
 				quadOf(d, box, assumed, true, quad);
 			}
+		}
 #endif
 		if (d.word < 0)
 			continue;

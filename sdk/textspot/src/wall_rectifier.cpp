@@ -23,6 +23,18 @@ geometry::WordPointConfig planeConfig(geometry::WordPointConfig points, const Re
 	return points;
 }
 
+/* The largest region read for a text's taper: a frame's width, and the tallest window (120 px) with a quarter of its height above and below. */
+constexpr int kTaperMaxWidth = 1280, kTaperMaxHeight = 180;
+/* Walls searched for a text's taper: every kTaperStepDeg up to kTaperSteps steps either way (80 degrees). */
+constexpr double kTaperStepDeg = 10.0;
+constexpr std::size_t kTaperSteps = 8;
+
+/* A gravity-vertical wall facing the camera, turned about the vertical: down x facing points to the camera's left, so a positive turn sends the wall's right end away. */
+Eigen::Vector3d turnedWall(const Eigen::Vector3d &facing, const Eigen::Vector3d &down, double turn)
+{
+	return std::cos(turn) * facing - std::sin(turn) * down.cross(facing);
+}
+
 } /* namespace */
 
 Status parseAssumedWalls(const std::string &list, std::vector<float> &turns)
@@ -57,9 +69,14 @@ Status parseAssumedWalls(const std::string &list, std::vector<float> &turns)
 WallRectifier::WallRectifier(const geometry::PinholeCamera &rgb, const geometry::PinholeCamera &depth, const Eigen::Isometry3d &T_rgb_depth,
 			     const geometry::WordPointConfig &points, const RectifierConfig &config)
 	: rgb_(rgb), points_(rgb, depth, T_rgb_depth, planeConfig(points, config)), config_(config), lines_(config.max_width, config.height),
-	  surfaces_(rgb, depth, T_rgb_depth, config.priors)
+	  surfaces_(rgb, depth, T_rgb_depth, config.priors), vanishing_(kTaperMaxWidth, kTaperMaxHeight)
 {
 	buffer_.create(config_.height, config_.max_width, CV_8UC1);
+	candidates_.resize(2 * kTaperSteps + 1);
+	const auto turned = [&](bool positive) {
+		return std::any_of(config_.assumed_walls.begin(), config_.assumed_walls.end(), [&](float t) { return positive ? t > 0.0f : t < 0.0f; });
+	};
+	turnedBothWays_ = turned(true) && turned(false);
 }
 
 const geometry::SurfacePriors &WallRectifier::surfaces()
@@ -120,25 +137,76 @@ const char *rectifyMissName(RectifyMiss miss)
 	return "?";
 }
 
-bool WallRectifier::rectifyAssumed(const cv::Mat &gray, const Proposal &window, int k, cv::Mat &out)
+bool WallRectifier::facingOf(const Proposal &window, Eigen::Vector3d &ray, Eigen::Vector3d &facing) const
 {
-	if (k < 0 || k >= assumedWalls() || down_.squaredNorm() < 1e-12)
+	if (down_.squaredNorm() < 1e-12)
 		return false;
-	/* The wall through the window's centre, one metre out (the crop's scale does not depend on it). */
 	const Eigen::Vector2d c = rgb_.undistortPixel({window.x + 0.5f * window.width, window.y + 0.5f * window.height});
-	const Eigen::Vector3d ray = Eigen::Vector3d(c.x(), c.y(), 1.0).normalized();
+	ray = Eigen::Vector3d(c.x(), c.y(), 1.0).normalized();
 	const Eigen::Vector3d down = down_.normalized();
-	Eigen::Vector3d facing = -(ray - ray.dot(down) * down);
+	facing = -(ray - ray.dot(down) * down);
 	if (facing.norm() < 0.3) /* looking straight up or down: no wall to assume */
 		return false;
 	facing.normalize();
+	return true;
+}
+
+bool WallRectifier::rectifyAssumed(const cv::Mat &gray, const Proposal &window, int k, cv::Mat &out)
+{
+	/* The wall through the window's centre, one metre out (the crop's scale does not depend on it). */
+	Eigen::Vector3d ray, facing;
+	if (k < 0 || k >= assumedWalls() || !facingOf(window, ray, facing))
+		return false;
 	const double turn = static_cast<double>(config_.assumed_walls[static_cast<std::size_t>(k)]) * M_PI / 180.0;
-	/* Turned about the vertical: down x facing points to the camera's left, so a positive turn sends the wall's right end away. */
-	const Eigen::Vector3d n = std::cos(turn) * facing - std::sin(turn) * down.cross(facing);
-	if (!warpOnto(gray, window, n, ray, out))
+	if (!warpOnto(gray, window, turnedWall(facing, down_.normalized(), turn), ray, out))
 		return false;
 	++assumed_;
 	return true;
+}
+
+bool WallRectifier::turnFromText(const cv::Mat &gray, const Proposal &window, double &turn)
+{
+	Eigen::Vector3d ray, facing;
+	if (!facingOf(window, ray, facing))
+		return false;
+	const Eigen::Vector3d down = down_.normalized();
+	/* Each wall's horizontal direction (down x its normal) through the pinhole: where the text's rows would meet. */
+	const double step = kTaperStepDeg * M_PI / 180.0;
+	const int half = static_cast<int>(kTaperSteps);
+	for (int i = 0; i < static_cast<int>(candidates_.size()); ++i) {
+		const Eigen::Vector3d h = down.cross(turnedWall(facing, down, (i - half) * step));
+		candidates_[static_cast<std::size_t>(i)] = {rgb_.fx * h.x() + rgb_.cx * h.z(), rgb_.fy * h.y() + rgb_.cy * h.z(), h.z()};
+	}
+	/* The window and a quarter of its height above and below: its text's rows, and where a taller near end of them reaches. */
+	const float grow = 0.25f * window.height;
+	const cv::Rect region = cv::Rect(static_cast<int>(window.x), static_cast<int>(window.y - grow), static_cast<int>(window.width), static_cast<int>(window.height + 2.0f * grow)) &
+				cv::Rect(0, 0, gray.cols, gray.rows);
+	float position = 0.0f;
+	if (vanishing_.find(gray, region, candidates_, position) < 0)
+		return false;
+	turn = static_cast<double>(position - static_cast<float>(half)) * step;
+	return true;
+}
+
+int WallRectifier::textSide(const cv::Mat &gray, const Proposal &window)
+{
+	double turn = 0.0;
+	if (!config_.assumed_walls_on_text_side || !turnedBothWays_ || !turnFromText(gray, window, turn) ||
+	    std::abs(turn) < static_cast<double>(config_.text_side_min_deg) * M_PI / 180.0)
+		return 0;
+	++sided_;
+	return turn > 0.0 ? 1 : -1;
+}
+
+bool WallRectifier::assumedWallOnSide(int k, int side)
+{
+	if (k < 0 || k >= assumedWalls())
+		return false;
+	const float turn = config_.assumed_walls[static_cast<std::size_t>(k)];
+	if (static_cast<float>(side) * turn >= 0.0f)
+		return true;
+	++offSide_;
+	return false;
 }
 
 bool WallRectifier::warpOnto(const cv::Mat &gray, const Proposal &window, const Eigen::Vector3d &n, const Eigen::Vector3d &centre, cv::Mat &out)
@@ -213,11 +281,12 @@ void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat 
 {
 	/*
 	 * Bilinear sampling through the homography, edges replicated; cv::warpPerspective
-	 * allocates per call. The projective division is done exactly at the ends of
-	 * spans of a row and the image position stepped linearly between them, which
-	 * saves most divisions (the sampling's cost on a phone core). Along a row
+	 * allocates per call. The projective division is done exactly where spans of a
+	 * row meet (a span's end is the next one's start) and the image position stepped
+	 * linearly between, which saves most divisions (the sampling's cost on a phone
+	 * core). Along a row
 	 * u(x) = (a + b x) / W(x), W = w0 + d x, so u'' = -2 d u' / W and u' = (b w0 - d a) / W^2:
-	 * a span of h pixels is off the true position by at most |d| |b w0 - d a| h^2 / (4 |W|^3)
+	 * a span of h steps is off the true position by at most |d| |b w0 - d a| h^2 / (4 |W|^3)
 	 * (and so for v), which sets each row's span to keep it under kTolerance. A
 	 * crop shrinking a grazing wall gets spans of a few pixels, a frontal one the
 	 * longest. The weights are single precision.
@@ -243,17 +312,20 @@ void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat 
 			u = static_cast<float>((nu0 + map(0, 0) * x) * inverse);
 			v = static_cast<float>((nv0 + map(1, 0) * x) * inverse);
 		};
-		const double wEdge = std::min(std::abs(w0), std::abs(w0 + d * (out.cols - 1)));
+		const double wEdge = std::min(std::abs(w0), std::abs(w0 + d * out.cols)); /* the last span's end lies one past the row */
 		const double bend = std::abs(d) * (std::abs(map(0, 0) * w0 - d * nu0) + std::abs(map(1, 0) * w0 - d * nv0));
 		int span = kMaxSpan;
 		if (bend > 0.0)
-			span = static_cast<int>(std::clamp(1.0 + std::sqrt(4.0 * kTolerance * wEdge * wEdge * wEdge / bend), 1.0, static_cast<double>(kMaxSpan)));
+			span = static_cast<int>(std::clamp(std::sqrt(4.0 * kTolerance * wEdge * wEdge * wEdge / bend), 1.0, static_cast<double>(kMaxSpan)));
+		/* Each span runs from its first pixel to the next span's first (exact at both, reused): one division a span. */
+		float uNext = 0.0f, vNext = 0.0f;
+		at(0, uNext, vNext);
 		for (int x0 = 0; x0 < out.cols; x0 += span) {
 			const int n = std::min(span, out.cols - x0);
-			float u = 0.0f, v = 0.0f, uEnd = 0.0f, vEnd = 0.0f;
-			at(x0, u, v);
-			at(x0 + n - 1, uEnd, vEnd);
-			const float du = n > 1 ? (uEnd - u) / static_cast<float>(n - 1) : 0.0f, dv = n > 1 ? (vEnd - v) / static_cast<float>(n - 1) : 0.0f;
+			float u = uNext, v = vNext;
+			at(x0 + n, uNext, vNext);
+			const float du = (uNext - u) / static_cast<float>(n), dv = (vNext - v) / static_cast<float>(n);
+			const float uEnd = u + du * static_cast<float>(n - 1), vEnd = v + dv * static_cast<float>(n - 1);
 			/*
 			 * The span's positions lie on the segment between its ends: with both ends
 			 * a pixel inside the image (the usual case), none needs clamping. The

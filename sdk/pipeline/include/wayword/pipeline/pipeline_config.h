@@ -37,11 +37,13 @@ struct PipelineConfig {
 	int score_on_ink = 1;                /* 1: a searched word is scored again with its ends on its ink, the better counting */
 	/*
 	 * Walls assumed where the depth frame shows none under a window: degrees each is
-	 * turned from facing the camera, comma-separated ("0", the default: one, head-on);
-	 * "none" or empty: such windows are decoded as they are (docs/CONFIGURATION.md
-	 * weighs the two).
+	 * turned from facing the camera, comma-separated (the default: head-on and 77
+	 * degrees either way, past the depth camera's 75-degree grazing limit); "none" or
+	 * empty: such windows are decoded as they are (docs/CONFIGURATION.md weighs them).
 	 */
-	std::string assumed_walls = "0";
+	std::string assumed_walls = "0,77,-77";
+	/* 1: turned walls are tried only on the side the text's taper shows (RectifierConfig::assumed_walls_on_text_side). */
+	int walls_on_text_side = 1;
 	/*
 	 * The site's other sign words, comma-separated ("EXIT, STAIRS, NO SMOKING"): not
 	 * landmarks, but read against the lexicon, so that a sign showing one of them is

@@ -13,6 +13,7 @@
 #include "wayword/geometry/surface_priors.h"
 #include "wayword/geometry/word_point.h"
 #include "wayword/textspot/text_line.h"
+#include "wayword/textspot/text_vanishing.h"
 #include "wayword/textspot/word_proposals.h"
 
 namespace wayword::textspot {
@@ -58,6 +59,17 @@ struct RectifierConfig {
 	 * decoded as they are.
 	 */
 	std::vector<float> assumed_walls;
+	/*
+	 * Turned walls are tried only on the side the text's own taper shows (its far end
+	 * smaller: TextVanishingFinder), where it shows one: a word's rows meet at least
+	 * text_side_min_deg off head-on. The taper tells the side reliably but not how far
+	 * the wall is turned (between 65 and 80 degrees a word's ends differ by a pixel
+	 * or two), so the list's angles are kept. On the five simulated walks the side
+	 * read agreed with the better of the two walls at +-77 degrees: the same words
+	 * read, with one crop decoded per turned pair instead of two.
+	 */
+	bool assumed_walls_on_text_side = true;
+	float text_side_min_deg = 15.0f;
 };
 
 /* Why a window found no wall under it (WallRectifier::rectify), most hopeless first. */
@@ -125,6 +137,22 @@ public:
 	int assumedWalls() const { return static_cast<int>(config_.assumed_walls.size()); }
 	/* The frontal crop of the window on assumed wall k (gravity-vertical); false when the window does not fit on it. */
 	bool rectifyAssumed(const cv::Mat &gray, const Proposal &window, int k, cv::Mat &out);
+	/*
+	 * The turn (radians, as RectifierConfig::assumed_walls) of the gravity-vertical
+	 * wall whose vanishing point the rows of the window's text meet at, searched
+	 * every 10 degrees up to 80 either way and interpolated; false when the window
+	 * holds too little ink to tell. Its sign is reliable past 15 degrees; its size is
+	 * coarse (within about 15 degrees at grazing angles).
+	 */
+	bool turnFromText(const cv::Mat &gray, const Proposal &window, double &turn);
+	/*
+	 * Which way the window's text shows its wall turned (+1, -1; 0: it does not tell,
+	 * or there are no turned walls of both signs to choose from, or the choice is
+	 * off), for assumedWallOnSide().
+	 */
+	int textSide(const cv::Mat &gray, const Proposal &window);
+	/* Whether assumed wall k is to be tried for a window whose text shows `side` (textSide()); counts the walls passed over. */
+	bool assumedWallOnSide(int k, int side);
 
 	/* A point of the last frontal crop (pixels) in the image it came from. */
 	void toImage(float x, float y, float &u, float &v) const;
@@ -141,6 +169,8 @@ public:
 	std::uint64_t unrectified(RectifyMiss why) const { return misses_[static_cast<std::size_t>(why)]; }
 	RectifyMiss lastMiss() const { return lastMiss_; }
 	std::uint64_t assumed() const { return assumed_; } /* crops made on assumed walls */
+	std::uint64_t sided() const { return sided_; }         /* windows whose text showed the side its wall turns to */
+	std::uint64_t offSide() const { return offSide_; }     /* assumed walls passed over as turned to the other side */
 	std::uint64_t framed() const { return framed_; } /* rectified crops whose text line was framed */
 	/* The last rectified crop was looked at for a text line and held none (framing on). */
 	bool lastWithoutLine() const { return lastWithoutLine_; }
@@ -161,7 +191,12 @@ private:
 	bool surfacesStale_ = true;
 	cv::Mat buffer_;
 	cv::Matx33d toImage_ = cv::Matx33d::eye(); /* the last crop's homography, crop -> image */
-	std::uint64_t rectified_ = 0, framed_ = 0, assumed_ = 0;
+	std::uint64_t rectified_ = 0, framed_ = 0, assumed_ = 0, sided_ = 0, offSide_ = 0;
+	bool turnedBothWays_ = false; /* the assumed walls include turns of both signs */
+	TextVanishingFinder vanishing_;
+	std::vector<VanishingPoint> candidates_; /* the walls searched for the text's taper, sized in the constructor */
+	/* The ray through the window's centre, and the horizontal direction from it back to the camera; false: looking straight up or down. */
+	bool facingOf(const Proposal &window, Eigen::Vector3d &ray, Eigen::Vector3d &facing) const;
 	std::array<std::uint64_t, kRectifyMisses> misses_{};
 	RectifyMiss lastMiss_ = RectifyMiss::kNoDepthFrame;
 	/* Counts a window without a wall; returns false for rectify() to return. */
