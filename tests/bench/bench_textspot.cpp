@@ -480,6 +480,15 @@ int main(int argc, char **argv)
 	std::printf("| decoder on every proposal | %.2f | %.1f accepted words per frame (%.1f rectified windows a frame not decoded: no text line) |\n",
 		    spotter.decodeTimer().summary().median_ms, processed ? static_cast<double>(detections) / processed : 0.0,
 		    processed ? static_cast<double>(spotter.windowsWithoutLine()) / processed : 0.0);
+#ifdef WAYWORD_BENCH_RECTIFY
+	if (const WallRectifier *wall = walls.rectifier(); wall && processed > 0) {
+		const WallRectifier &r = *wall;
+		const double n = processed;
+		std::printf("windows a frame: %.1f rectified from depth, %.1f without a wall, %.1f crops on assumed walls, %.1f sided by their text's taper, %.1f assumed walls passed over as not on their side\n",
+			    static_cast<double>(r.rectified()) / n, static_cast<double>(r.unrectified()) / n, static_cast<double>(r.assumed()) / n,
+			    static_cast<double>(r.sided()) / n, static_cast<double>(r.offSide()) / n);
+	}
+#endif
 	std::printf("words read but not accepted: %llu within the frame margin, %llu inside a longer word read there, %llu where a nearer surface hides a longer word's end\n",
 		    static_cast<unsigned long long>(spotter.cutByFrame()), static_cast<unsigned long long>(spotter.insideLonger()),
 		    static_cast<unsigned long long>(spotter.occluded()));

@@ -33,6 +33,8 @@ public:
 	}
 	/* The rectifier holding the depth frame of RGB frame `frame`; null when not opened. */
 	textspot::WallRectifier *at(std::size_t frame) { return walls_ ? walls_->at(dataset_->rgb()[frame].timestamp) : nullptr; }
+	/* The rectifier with the counts of every frame so far; null when not opened. */
+	const textspot::WallRectifier *rectifier() const { return walls_ ? &walls_->rectifier() : nullptr; }
 
 private:
 	std::optional<hal::ReplayDataset> dataset_;

@@ -375,24 +375,24 @@ TEST(WallRectifier, ReadsWhichWayTheWallTurnsFromTheTextsTaper)
 		if (clear) {
 			EXPECT_NEAR(turn * 180.0 / M_PI, degrees, 15.0);
 		}
-		const int side = rectifier.textSide(scene.image, window);
-		const int expected = degrees > 0.0 ? 1 : degrees < 0.0 ? -1 : 0;
+		const WallSide side = rectifier.textSide(scene.image, window);
+		const WallSide expected = degrees > 0.0 ? WallSide::kPositive : degrees < 0.0 ? WallSide::kNegative : WallSide::kHeadOn;
 		if (clear) {
 			EXPECT_EQ(side, expected) << degrees << " read as " << turn * 180.0 / M_PI;
 		} else {
-			EXPECT_TRUE(side == 0 || side == expected) << degrees << " read as " << turn * 180.0 / M_PI << ": never the wrong side";
+			EXPECT_TRUE(side == WallSide::kHeadOn || side == expected) << degrees << " read as " << turn * 180.0 / M_PI << ": never the wrong side";
 		}
-		EXPECT_TRUE(rectifier.assumedWallOnSide(0, side)) << "head-on is on either side";
-		EXPECT_EQ(rectifier.assumedWallOnSide(1, side), side >= 0);
-		EXPECT_EQ(rectifier.assumedWallOnSide(2, side), side <= 0);
-		EXPECT_EQ(rectifier.offSide(), side != 0 ? 1u : 0u);
+		EXPECT_TRUE(rectifier.assumedWallOnSide(0, side)) << "head-on is on every side";
+		EXPECT_EQ(rectifier.assumedWallOnSide(1, side), side == WallSide::kPositive);
+		EXPECT_EQ(rectifier.assumedWallOnSide(2, side), side == WallSide::kNegative);
+		EXPECT_EQ(rectifier.offSide(), side == WallSide::kHeadOn ? 2u : 1u);
 		wayword::test::AllocationScope scope;
 		ASSERT_TRUE(rectifier.turnFromText(scene.image, window, turn));
 		EXPECT_EQ(scope.allocations(), 0u) << degrees;
 	}
 }
 
-/* No side is read where it would choose nothing: the walls assumed all turn one way, or the choice is off. */
+/* Every wall is tried where there is nothing to choose: the walls assumed all turn one way, or the choice is off. */
 TEST(WallRectifier, ReadsNoSideWhereThereIsNothingToChoose)
 {
 	const SlantedSign scene("FATHERS", 60.0 * M_PI / 180.0, 8);
@@ -402,26 +402,37 @@ TEST(WallRectifier, ReadsNoSideWhereThereIsNothingToChoose)
 	RectifierConfig config;
 	ASSERT_TRUE(parseAssumedWalls("0,60", config.assumed_walls));
 	WallRectifier oneWay(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
-	EXPECT_EQ(oneWay.textSide(scene.image, window), 0);
+	EXPECT_EQ(oneWay.textSide(scene.image, window), WallSide::kAny);
+	EXPECT_TRUE(oneWay.assumedWallOnSide(1, WallSide::kAny));
 	ASSERT_TRUE(parseAssumedWalls("60,-60", config.assumed_walls));
 	config.assumed_walls_on_text_side = false;
 	WallRectifier off(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
-	EXPECT_EQ(off.textSide(scene.image, window), 0);
+	EXPECT_EQ(off.textSide(scene.image, window), WallSide::kAny);
 	config.assumed_walls_on_text_side = true;
 	WallRectifier on(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
-	EXPECT_EQ(on.textSide(scene.image, window), 1);
+	EXPECT_EQ(on.textSide(scene.image, window), WallSide::kPositive);
 	EXPECT_EQ(on.sided(), 1u);
 }
 
-/* A plain wall shows no text to read a turn from, nor does a window reaching beyond the frame over nothing. */
+/*
+ * A plain wall shows no text to read a turn from, nor does a window reaching beyond
+ * the frame over nothing: only head-on walls are tried there.
+ */
 TEST(WallRectifier, ReadsNoTurnWhereTheWindowHoldsNoText)
 {
 	const SlantedSign scene("FATHERS", 0.0);
-	WallRectifier rectifier(scene.rgb, scene.depth, Eigen::Isometry3d::Identity());
+	RectifierConfig config;
+	ASSERT_TRUE(parseAssumedWalls("0,77,-77", config.assumed_walls));
+	WallRectifier rectifier(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
 	Proposal window;
 	window.x = 100.0f, window.y = 100.0f, window.width = 200.0f, window.height = 40.0f; /* away from the sign */
 	double turn = 0.0;
 	EXPECT_FALSE(rectifier.turnFromText(scene.image, window, turn));
+	EXPECT_EQ(rectifier.textSide(scene.image, window), WallSide::kHeadOn);
+	EXPECT_TRUE(rectifier.assumedWallOnSide(0, WallSide::kHeadOn));
+	EXPECT_FALSE(rectifier.assumedWallOnSide(1, WallSide::kHeadOn));
+	EXPECT_FALSE(rectifier.assumedWallOnSide(2, WallSide::kHeadOn));
+	EXPECT_FALSE(rectifier.assumedWallOnSide(3, WallSide::kAny)) << "no fourth wall";
 	window.x = 1270.0f;
 	EXPECT_FALSE(rectifier.turnFromText(scene.image, window, turn));
 }

@@ -215,7 +215,7 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 #ifdef WAYWORD_HAVE_RECTIFIER
 		/* No wall under the window in the depth frame: the walls assumed instead, the best read kept. */
 		if (!rectified && rectifier_ && rectifier_->assumedWalls() > 0) {
-			const int side = rectifier_->textSide(gray, p);
+			const WallSide side = rectifier_->textSide(gray, p);
 			for (int k = 0; k < rectifier_->assumedWalls(); ++k) {
 				cv::Mat assumed;
 				if (!rectifier_->assumedWallOnSide(k, side) || !rectifier_->rectifyAssumed(gray, p, k, assumed) || (config_.skip_without_text_line && rectifier_->lastWithoutLine()))

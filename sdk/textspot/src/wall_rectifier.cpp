@@ -188,25 +188,32 @@ bool WallRectifier::turnFromText(const cv::Mat &gray, const Proposal &window, do
 	return true;
 }
 
-int WallRectifier::textSide(const cv::Mat &gray, const Proposal &window)
+WallSide WallRectifier::textSide(const cv::Mat &gray, const Proposal &window)
 {
+	if (!config_.assumed_walls_on_text_side || !turnedBothWays_)
+		return WallSide::kAny;
 	double turn = 0.0;
-	if (!config_.assumed_walls_on_text_side || !turnedBothWays_ || !turnFromText(gray, window, turn) ||
-	    std::abs(turn) < static_cast<double>(config_.text_side_min_deg) * M_PI / 180.0)
-		return 0;
+	if (!turnFromText(gray, window, turn) || std::abs(turn) < static_cast<double>(config_.text_side_min_deg) * M_PI / 180.0)
+		return WallSide::kHeadOn;
 	++sided_;
-	return turn > 0.0 ? 1 : -1;
+	return turn > 0.0 ? WallSide::kPositive : WallSide::kNegative;
 }
 
-bool WallRectifier::assumedWallOnSide(int k, int side)
+bool WallRectifier::assumedWallOnSide(int k, WallSide side)
 {
 	if (k < 0 || k >= assumedWalls())
 		return false;
 	const float turn = config_.assumed_walls[static_cast<std::size_t>(k)];
-	if (static_cast<float>(side) * turn >= 0.0f)
-		return true;
-	++offSide_;
-	return false;
+	const bool headOn = std::abs(turn) < config_.text_side_min_deg;
+	bool on = true;
+	switch (side) {
+	case WallSide::kAny: break;
+	case WallSide::kHeadOn: on = headOn; break;
+	case WallSide::kPositive: on = headOn || turn > 0.0f; break;
+	case WallSide::kNegative: on = headOn || turn < 0.0f; break;
+	}
+	offSide_ += on ? 0 : 1;
+	return on;
 }
 
 bool WallRectifier::warpOnto(const cv::Mat &gray, const Proposal &window, const Eigen::Vector3d &n, const Eigen::Vector3d &centre, cv::Mat &out)

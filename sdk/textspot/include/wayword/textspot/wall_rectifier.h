@@ -61,15 +61,23 @@ struct RectifierConfig {
 	std::vector<float> assumed_walls;
 	/*
 	 * Turned walls are tried only on the side the text's own taper shows (its far end
-	 * smaller: TextVanishingFinder), where it shows one: a word's rows meet at least
-	 * text_side_min_deg off head-on. The taper tells the side reliably but not how far
-	 * the wall is turned (between 65 and 80 degrees a word's ends differ by a pixel
-	 * or two), so the list's angles are kept. On the five simulated walks the side
-	 * read agreed with the better of the two walls at +-77 degrees: the same words
-	 * read, with one crop decoded per turned pair instead of two.
+	 * smaller: TextVanishingFinder): where a word's rows meet at least
+	 * text_side_min_deg off head-on, the walls turned that way (and head-on); where
+	 * they meet nearer head-on, or the window holds too little ink to tell, head-on
+	 * walls only. The taper tells the side reliably but not how far the wall is
+	 * turned (between 65 and 80 degrees a word's ends differ by a pixel or two), so
+	 * the list's angles are kept. Off: every wall is tried on every window.
 	 */
 	bool assumed_walls_on_text_side = true;
 	float text_side_min_deg = 15.0f;
+};
+
+/* The side a window's text shows its wall turned to (WallRectifier::textSide): the turns of the assumed walls worth trying. */
+enum class WallSide : std::uint8_t {
+	kAny,      /* every assumed wall */
+	kHeadOn,   /* those within text_side_min_deg of head-on */
+	kPositive, /* those turned positive (the wall's right end further away), and head-on */
+	kNegative, /* those turned negative, and head-on */
 };
 
 /* Why a window found no wall under it (WallRectifier::rectify), most hopeless first. */
@@ -146,13 +154,14 @@ public:
 	 */
 	bool turnFromText(const cv::Mat &gray, const Proposal &window, double &turn);
 	/*
-	 * Which way the window's text shows its wall turned (+1, -1; 0: it does not tell,
-	 * or there are no turned walls of both signs to choose from, or the choice is
-	 * off), for assumedWallOnSide().
+	 * Which way the window's text shows its wall turned, for assumedWallOnSide():
+	 * kAny where the choice is off or the assumed walls do not turn both ways;
+	 * kHeadOn where the text shows no side (too little ink, or its rows meet within
+	 * text_side_min_deg of head-on).
 	 */
-	int textSide(const cv::Mat &gray, const Proposal &window);
-	/* Whether assumed wall k is to be tried for a window whose text shows `side` (textSide()); counts the walls passed over. */
-	bool assumedWallOnSide(int k, int side);
+	WallSide textSide(const cv::Mat &gray, const Proposal &window);
+	/* Whether assumed wall k is to be tried for a window whose text shows `side`; counts the walls passed over. */
+	bool assumedWallOnSide(int k, WallSide side);
 
 	/* A point of the last frontal crop (pixels) in the image it came from. */
 	void toImage(float x, float y, float &u, float &v) const;
@@ -170,7 +179,7 @@ public:
 	RectifyMiss lastMiss() const { return lastMiss_; }
 	std::uint64_t assumed() const { return assumed_; } /* crops made on assumed walls */
 	std::uint64_t sided() const { return sided_; }         /* windows whose text showed the side its wall turns to */
-	std::uint64_t offSide() const { return offSide_; }     /* assumed walls passed over as turned to the other side */
+	std::uint64_t offSide() const { return offSide_; }     /* assumed walls passed over as not on the side the text showed */
 	std::uint64_t framed() const { return framed_; } /* rectified crops whose text line was framed */
 	/* The last rectified crop was looked at for a text line and held none (framing on). */
 	bool lastWithoutLine() const { return lastWithoutLine_; }
