@@ -4,7 +4,7 @@
 # for runs that read more than the main job's one-walk models do. On five held-out walks,
 # models from eight walks read 0.913 of the legible words against 0.855 from one. They
 # cost about 3 ms more a frame (docs/BENCHMARKS.md). Walks already rendered by this
-# build are reused; each new one takes about half a minute, two at a time.
+# simulator are reused; each new one takes about half a minute, two at a time.
 #
 #   toolchains/train-models.sh [--walks N] [--out FILE]
 #     --walks N   training walks, 1-16 (default 8)
@@ -35,7 +35,8 @@ if [[ ! -x $wayword ]]; then
   exit 1
 fi
 
-fingerprint="$(sha256sum "$wayword" | cut -c1-16)"   # a rebuilt simulator renders anew
+. toolchains/session-stamps.sh
+fingerprint="$(session_fingerprint "$wayword")"   # a changed simulator renders anew
 seeds=(2)
 for ((s = 7; ${#seeds[@]} < walks; ++s)); do seeds+=("$s"); done
 sessions=()
@@ -49,7 +50,7 @@ pending=()
 for seed in "${seeds[@]}"; do
   session="build/sessions/training-seed$seed"
   sessions+=("$session")
-  if [[ -f "$session/.wayword-complete" && "$(cat "$session/.wayword-complete")" == "$fingerprint" ]]; then
+  if stamp_matches "$session/.wayword-complete" "$fingerprint"; then
     echo "+ reusing $session"
   else
     pending+=("$seed")

@@ -18,6 +18,7 @@
 #include "wayword/core/clock.h"
 #include "wayword/hal/recorder.h"
 #include "wayword/hal/sim/sim_source.h"
+#include "sim_fingerprint.h"
 
 namespace wayword::app {
 
@@ -33,6 +34,7 @@ const std::vector<OptionSpec> kOptions = {
 	{"ideal", nullptr, "no sensor noise, blur, dropouts or VIO drift (geometry checks)"},
 	{"overlays", "DIR", "also write every 10th colour frame, half size, with its ground-truth word quads drawn"},
 	{"write-scene", "FILE", "write the scene (default or --scene) to FILE for editing, then exit"},
+	{"fingerprint", nullptr, "print the fingerprint of the simulator's sources and build settings, then exit: sessions rendered by builds with the same one are the same"},
 	{"help", nullptr, "show this help"},
 };
 
@@ -74,6 +76,10 @@ int simCommand(const std::vector<std::string> &args)
 	if (!line->positional().empty()) {
 		std::fprintf(stderr, "wayword sim: unexpected argument '%s' (see --help)\n", line->positional()[0].c_str());
 		return 2;
+	}
+	if (line->has("fingerprint")) {
+		std::printf("%s\n", WAYWORD_SIM_FINGERPRINT);
+		return 0;
 	}
 
 	hal::sim::SimOptions options;

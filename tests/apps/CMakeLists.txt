@@ -186,3 +186,9 @@ add_test(NAME toolchains.train_models.help COMMAND ${PROJECT_SOURCE_DIR}/toolcha
 set_tests_properties(toolchains.train_models.help PROPERTIES PASS_REGULAR_EXPRESSION "train-models.sh \\[--walks N\\]" LABELS "apps")
 add_test(NAME toolchains.train_models.bad_walks COMMAND ${PROJECT_SOURCE_DIR}/toolchains/train-models.sh --walks 40)
 set_tests_properties(toolchains.train_models.bad_walks PROPERTIES PASS_REGULAR_EXPRESSION "--walks must be 1-16, not '40'" LABELS "apps")
+
+# The simulator's fingerprint, which stamps rendered sessions (toolchains/session-stamps.sh): 16 hex digits, nothing else.
+if(TARGET wayword::hal_sim)
+  add_test(NAME wayword.sim.fingerprint COMMAND wayword sim --fingerprint)
+  set_tests_properties(wayword.sim.fingerprint PROPERTIES PASS_REGULAR_EXPRESSION "^[0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f][0-9a-f]\n$" LABELS "apps")
+endif()
