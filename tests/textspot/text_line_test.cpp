@@ -46,6 +46,24 @@ TEST(TextLineFinder, FindsTheWordsBandInsideASignsBorder)
 	EXPECT_NEAR(line.height, static_cast<float>(height), 0.35f * static_cast<float>(height));
 }
 
+/* The line's first and last ink: the word's ends on a bare wall, the plate's border where one frames it. */
+TEST(TextLineFinder, TellsWhereTheLinesInkBeginsAndEnds)
+{
+	cv::Mat bare(48, 400, CV_8UC1, cv::Scalar(200));
+	int base = 0;
+	const cv::Size size = cv::getTextSize("FATHERS", cv::FONT_HERSHEY_DUPLEX, 0.8, 2, &base);
+	cv::putText(bare, "FATHERS", cv::Point(120, (bare.rows + size.height) / 2), cv::FONT_HERSHEY_DUPLEX, 0.8, cv::Scalar(30), 2, cv::LINE_AA);
+	TextLineFinder finder(480, 64);
+	TextLine line;
+	ASSERT_TRUE(finder.find(bare, line));
+	EXPECT_NEAR(line.left, 120.0f, 4.0f);
+	EXPECT_NEAR(line.right, 120.0f + static_cast<float>(size.width), 4.0f);
+	int top = 0, height = 0;
+	ASSERT_TRUE(finder.find(looseCrop("FATHERS", 0.0, top, height), line));
+	EXPECT_NEAR(line.left, 2.0f, 2.0f) << "the border's left side";
+	EXPECT_NEAR(line.right, 258.0f, 2.0f);
+}
+
 TEST(TextLineFinder, MeasuresTheSlopeOfARolledLine)
 {
 	for (const double degrees : {-6.0, 4.0, 7.0}) {

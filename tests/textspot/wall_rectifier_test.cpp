@@ -186,6 +186,16 @@ TEST(WallRectifier, FramesTheTextLineOfALooseWindow)
 	EXPECT_NEAR(line.height, config.text_fraction * static_cast<float>(frontal.rows), 0.2f * static_cast<float>(frontal.rows));
 	EXPECT_NEAR(line.centre, 0.5f * static_cast<float>(frontal.rows - 1), 2.5f);
 	EXPECT_NEAR(line.slope, 0.0f, 0.03f);
+	/* Framed on the line, only a margin of the wall beside its ink is kept: the whole widened window is wider. */
+	EXPECT_LT(line.left, 1.6f * line.height) << "a margin of 1.5 line heights, give or take the letters' side bearings";
+	EXPECT_GT(line.left, 1.2f * line.height);
+	RectifierConfig whole;
+	whole.text_margin = -1.0f;
+	WallRectifier wide(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, whole);
+	wide.setDepth(scene.depthView());
+	cv::Mat wider;
+	ASSERT_TRUE(wide.rectify(scene.image, window, wider));
+	EXPECT_GT(wider.cols, frontal.cols + 20);
 
 	/* Without framing the same window's crop holds the whole plate: the letters take far less of it. */
 	RectifierConfig loose;

@@ -102,6 +102,16 @@ bool TextLineFinder::find(const cv::Mat &crop, TextLine &line)
 	line.centre = 0.5f * static_cast<float>(first + last) - static_cast<float>(pad);
 	line.height = static_cast<float>(height);
 	line.slope = bestSlope;
+	/* The line's ink runs between its first and last transition inside the band. */
+	int left = crop.cols, right = -1;
+	for (std::size_t i = 0; i < n; ++i) {
+		const float r = static_cast<float>(ys_[i]) - (static_cast<float>(xs_[i]) - xc) * bestSlope;
+		const int bin = roundHalfAway(r) + pad;
+		if (bin >= first && bin <= last)
+			left = std::min<int>(left, xs_[i]), right = std::max<int>(right, xs_[i]);
+	}
+	line.left = static_cast<float>(std::min(left, right));
+	line.right = static_cast<float>(std::max(left, right));
 	return true;
 }
 

@@ -23,8 +23,12 @@ geometry::WordPointConfig planeConfig(geometry::WordPointConfig points, const Re
 	return points;
 }
 
-/* The largest region read for a text's taper: a frame's width, and the tallest window (120 px) with a quarter of its height above and below. */
-constexpr int kTaperMaxWidth = 1280, kTaperMaxHeight = 180;
+/*
+ * The tallest region read for a text's taper: the tallest word window (120 px) with a
+ * quarter of its height above and below. Taller windows (near signs, which the depth
+ * camera sees) are tried on head-on walls only.
+ */
+constexpr int kTaperMaxHeight = 180;
 /* Walls searched for a text's taper: every kTaperStepDeg up to kTaperSteps steps either way (80 degrees). */
 constexpr double kTaperStepDeg = 10.0;
 constexpr std::size_t kTaperSteps = 8;
@@ -69,7 +73,7 @@ Status parseAssumedWalls(const std::string &list, std::vector<float> &turns)
 WallRectifier::WallRectifier(const geometry::PinholeCamera &rgb, const geometry::PinholeCamera &depth, const Eigen::Isometry3d &T_rgb_depth,
 			     const geometry::WordPointConfig &points, const RectifierConfig &config)
 	: rgb_(rgb), points_(rgb, depth, T_rgb_depth, planeConfig(points, config)), config_(config), lines_(config.max_width, config.height),
-	  surfaces_(rgb, depth, T_rgb_depth, config.priors), vanishing_(kTaperMaxWidth, kTaperMaxHeight)
+	  surfaces_(rgb, depth, T_rgb_depth, config.priors), vanishing_(std::max(1, rgb.width), kTaperMaxHeight)
 {
 	buffer_.create(config_.height, config_.max_width, CV_8UC1);
 	candidates_.resize(2 * kTaperSteps + 1);
@@ -270,10 +274,17 @@ bool WallRectifier::warpOnto(const cv::Mat &gray, const Proposal &window, const 
 	TextLine line;
 	if (config_.frame_text_line && lines_.find(out, line)) {
 		const double k = static_cast<double>(line.height) / (static_cast<double>(config_.text_fraction) * config_.height); /* old pixels per new */
-		const int framed = std::clamp(static_cast<int>(std::lround(width / k)), 8, config_.max_width);
-		const double xc = 0.5 * (width - 1), half = 0.5 * (framed - 1) * k, s = static_cast<double>(line.slope);
-		/* New pixel -> pixel of the first crop: columns scaled about the middle, rows along the line. */
-		const cv::Matx33d A(k, 0.0, xc - half, s * k, k, static_cast<double>(line.centre) - s * half - 0.5 * (config_.height - 1) * k, 0.0, 0.0, 1.0);
+		/* The columns kept: the line's ink and a margin either side, within the first crop. */
+		double from = 0.0, to = width - 1;
+		if (config_.text_margin >= 0.0f) {
+			const double margin = static_cast<double>(config_.text_margin) * static_cast<double>(line.height);
+			from = std::max(0.0, static_cast<double>(line.left) - margin);
+			to = std::min(static_cast<double>(width - 1), static_cast<double>(line.right) + margin);
+		}
+		const int framed = std::clamp(static_cast<int>(std::lround((to - from + 1.0) / k)), 8, config_.max_width);
+		const double xc = 0.5 * (width - 1), s = static_cast<double>(line.slope);
+		/* New pixel -> pixel of the first crop: columns scaled from from, rows along the line. */
+		const cv::Matx33d A(k, 0.0, from, s * k, k, static_cast<double>(line.centre) + s * (from - xc) - 0.5 * (config_.height - 1) * k, 0.0, 0.0, 1.0);
 		map = map * A;
 		out = buffer_(cv::Rect(0, 0, framed, config_.height));
 		sample(gray, map, out);

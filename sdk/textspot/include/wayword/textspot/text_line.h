@@ -7,11 +7,15 @@
 
 namespace wayword::textspot {
 
-/* A line of text across a crop: its centre row at the crop's middle column, height and slope (rows per column). */
+/*
+ * A line of text across a crop: its centre row at the crop's middle column, height and
+ * slope (rows per column), and the columns of its first and last ink transition.
+ */
 struct TextLine {
 	float centre = 0.0f;
 	float height = 0.0f;
 	float slope = 0.0f;
+	float left = 0.0f, right = 0.0f;
 };
 
 struct TextLineConfig {

@@ -50,6 +50,16 @@ struct RectifierConfig {
 	 */
 	bool frame_text_line = true;
 	float text_fraction = 0.75f;
+	/*
+	 * The framed crop keeps text_margin x the line's height beyond its first and last
+	 * ink (the decoder's search needs the columns beside a word: ink there means a
+	 * longer word), not the whole widened window: the wall the widening took in is
+	 * neither resampled nor searched. On five walks 1.5 read as many words as the
+	 * whole width (643 against 642 with a head-on wall; 663 against 666 with walls
+	 * turned 77 degrees) at precision 0.994 against 0.991, with about a tenth less
+	 * decoding; 1.0 lost 26 words. Negative: the whole width.
+	 */
+	float text_margin = 1.5f;
 	geometry::SurfacePriorConfig priors; /* the scene priors kept for region proposals */
 	/*
 	 * Walls assumed where the depth frame shows none (beyond its range, past its angle
