@@ -8,6 +8,9 @@
 
 #include "allocation_counter.h"
 #include "wayword/textspot/text_spotter.h"
+#ifdef WAYWORD_HAVE_RECTIFIER
+#include "wayword/textspot/wall_rectifier.h"
+#endif
 
 using namespace wayword;
 
@@ -74,6 +77,46 @@ TEST(TextSpotter, RegionProposalsFindSignsWithoutAllocating)
 		EXPECT_EQ(spotter.junctions().lastStats().keypoints, 0u) << "no junctions on this path";
 	}
 	EXPECT_EQ(allocations, 0u);
+}
+#endif
+
+#ifdef WAYWORD_HAVE_RECTIFIER
+/*
+ * Where the depth shows no wall under any window, each is read on the walls assumed
+ * (head-on and 77 degrees, on the side its text's taper shows), and a frame of them
+ * allocates nothing after the first.
+ */
+TEST(TextSpotter, AssumedWallsOnTheTextsSideAllocateNothing)
+{
+	std::vector<cv::Mat> frames;
+	cv::RNG rng(5);
+	for (int i = 0; i < 3; ++i) {
+		cv::Mat frame(720, 1280, CV_8UC1);
+		rng.fill(frame, cv::RNG::NORMAL, 180, 6);
+		cv::putText(frame, "SEVEN", cv::Point(200 + 9 * i, 300), cv::FONT_HERSHEY_DUPLEX, 2.0, cv::Scalar(30), 4, cv::LINE_AA);
+		cv::putText(frame, "YEARS", cv::Point(700, 520 - 5 * i), cv::FONT_HERSHEY_DUPLEX, 1.6, cv::Scalar(30), 3, cv::LINE_AA);
+		frames.push_back(frame);
+	}
+	geometry::PinholeCamera rgb;
+	rgb.width = 1280, rgb.height = 720, rgb.fx = rgb.fy = 1000.0, rgb.cx = 639.5, rgb.cy = 359.5;
+	geometry::PinholeCamera depth = rgb;
+	depth.width = 320, depth.height = 180, depth.fx = depth.fy = 250.0, depth.cx = 159.5, depth.cy = 89.5;
+	textspot::RectifierConfig walls;
+	ASSERT_TRUE(textspot::parseAssumedWalls("0,77,-77", walls.assumed_walls));
+	textspot::WallRectifier rectifier(rgb, depth, Eigen::Isometry3d::Identity(), {}, walls);
+	rectifier.setDepth({nullptr, 0, 0, 1000.0}); /* no depth frame: every window on assumed walls */
+	textspot::TextSpotter spotter({"SEVEN", "YEARS", "AGO"});
+	ASSERT_TRUE(spotter.spot(frames[0], &rectifier));
+	std::uint64_t allocations = 0;
+	for (std::size_t i = 1; i < frames.size(); ++i) {
+		test::AllocationScope scope;
+		ASSERT_TRUE(spotter.spot(frames[i], &rectifier));
+		allocations += scope.allocations();
+	}
+	EXPECT_EQ(allocations, 0u);
+	EXPECT_EQ(rectifier.rectified(), 0u);
+	EXPECT_GT(rectifier.assumed(), 0u) << "windows were read on assumed walls";
+	EXPECT_GT(rectifier.offSide(), 0u) << "level text shows no side: its turned walls are passed over";
 }
 #endif
 
