@@ -26,14 +26,14 @@ TextVanishingFinder::TextVanishingFinder(int max_width, int max_height)
 	ys_.resize(pixels);
 	/* Rows carried to the middle column may land up to a region's height above or below it; a profile per strip. */
 	profile_.resize(kMaxStrips * 3 * static_cast<std::size_t>(maxHeight_));
-	spread_.resize(max_candidates);
+	spread_.resize(kMaxCandidates);
 	offset_.resize(static_cast<std::size_t>(maxWidth_));
 	scale_.resize(static_cast<std::size_t>(maxWidth_));
 }
 
 int TextVanishingFinder::find(const cv::Mat &gray, const cv::Rect &region, std::span<const VanishingPoint> candidates, float &position)
 {
-	lastCount_ = std::min(candidates.size(), max_candidates);
+	lastCount_ = std::min(candidates.size(), kMaxCandidates);
 	std::fill_n(spread_.begin(), lastCount_, -1.0f);
 	if (gray.empty() || gray.type() != CV_8UC1 || region.width < 4 || region.height < 4 || region.width > maxWidth_ || region.height > maxHeight_ ||
 	    (region & cv::Rect(0, 0, gray.cols, gray.rows)) != region)

@@ -32,6 +32,7 @@ constexpr int kTaperMaxHeight = 180;
 /* Walls searched for a text's taper: every kTaperStepDeg up to kTaperSteps steps either way (80 degrees). */
 constexpr double kTaperStepDeg = 10.0;
 constexpr std::size_t kTaperSteps = 8;
+static_assert(2 * kTaperSteps + 1 <= TextVanishingFinder::kMaxCandidates, "the taper finder reads every wall searched");
 
 /* A gravity-vertical wall facing the camera, turned about the vertical: down x facing points to the camera's left, so a positive turn sends the wall's right end away. */
 Eigen::Vector3d turnedWall(const Eigen::Vector3d &facing, const Eigen::Vector3d &down, double turn)

@@ -43,17 +43,18 @@ public:
 	 * The index of the best candidate for the text in `region` of `gray`, with
 	 * `position` its interpolated place between neighbouring candidates (the index
 	 * plus -0.5..0.5, from a parabola through the spread of its neighbours: the
-	 * candidates are expected in order). -1 when the region holds too little ink,
-	 * exceeds the buffers or no candidate lies off it (a text line never crosses its
-	 * own vanishing point). Candidates whose vanishing point lies between the
-	 * region's left and right edges are skipped.
+	 * candidates are expected in order). -1 when the image is not 8-bit grey, the
+	 * region is not wholly inside it or exceeds the buffers, it holds too little ink,
+	 * or no candidate lies off it (a text line never crosses its own vanishing
+	 * point): candidates whose vanishing point lies between the region's left and
+	 * right edges are skipped, and so are any past the first kMaxCandidates.
 	 */
 	int find(const cv::Mat &gray, const cv::Rect &region, std::span<const VanishingPoint> candidates, float &position);
 
-	/* How far each candidate's strips stray at the last find() (-1: skipped); as many as it was given, at most max_candidates. */
+	/* How far each candidate's strips stray at the last find() (-1: skipped); as many as it was given, at most kMaxCandidates. */
 	std::span<const float> spread() const { return {spread_.data(), lastCount_}; }
 
-	static constexpr std::size_t max_candidates = 64;
+	static constexpr std::size_t kMaxCandidates = 64;
 	static constexpr std::size_t kMaxStrips = 8;
 
 private:
