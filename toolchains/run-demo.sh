@@ -22,27 +22,21 @@ rendered="$(session_fingerprint build/bin/wayword)"   # a changed simulator rend
 learned="$(models_fingerprint build/bin/wayword)"     # any rebuilt component learns anew
 
 session=build/sessions/default-seed1
-if stamp_matches "$session/.wayword-complete" "$rendered"; then
+if session_current "$session" "$rendered"; then
   echo "+ reusing the simulated session in $session"
 else
-  rm -rf "$session"
-  mkdir -p build/sessions
   echo "+ build/bin/wayword sim --out $session --seed 1     (about 2 minutes, once)"
-  build/bin/wayword sim --out "$session" --seed 1
-  echo "$rendered" > "$session/.wayword-complete"
+  render_session build/bin/wayword "$session" "$rendered" --seed 1
 fi
 
 training=build/sessions/training-seed2
 models=build/models/junction-seed2.txt
 trained="build/models/.junction-seed2-complete"
-if stamp_matches "$training/.wayword-complete" "$rendered"; then
+if session_current "$training" "$rendered"; then
   echo "+ reusing the training walk in $training"
 else
-  rm -rf "$training"
-  mkdir -p build/sessions
   echo "+ build/bin/wayword sim --out $training --seed 2 --duration 120     (about a minute, once)"
-  build/bin/wayword sim --out "$training" --seed 2 --duration 120
-  echo "$rendered" > "$training/.wayword-complete"
+  render_session build/bin/wayword "$training" "$rendered" --seed 2 --duration 120
   rm -f "$trained"
 fi
 if [[ -f "$models" ]] && stamp_matches "$trained" "$learned"; then

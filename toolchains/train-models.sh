@@ -42,15 +42,13 @@ for ((s = 7; ${#seeds[@]} < walks; ++s)); do seeds+=("$s"); done
 sessions=()
 render() {
   local seed=$1 session=$2
-  rm -rf "$session"
-  "$wayword" sim --out "$session" --seed "$seed" --duration 120 > "$session.log" 2>&1 || { cat "$session.log" >&2; return 1; }
-  echo "$fingerprint" > "$session/.wayword-complete"
+  render_session "$wayword" "$session" "$fingerprint" --seed "$seed" --duration 120 > "$session.log" 2>&1 || { cat "$session.log" >&2; return 1; }
 }
 pending=()
 for seed in "${seeds[@]}"; do
   session="build/sessions/training-seed$seed"
   sessions+=("$session")
-  if stamp_matches "$session/.wayword-complete" "$fingerprint"; then
+  if session_current "$session" "$fingerprint"; then
     echo "+ reusing $session"
   else
     pending+=("$seed")
