@@ -14,6 +14,36 @@
 
 using namespace wayword;
 
+#ifdef WAYWORD_HAVE_RECTIFIER
+namespace {
+
+/* Lettering of a sign: cv::putText's scale and stroke thickness. */
+struct Lettering {
+	double scale;
+	int thickness;
+};
+
+/*
+ * Three frames of a grey wall (noise of `sigma` around `mean`) with SEVEN and YEARS
+ * signs drifting a few pixels from frame to frame.
+ */
+std::vector<cv::Mat> sevenAndYears(std::uint64_t seed, double mean, double sigma, Lettering seven, Lettering years)
+{
+	std::vector<cv::Mat> frames;
+	cv::RNG rng(seed);
+	for (int i = 0; i < 3; ++i) {
+		cv::Mat frame(720, 1280, CV_8UC1);
+		rng.fill(frame, cv::RNG::NORMAL, mean, sigma);
+		cv::putText(frame, "SEVEN", cv::Point(200 + 9 * i, 300), cv::FONT_HERSHEY_DUPLEX, seven.scale, cv::Scalar(30), seven.thickness, cv::LINE_AA);
+		cv::putText(frame, "YEARS", cv::Point(700, 520 - 5 * i), cv::FONT_HERSHEY_DUPLEX, years.scale, cv::Scalar(30), years.thickness, cv::LINE_AA);
+		frames.push_back(frame);
+	}
+	return frames;
+}
+
+} /* namespace */
+#endif
+
 /* Junctions, word windows and the junction decoder on real frames: no heap after the first. */
 TEST(TextSpotter, NoAllocationsPerFrame)
 {
@@ -54,15 +84,7 @@ TEST(TextSpotter, RefusesFramesItWasNotSizedFor)
 /* Proposals from extremal regions (Algorithm 2) instead of junction windows: they find the signs and allocate nothing per frame. */
 TEST(TextSpotter, RegionProposalsFindSignsWithoutAllocating)
 {
-	std::vector<cv::Mat> frames;
-	cv::RNG rng(4);
-	for (int i = 0; i < 3; ++i) {
-		cv::Mat frame(720, 1280, CV_8UC1);
-		rng.fill(frame, cv::RNG::NORMAL, 190, 4);
-		cv::putText(frame, "SEVEN", cv::Point(200 + 9 * i, 300), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
-		cv::putText(frame, "YEARS", cv::Point(700, 520 - 5 * i), cv::FONT_HERSHEY_DUPLEX, 1.8, cv::Scalar(30), 4, cv::LINE_AA);
-		frames.push_back(frame);
-	}
+	const std::vector<cv::Mat> frames = sevenAndYears(4, 190, 4, {2.4, 5}, {1.8, 4});
 	textspot::SpotterConfig config;
 	config.source = textspot::ProposalSource::kRegions;
 	textspot::TextSpotter spotter({"SEVEN", "YEARS", "AGO"}, config);
@@ -88,15 +110,7 @@ TEST(TextSpotter, RegionProposalsFindSignsWithoutAllocating)
  */
 TEST(TextSpotter, AssumedWallsOnTheTextsSideAllocateNothing)
 {
-	std::vector<cv::Mat> frames;
-	cv::RNG rng(5);
-	for (int i = 0; i < 3; ++i) {
-		cv::Mat frame(720, 1280, CV_8UC1);
-		rng.fill(frame, cv::RNG::NORMAL, 180, 6);
-		cv::putText(frame, "SEVEN", cv::Point(200 + 9 * i, 300), cv::FONT_HERSHEY_DUPLEX, 2.0, cv::Scalar(30), 4, cv::LINE_AA);
-		cv::putText(frame, "YEARS", cv::Point(700, 520 - 5 * i), cv::FONT_HERSHEY_DUPLEX, 1.6, cv::Scalar(30), 3, cv::LINE_AA);
-		frames.push_back(frame);
-	}
+	const std::vector<cv::Mat> frames = sevenAndYears(5, 180, 6, {2.0, 4}, {1.6, 3});
 	geometry::PinholeCamera rgb;
 	rgb.width = 1280, rgb.height = 720, rgb.fx = rgb.fy = 1000.0, rgb.cx = 639.5, rgb.cy = 359.5;
 	geometry::PinholeCamera depth = rgb;
