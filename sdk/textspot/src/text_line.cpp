@@ -50,13 +50,14 @@ bool TextLineFinder::find(const cv::Mat &crop, TextLine &line)
 	const float xc = 0.5f * static_cast<float>(crop.cols - 1);
 	const int pad = static_cast<int>(profile_.size() - static_cast<std::size_t>(maxHeight_)) / 2;
 	const int bins = crop.rows + 2 * pad;
+	/* The profile bin transition i falls in along lines of `slope` (unclamped). */
+	const auto binOf = [&](std::size_t i, float slope) {
+		return roundHalfAway(static_cast<float>(ys_[i]) - (static_cast<float>(xs_[i]) - xc) * slope) + pad;
+	};
 	auto accumulate = [&](float slope) {
 		std::fill_n(profile_.begin(), bins, 0.0f);
-		for (std::size_t i = 0; i < n; ++i) {
-			const float r = static_cast<float>(ys_[i]) - (static_cast<float>(xs_[i]) - xc) * slope;
-			const int bin = std::clamp(roundHalfAway(r) + pad, 0, bins - 1);
-			profile_[static_cast<std::size_t>(bin)] += 1.0f;
-		}
+		for (std::size_t i = 0; i < n; ++i)
+			profile_[static_cast<std::size_t>(std::clamp(binOf(i, slope), 0, bins - 1))] += 1.0f;
 	};
 	/* The slope whose rows gather the transitions most tightly: the sum of squares is highest. */
 	float bestSlope = 0.0f, bestSharpness = -1.0f;
@@ -104,12 +105,9 @@ bool TextLineFinder::find(const cv::Mat &crop, TextLine &line)
 	line.slope = bestSlope;
 	/* The line's ink runs between its first and last transition inside the band. */
 	int left = crop.cols, right = -1;
-	for (std::size_t i = 0; i < n; ++i) {
-		const float r = static_cast<float>(ys_[i]) - (static_cast<float>(xs_[i]) - xc) * bestSlope;
-		const int bin = roundHalfAway(r) + pad;
-		if (bin >= first && bin <= last)
+	for (std::size_t i = 0; i < n; ++i)
+		if (const int bin = binOf(i, bestSlope); bin >= first && bin <= last)
 			left = std::min<int>(left, xs_[i]), right = std::max<int>(right, xs_[i]);
-	}
 	line.left = static_cast<float>(std::min(left, right));
 	line.right = static_cast<float>(std::max(left, right));
 	return true;
