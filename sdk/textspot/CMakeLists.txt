@@ -9,6 +9,7 @@ add_library(wayword_textspot
   src/junction_detector.cpp
   src/letter_count.cpp
   src/letter_metrics.cpp
+  src/model_bank.cpp
   src/placement_check.cpp
   src/resample_taps.cpp
   src/solid_columns.cpp

@@ -53,3 +53,9 @@ endif()
 add_executable(bench_decoders bench_decoders.cpp)
 target_link_libraries(bench_decoders PRIVATE wayword::textspot opencv_core opencv_imgcodecs)
 wayword_set_warnings(bench_decoders)
+
+# The decoder's nearest-model search against one dot product a model (tests/bench/bench_model_bank.cpp).
+add_executable(bench_model_bank bench_model_bank.cpp)
+target_link_libraries(bench_model_bank PRIVATE wayword::textspot benchmark::benchmark)
+target_include_directories(bench_model_bank PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+wayword_set_warnings(bench_model_bank)

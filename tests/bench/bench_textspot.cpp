@@ -59,7 +59,7 @@ float widthALetter(const Truth &t)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--shortlist N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--shortlist N] [--max-models N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -114,6 +114,7 @@ int main(int argc, char **argv)
 		else if (key == "--fine-letters") config.decoder.fine_search_letters = std::atoi(argv[i + 1]);
 		else if (key == "--fine-steps") config.decoder.fine_search_steps = std::atoi(argv[i + 1]);
 		else if (key == "--shortlist") config.decoder.shortlist_words = std::atoi(argv[i + 1]);
+		else if (key == "--max-models") config.decoder.max_models_per_word = std::atoi(argv[i + 1]);
 		else if (key == "--occluder-gap") config.occluder_gap = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--ring") config.proposals.max_outside_ratio = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--max-proposals") config.proposals.max_proposals = std::atoi(argv[i + 1]);
@@ -157,6 +158,9 @@ int main(int argc, char **argv)
 				std::fprintf(stderr, "bench_textspot: %s\n", loaded.toString().c_str());
 				return 1;
 			}
+			if (spotter.decoder().modelsDroppedAtLoad() > 0)
+				std::fprintf(stderr, "bench_textspot: %s: %llu models not kept (their word held --max-models %d already)\n", argv[i + 1],
+					     static_cast<unsigned long long>(spotter.decoder().modelsDroppedAtLoad()), config.decoder.max_models_per_word);
 		}
 	for (int i = 2; i + 1 < argc; i += 2)
 		if (std::string(argv[i]) == "--decoder" && std::string(argv[i + 1]) == "tesseract") {
@@ -182,6 +186,7 @@ int main(int argc, char **argv)
 	int losses[2][kLosses] = {}; /* [0]: seen at >= half their width, [1]: less */
 #ifdef WAYWORD_BENCH_RECTIFY
 	int noWall[2][kRectifyMisses] = {}; /* words lost for want of a wall: why the furthest-got window found none */
+	int offSideReads[2] = {};	     /* unread words an assumed wall off their text's side reads */
 #endif
 #ifdef WAYWORD_BENCH_RECTIFY
 	/* Windows rectified onto their wall from the depth frames, as the pipeline decodes them. */
@@ -355,16 +360,40 @@ int main(int argc, char **argv)
 			for (const Detection &d : spotter.detections())
 				read = read || (d.word == index && iou(boundsOf(d), t) >= 0.5f);
 			int outcome = kNoWindow, missed = -1;
+			bool offSideRead = false;
 			for (const Proposal &p : read ? std::span<const Proposal>{} : spotter.windows()) {
 				if (iou(p, t) < 0.5f)
 					continue;
 				bool rectified = false;
 				const cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
 				const Decoded d = spotter.decoder().decode(crop, rectified);
-				int here = !rectified && wall ? kNotRectified : d.best != index ? kWrongWord : d.word != index ? kBelowAccept : kMisplaced;
-				outcome = std::max(outcome, here);
+				const auto outcomeOf = [&](const Decoded &got) { return got.best != index ? kWrongWord : got.word != index ? kBelowAccept : kMisplaced; };
+				int here = !rectified && wall ? kNotRectified : outcomeOf(d);
 				if (!rectified && wall)
 					missed = std::max(missed, static_cast<int>(wall->lastMiss()));
+				/* No wall from depth: decoded on each assumed wall as the spotter does, and on those off the text's side for what the side test costs. */
+				if (!rectified && wall && wall->assumedWalls() > 0) {
+					const WallSide side = wall->textSide(gray, p);
+					for (int k = 0; k < wall->assumedWalls(); ++k) {
+						cv::Mat assumed;
+						if (!wall->rectifyAssumed(gray, p, k, assumed))
+							continue;
+						const Decoded a = spotter.decoder().decode(assumed, true);
+						const int there = outcomeOf(a);
+						if (std::getenv("BENCH_WHY_DIR")) {
+							char name[256];
+							std::snprintf(name, sizeof name, "%s/%s_%s_%d_w%.2f_h%.0f_wall%+.0f_%s_%.3f_%.3f.png", std::getenv("BENCH_WHY_DIR"), rgb[f].first.c_str(), t.text.c_str(), there,
+								      static_cast<double>(session.widthShown(t)), static_cast<double>(t.height), static_cast<double>(rectifierConfig.assumed_walls[static_cast<std::size_t>(k)]),
+								      a.best >= 0 ? lexicon[static_cast<std::size_t>(a.best)].c_str() : "-", static_cast<double>(a.score), static_cast<double>(a.margin));
+							cv::imwrite(name, assumed);
+						}
+						if (wall->assumedWallOnSide(k, side))
+							here = std::max(here, there);
+						else if (there == kMisplaced)
+							offSideRead = true;
+					}
+				}
+				outcome = std::max(outcome, here);
 				if (std::getenv("BENCH_WHY_DIR")) {
 					char name[256];
 					std::snprintf(name, sizeof name, "%s/%s_%s_%d_w%.2f_h%.0f_%s_%.3f_%.3f_iou%.2f.png", std::getenv("BENCH_WHY_DIR"), rgb[f].first.c_str(), t.text.c_str(), here,
@@ -374,6 +403,7 @@ int main(int argc, char **argv)
 				}
 			}
 			++losses[session.widthShown(t) < 0.5f][read ? kRead : outcome];
+			offSideReads[session.widthShown(t) < 0.5f] += !read && outcome < kMisplaced && offSideRead;
 			if (!read && outcome == kNotRectified && missed >= 0)
 				++noWall[session.widthShown(t) < 0.5f][missed];
 			/* BENCH_UNREAD=1: each unread word, with where it was lost, for listing them by size and angle. */
@@ -577,6 +607,7 @@ int main(int argc, char **argv)
 		for (int m = 0; m < kRectifyMisses; ++m)
 			if (noWall[0][m] + noWall[1][m])
 				std::printf("| %s | %d | %d |\n", rectifyMissName(static_cast<RectifyMiss>(m)), noWall[0][m], noWall[1][m]);
+		std::printf("unread words an assumed wall off their text's side reads: %d seen at >= half their width, %d at less\n", offSideReads[0], offSideReads[1]);
 #endif
 	}
 	std::printf("proposal recall at IoU >= 0.5, words >= 24 px: %d / %d = %.3f\n", found, truths,

@@ -107,6 +107,10 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 			}
 	renderedModels_.resize(words_.size());
 	counterExamples_.resize(words_.size());
+	for (std::size_t w = 0; w < words_.size(); ++w) {
+		models_[w] = ModelBank(std::max<std::size_t>(1, words_[w].size()) * kCellFeatures);
+		counterExamples_[w] = ModelBank(models_[w].dims());
+	}
 	if (!config_.search_scales.empty())
 		narrowestScale_ = *std::min_element(config_.search_scales.begin(), config_.search_scales.end());
 	for (std::size_t w = 0; w < words_.size(); ++w) {
@@ -443,23 +447,25 @@ Status JunctionDecoder::learn(const cv::Mat &crop, int word, bool search, const 
 	if (search && !means_[static_cast<std::size_t>(word)].empty()) {
 		WAYWORD_RETURN_IF_ERROR(addPlaced(word, keep, models));
 	} else {
-		models.push_back(describe(word));
-		normalise(models.back());
+		Descriptor d = describe(word);
+		normalise(d);
+		models.add(d);
 	}
 	updateMean(word);
 	return Status::ok();
 }
 
-Status JunctionDecoder::addPlaced(int word, const std::function<bool(float from, float to)> &keep, std::vector<Descriptor> &into)
+Status JunctionDecoder::addPlaced(int word, const std::function<bool(float from, float to)> &keep, ModelBank &into)
 {
 	int from = 0, to = width_;
 	if (!placeWord(word, from, to))
 		return makeError(StatusCode::kInvalidArgument, "junction decoder: no place for '", words_[static_cast<std::size_t>(word)], "' in the crop");
 	if (keep && !keep(static_cast<float>(from) / static_cast<float>(width_), static_cast<float>(to) / static_cast<float>(width_)))
 		return makeError(StatusCode::kFailedPrecondition, "junction decoder: '", words_[static_cast<std::size_t>(word)], "' placed where the trainer refused it");
-	into.emplace_back(std::max<std::size_t>(1, words_[static_cast<std::size_t>(word)].size()) * kCellFeatures);
-	describeRange(word, from, to, into.back().data());
-	normalise(into.back());
+	Descriptor d(into.dims());
+	describeRange(word, from, to, d.data());
+	normalise(d);
+	into.add(d);
 	return Status::ok();
 }
 
@@ -495,7 +501,7 @@ Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) co
 		return makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 	std::fprintf(out, "%s: WORD n v1 .. vn (n = letters x %d)\n", kModelsHeader, kCellFeatures);
 	/* One line a descriptor; spaces in a word become '_', a counter-example's word is prefixed with '!'. */
-	const auto write = [&](const char *prefix, std::size_t w, const Descriptor &d) {
+	const auto write = [&](const char *prefix, std::size_t w, std::span<const float> d) {
 		std::string text = words_[w];
 		std::replace(text.begin(), text.end(), ' ', '_');
 		std::fprintf(out, "%s%s %zu", prefix, text.c_str(), d.size());
@@ -505,10 +511,10 @@ Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) co
 	};
 	for (std::size_t w = 0; w < words_.size(); ++w)
 		for (std::size_t m = learnedOnly ? renderedModels_[w] : 0; m < models_[w].size(); ++m)
-			write("", w, models_[w][m]);
+			write("", w, models_[w].model(m));
 	for (std::size_t w = 0; w < words_.size(); ++w)
-		for (const Descriptor &d : counterExamples_[w])
-			write("!", w, d);
+		for (std::size_t m = 0; m < counterExamples_[w].size(); ++m)
+			write("!", w, counterExamples_[w].model(m));
 	return std::fclose(out) == 0 ? Status::ok() : makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 }
 
@@ -549,9 +555,11 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		if (counter && word >= lexicon_.size())
 			return makeError(StatusCode::kParseError, path, ":", number, ": a counter-example of '", text, "', which is not a lexicon word");
 		normalise(d);
-		std::vector<Descriptor> &into = counter ? counterExamples_[word] : models_[word];
+		ModelBank &into = counter ? counterExamples_[word] : models_[word];
 		if (static_cast<int>(into.size()) < config_.max_models_per_word)
-			into.push_back(std::move(d));
+			into.add(d);
+		else
+			++modelsDroppedAtLoad_;
 	}
 	for (std::size_t w = 0; w < words_.size(); ++w)
 		updateMean(static_cast<int>(w));
@@ -565,11 +573,24 @@ void JunctionDecoder::updateMean(int word)
 	mean.clear();
 	if (models.empty())
 		return;
-	mean.assign(models.front().size(), 0.0f);
-	for (const Descriptor &m : models)
+	mean.assign(models.dims(), 0.0f);
+	for (std::size_t m = 0; m < models.size(); ++m) {
+		const std::span<const float> model = models.model(m);
 		for (std::size_t i = 0; i < mean.size(); ++i)
-			mean[i] += m[i];
+			mean[i] += model[i];
+	}
 	normalise(mean);
+}
+
+void JunctionDecoder::packModels()
+{
+	/* Models learned or loaded since the last decode: laid out for scoring once, not per crop. */
+	for (ModelBank &bank : models_)
+		if (bank.stale())
+			bank.pack();
+	for (ModelBank &bank : counterExamples_)
+		if (bank.stale())
+			bank.pack();
 }
 
 int JunctionDecoder::junctionsIn(int from, int to) const
@@ -581,21 +602,17 @@ int JunctionDecoder::junctionsIn(int from, int to) const
 	return count;
 }
 
-float JunctionDecoder::scoreScratch(std::size_t word) const
+float JunctionDecoder::scoreScratch(std::size_t word)
 {
-	return scoreScratch(word, models_[word]);
+	return scoreScratch(models_[word]);
 }
 
-float JunctionDecoder::scoreScratch(std::size_t word, const std::vector<Descriptor> &models) const
+float JunctionDecoder::scoreScratch(ModelBank &models)
 {
-	const std::size_t n = std::max<std::size_t>(1, words_[word].size()) * kCellFeatures;
-	const float norm = std::sqrt(dot(scratch_.data(), scratch_.data(), n));
+	const float norm = std::sqrt(dot(scratch_.data(), scratch_.data(), models.dims()));
 	if (norm <= 0.0f)
 		return -1.0f;
-	float bestDot = 0.0f;
-	for (const Descriptor &model : models)
-		bestDot = std::max(bestDot, dot(scratch_.data(), model.data(), n));
-	return bestDot / norm;
+	return std::max(0.0f, models.best(scratch_.data())) / norm;
 }
 
 bool JunctionDecoder::placementAllowed(int word, int x, int span) const
@@ -638,12 +655,12 @@ float JunctionDecoder::nominalWidth(int word) const
 	return static_cast<float>(config_.height) * (0.75f * aspect_[static_cast<std::size_t>(word)] + 0.25f);
 }
 
-float JunctionDecoder::searchedScore(int word, int from, int to, const std::vector<Descriptor> *models)
+float JunctionDecoder::searchedScore(int word, int from, int to, ModelBank *models)
 {
 	const std::size_t w = static_cast<std::size_t>(word);
-	const std::vector<Descriptor> &against = models ? *models : models_[w];
+	ModelBank &against = models ? *models : models_[w];
 	describeRange(word, from, to, scratch_.data());
-	float score = scoreScratch(w, against);
+	float score = scoreScratch(against);
 	/*
 	 * The placement's ends miss the word's by up to a step and a scale apart, so its
 	 * letter cells straddle letters. Scored again with the ends moved onto the word's
@@ -657,7 +674,7 @@ float JunctionDecoder::searchedScore(int word, int from, int to, const std::vect
 		snapToInk(static_cast<int>(words_[w].size()), inkFrom, inkTo);
 		if ((inkFrom != from || inkTo != to) && inkTo - inkFrom >= minSpan && placementAllowed(word, inkFrom, inkTo - inkFrom)) {
 			describeRange(word, inkFrom, inkTo, scratch_.data());
-			score = std::max(score, scoreScratch(w, against));
+			score = std::max(score, scoreScratch(against));
 		}
 	}
 	return score;
@@ -710,6 +727,7 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop, bool search)
 	Decoded result;
 	if (!load(crop))
 		return result;
+	packModels();
 	if (search)
 		return decodeSearching();
 	/* Words grouped by the width they are read at: each width is prepared once. */
@@ -886,7 +904,7 @@ Decoded JunctionDecoder::decodeSearching()
 	if (result.word >= 0 && otherWordReadsBetter(best, true))
 		result.word = -1, result.other_word = true;
 	/* Nearer a crop read as the word where it was not than the word's models: not the word either. */
-	const std::vector<Descriptor> *counter = bestWord >= 0 ? &counterExamples_[static_cast<std::size_t>(bestWord)] : nullptr;
+	ModelBank *counter = bestWord >= 0 ? &counterExamples_[static_cast<std::size_t>(bestWord)] : nullptr;
 	if (result.word >= 0 && config_.counter_examples && !counter->empty() && searchedScore(bestWord, bestFrom, bestTo, counter) >= best)
 		result.word = -1, result.counter_example = true, ++refusedByCounterExample_;
 	if (result.word >= 0 && config_.count_letters && holdsAnotherWord(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo))

@@ -11,6 +11,7 @@
 #include "wayword/core/status.h"
 #include "wayword/textspot/junction.h"
 #include "wayword/textspot/letter_count.h"
+#include "wayword/textspot/model_bank.h"
 #include "wayword/textspot/resample_taps.h"
 #include "wayword/textspot/solid_columns.h"
 
@@ -235,6 +236,8 @@ public:
 	bool continuesAfter(int word) const { return continuesRight_[static_cast<std::size_t>(word)]; }
 	int modelCount(int word) const { return static_cast<int>(models_[static_cast<std::size_t>(word)].size()); }
 	int counterExampleCount(int word) const { return static_cast<int>(counterExamples_[static_cast<std::size_t>(word)].size()); }
+	/* Models (and counter-examples) of the files loaded that were not kept: their word held max_models_per_word already. */
+	std::uint64_t modelsDroppedAtLoad() const { return modelsDroppedAtLoad_; }
 	/* Searched readings refused because a counter-example of the word fit as well (config.counter_examples). */
 	std::uint64_t refusedByCounterExample() const { return refusedByCounterExample_; }
 	/* Searched readings refused because their placement held more letters than the word, or cut one (config.count_letters). */
@@ -282,15 +285,17 @@ private:
 	/* The word's width at the normalised height, the search's scale 1. */
 	float nominalWidth(int word) const;
 	/* The word's score at a placement, or with its ends on the word's ink where better (config.score_on_ink); -1: no junction. */
-	float searchedScore(int word, int from, int to, const std::vector<Descriptor> *models = nullptr);
+	float searchedScore(int word, int from, int to, ModelBank *models = nullptr);
 	/* Places `word` along the prepared crop and appends its descriptor there to `into` (learn, learnCounterExample); `keep` may refuse the place. */
-	Status addPlaced(int word, const std::function<bool(float from, float to)> &keep, std::vector<Descriptor> &into);
+	Status addPlaced(int word, const std::function<bool(float from, float to)> &keep, ModelBank &into);
+	/* Lays out the banks that changed since the last decode (allocates only then). */
+	void packModels();
 	/* Junction pixels of the prepared crop in columns [from, to) (clamped). */
 	int junctionsIn(int from, int to) const;
 	/* The best cosine of the descriptor in scratch_ with the word's models; -1 when it holds no junction. */
-	float scoreScratch(std::size_t word) const;
-	/* The same against another set of descriptors of the word's layout (its counter-examples). */
-	float scoreScratch(std::size_t word, const std::vector<Descriptor> &models) const;
+	float scoreScratch(std::size_t word);
+	/* The same against another bank of the word's layout (its counter-examples). */
+	float scoreScratch(ModelBank &models);
 	Decoded decodeSearching();
 	/* The placement [from, to) of a word of `letters` letters holds more letters, or cuts one (config.count_letters). */
 	bool holdsAnotherWord(int letters, int from, int to);
@@ -314,9 +319,10 @@ private:
 	std::vector<std::string> words_; /* the lexicon, then the other words (config.other_words not in it): every per-word table spans these */
 	DecoderConfig config_;
 	JunctionEncoder encoder_;
-	std::vector<std::vector<Descriptor>> models_;
+	std::vector<ModelBank> models_;
 	std::vector<std::size_t> renderedModels_; /* per word: how many of its first models were rendered at construction */
-	std::vector<std::vector<Descriptor>> counterExamples_; /* per lexicon word: crops read as it where it is not */
+	std::vector<ModelBank> counterExamples_; /* per lexicon word: crops read as it where it is not */
+	std::uint64_t modelsDroppedAtLoad_ = 0;  /* lines of model files past max_models_per_word */
 	cv::Mat gray_, normalized_, binary_, core_; /* core_: the strokes' cores of the prepared crop (config.letter_core) */
 	double otsu_ = 0.0;    /* Otsu's threshold of the prepared crop */
 	bool darkInk_ = false; /* its ink is darker than its background */

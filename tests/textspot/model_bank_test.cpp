@@ -1,0 +1,100 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "allocation_counter.h"
+#include "sparse_descriptor.h"
+#include "wayword/textspot/model_bank.h"
+
+using namespace wayword::textspot;
+
+namespace {
+
+float bruteForceBest(const std::vector<std::vector<float>> &models, const std::vector<float> &query)
+{
+	float best = 0.0f;
+	for (const auto &m : models) {
+		double dot = 0.0;
+		for (std::size_t i = 0; i < m.size(); ++i)
+			dot += static_cast<double>(m[i]) * static_cast<double>(query[i]);
+		best = std::max(best, static_cast<float>(dot));
+	}
+	return best;
+}
+
+} /* namespace */
+
+TEST(ModelBank, FindsTheBestDotProductOfAnyModel)
+{
+	std::mt19937 random(7);
+	const std::size_t dims = 5 * 54;
+	ModelBank bank(dims);
+	std::vector<std::vector<float>> models;
+	for (int m = 0; m < 300; ++m) {
+		models.push_back(wayword::test::sparseUnitDescriptor(random, dims));
+		bank.add(models.back());
+	}
+	EXPECT_TRUE(bank.stale());
+	bank.pack();
+	EXPECT_FALSE(bank.stale());
+	ASSERT_EQ(bank.size(), 300u);
+	for (int q = 0; q < 50; ++q) {
+		const std::vector<float> query = wayword::test::sparseUnitDescriptor(random, dims);
+		EXPECT_NEAR(bank.best(query.data()), bruteForceBest(models, query), 1e-5f);
+	}
+	/* A model's own descriptor is its best match: a dot product of one. */
+	EXPECT_NEAR(bank.best(models[123].data()), 1.0f, 1e-5f);
+	/* Models are kept as they were added. */
+	EXPECT_EQ(std::vector<float>(bank.model(42).begin(), bank.model(42).end()), models[42]);
+}
+
+TEST(ModelBank, AModelAddedLaterCountsOnceThePackIsRedone)
+{
+	std::mt19937 random(11);
+	const std::size_t dims = 3 * 54;
+	ModelBank bank(dims);
+	bank.add(wayword::test::sparseUnitDescriptor(random, dims));
+	bank.pack();
+	const std::vector<float> later = wayword::test::sparseUnitDescriptor(random, dims);
+	const float before = bank.best(later.data());
+	bank.add(later);
+	EXPECT_TRUE(bank.stale());
+	bank.pack();
+	EXPECT_NEAR(bank.best(later.data()), 1.0f, 1e-5f);
+	EXPECT_LT(before, 0.99f);
+}
+
+TEST(ModelBank, AnEmptyBankOrAnEmptyQueryScoresZero)
+{
+	ModelBank bank(54);
+	bank.pack();
+	const std::vector<float> query(54, 0.5f), none(54, 0.0f);
+	EXPECT_EQ(bank.best(query.data()), 0.0f);
+	bank.add(query);
+	bank.pack();
+	EXPECT_EQ(bank.best(none.data()), 0.0f);
+	bank.clear();
+	EXPECT_TRUE(bank.empty());
+	EXPECT_FALSE(bank.stale());
+	EXPECT_EQ(bank.best(query.data()), 0.0f);
+}
+
+TEST(ModelBank, ScoringAllocatesNothing)
+{
+	std::mt19937 random(3);
+	const std::size_t dims = 7 * 54;
+	ModelBank bank(dims);
+	for (int m = 0; m < 200; ++m)
+		bank.add(wayword::test::sparseUnitDescriptor(random, dims));
+	bank.pack();
+	const std::vector<float> query = wayword::test::sparseUnitDescriptor(random, dims);
+	float sum = 0.0f;
+	wayword::test::AllocationScope scope;
+	for (int k = 0; k < 100; ++k)
+		sum += bank.best(query.data());
+	EXPECT_EQ(scope.allocations(), 0u);
+	EXPECT_GT(sum, 0.0f);
+}
