@@ -209,6 +209,9 @@ int runCommand(const std::vector<std::string> &args)
 		return 1;
 	}
 	pipeline::Pipeline &run = **created;
+	if (const std::uint64_t notKept = run.spotter().decoder().modelsDroppedAtLoad(); notKept > 0)
+		std::fprintf(stderr, "wayword run: %s: %llu models not kept: their word held spotter.max_models_per_word (%d) already\n", config.models.c_str(),
+			     static_cast<unsigned long long>(notKept), config.spotter.decoder.max_models_per_word);
 	const std::string out = *line->value("out");
 	std::filesystem::create_directories(out);
 	std::FILE *detections = std::fopen((out + "/detections.txt").c_str(), "w");
@@ -328,6 +331,7 @@ int runCommand(const std::vector<std::string> &args)
 		{"words_cut_by_frame", run.spotter().cutByFrame()}, {"words_inside_longer", run.spotter().insideLonger()},
 		{"words_occluded", run.spotter().occluded()}, {"readings_refused_letter_count", run.spotter().decoder().refusedByLetterCount()},
 		{"readings_refused_counter_example", run.spotter().decoder().refusedByCounterExample()},
+		{"models_not_kept", run.spotter().decoder().modelsDroppedAtLoad()},
 		{"keyframes", ms.keyframes}, {"observations", ms.observations}, {"observations_without_point", ms.observations_without_point},
 		{"observations_unknown_frame", ms.observations_unknown_frame}, {"measurements", ms.measurements},
 		{"loop_closures", ms.loop_closures}, {"rejected_associations", ms.rejected_associations},

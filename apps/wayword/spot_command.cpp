@@ -36,6 +36,7 @@ const std::vector<OptionSpec> kSpotOptions = {
 	{"learn", "LIST", "add decoder models from labelled crops: lines 'CROP WORD', paths relative to LIST"},
 	{"decoder", "NAME", "junction (default) or tesseract (the paper's comparison; where libtesseract is)"},
 	{"models", "FILE", "add junction-decoder models from a file `wayword train` wrote"},
+	{"max-models", "N", "junction-decoder models (and counter-examples) kept a word, 1-65536 (default 256); those past it in --models are counted and not kept"},
 	{"no-rectify", nullptr, "replay mode: decode windows as they are, not rectified onto their wall (depth)"},
 	{"proposals", "SOURCE", "junctions (default: junction windows, Algorithm 1), regions (extremal regions on the walls the depth shows, Algorithm 2) or both"},
 	{"assume-walls", "LIST", "replay mode: degrees, e.g. 0 or 0,77,-77: walls assumed where the depth shows none under a window, turned ones only on the side the text's taper shows (default: 0,77,-77, head-on and past the depth camera's grazing limit; none: no wall)"},
@@ -48,8 +49,23 @@ const std::vector<OptionSpec> kDecodeOptions = {
 	{"decoder", "NAME", "junction (default) or tesseract (the paper's comparison; where libtesseract is)"},
 	{"learn", "LIST", "add models from labelled crops: lines 'CROP WORD', paths relative to LIST"},
 	{"models", "FILE", "add junction-decoder models (and counter-examples) from a file `wayword train` wrote"},
+	{"max-models", "N", "models (and counter-examples) kept a word, 1-65536 (default 256); those past it in --models are counted and not kept"},
 	{"help", nullptr, "show this help"},
 };
+
+/* --max-models N into `kept` (left as it is without the option); false, with a message, for anything but a whole number 1-65536. */
+bool readMaxModels(const CommandLine &line, const char *command, int &kept)
+{
+	if (!line.has("max-models"))
+		return true;
+	const Expected<double> value = line.number("max-models", kept);
+	if (!value || *value < 1 || *value > 65536 || *value != static_cast<double>(static_cast<int>(*value))) {
+		std::fprintf(stderr, "wayword %s: --max-models takes a whole number from 1 to 65536\n", command);
+		return false;
+	}
+	kept = static_cast<int>(*value);
+	return true;
+}
 
 Status learnList(textspot::JunctionDecoder &decoder, const std::string &list)
 {
@@ -145,6 +161,8 @@ int spotCommand(const std::vector<std::string> &args)
 	}
 	/* Images: buffers sized for the largest one (a replay keeps the 1280x720 default). */
 	textspot::SpotterConfig config;
+	if (!readMaxModels(*line, "spot", config.decoder.max_models_per_word))
+		return 2;
 	const std::string source = line->value("proposals").value_or("junctions");
 	if (!textspot::parseProposalSource(source, config.source)) {
 		std::fprintf(stderr, "wayword spot: --proposals '%s' is not junctions, regions or both\n", source.c_str());
@@ -204,6 +222,9 @@ int spotCommand(const std::vector<std::string> &args)
 			std::fprintf(stderr, "wayword spot: %s\n", loaded.toString().c_str());
 			return 1;
 		}
+		if (const std::uint64_t notKept = spotter.decoder().modelsDroppedAtLoad(); notKept > 0)
+			std::fprintf(stderr, "wayword spot: %s: %llu models not kept: their word held %d already (max_models_per_word)\n", models->c_str(),
+				     static_cast<unsigned long long>(notKept), config.decoder.max_models_per_word);
 	}
 	const std::optional<std::string> debug = line->value("debug-dir");
 	if (debug)
@@ -284,7 +305,8 @@ int spotCommand(const std::vector<std::string> &args)
 		     static_cast<unsigned long long>(spotter.insideLonger()));
 	std::fprintf(stats, "  \"words_occluded\": %llu,\n  \"readings_refused_letter_count\": %llu,\n", static_cast<unsigned long long>(spotter.occluded()),
 		     static_cast<unsigned long long>(spotter.decoder().refusedByLetterCount()));
-	std::fprintf(stats, "  \"readings_refused_counter_example\": %llu,\n", static_cast<unsigned long long>(spotter.decoder().refusedByCounterExample()));
+	std::fprintf(stats, "  \"readings_refused_counter_example\": %llu,\n  \"models_not_kept\": %llu,\n", static_cast<unsigned long long>(spotter.decoder().refusedByCounterExample()),
+		     static_cast<unsigned long long>(spotter.decoder().modelsDroppedAtLoad()));
 #ifdef WAYWORD_HAVE_PIPELINE
 	/* Windows decoded as they are for want of a wall under them, by reason (no depth: beyond range, too grazing, outside its view). */
 	const textspot::WallRectifier &wall = walls.rectifier();
@@ -341,7 +363,10 @@ int decodeCommand(const std::vector<std::string> &args)
 		std::fprintf(stderr, "wayword decode: %s\n", lexicon.status().toString().c_str());
 		return 1;
 	}
-	textspot::JunctionDecoder decoder(*lexicon);
+	textspot::DecoderConfig decoderConfig;
+	if (!readMaxModels(*line, "decode", decoderConfig.max_models_per_word))
+		return 2;
+	textspot::JunctionDecoder decoder(*lexicon, decoderConfig);
 	if (const auto list = line->value("learn")) {
 		Status learned = learnList(decoder, *list);
 		if (!learned) {
@@ -355,6 +380,9 @@ int decodeCommand(const std::vector<std::string> &args)
 			std::fprintf(stderr, "wayword decode: %s\n", loaded.toString().c_str());
 			return 1;
 		}
+		if (const std::uint64_t notKept = decoder.modelsDroppedAtLoad(); notKept > 0)
+			std::fprintf(stderr, "wayword decode: %s: %llu models not kept: their word held %d already (max_models_per_word)\n", models->c_str(),
+				     static_cast<unsigned long long>(notKept), decoderConfig.max_models_per_word);
 	}
 #ifdef WAYWORD_HAVE_TESSERACT
 	std::unique_ptr<textspot::TesseractDecoder> tesseract;

@@ -76,6 +76,10 @@ add_test(NAME wayword.decode.help COMMAND wayword decode --help)
 set_tests_properties(wayword.decode.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: wayword decode")
 add_test(NAME wayword.decode.missing_lexicon COMMAND wayword decode --lexicon /nonexistent/lexicon.txt crop.png)
 set_tests_properties(wayword.decode.missing_lexicon PROPERTIES WILL_FAIL TRUE)
+add_test(NAME wayword.decode.bad_max_models COMMAND wayword decode --lexicon ${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt --max-models 0 crop.png)
+set_tests_properties(wayword.decode.bad_max_models PROPERTIES PASS_REGULAR_EXPRESSION "--max-models takes a whole number from 1 to 65536")
+add_test(NAME wayword.spot.bad_max_models COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_bad_models --max-models 2.5)
+set_tests_properties(wayword.spot.bad_max_models PROPERTIES PASS_REGULAR_EXPRESSION "--max-models takes a whole number from 1 to 65536")
 # Region proposals (Algorithm 2) on the tiny replay's walls; an unknown source is refused by name.
 add_test(NAME wayword.spot.regions COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_regions
   --lexicon ${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt --proposals regions)
@@ -83,7 +87,8 @@ set_tests_properties(wayword.spot.regions PROPERTIES PASS_REGULAR_EXPRESSION "sp
 add_test(NAME wayword.spot.bad_proposals COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_bad --proposals windows)
 set_tests_properties(wayword.spot.bad_proposals PROPERTIES PASS_REGULAR_EXPRESSION "--proposals 'windows' is not junctions, regions or both")
 set_tests_properties(wayword.spot.help wayword.spot.no_arguments wayword.spot.tiny_replay wayword.spot.replay_without_out
-  wayword.spot.regions wayword.spot.bad_proposals wayword.decode.help wayword.decode.missing_lexicon PROPERTIES LABELS "apps")
+  wayword.spot.regions wayword.spot.bad_proposals wayword.decode.help wayword.decode.missing_lexicon wayword.decode.bad_max_models
+  wayword.spot.bad_max_models PROPERTIES LABELS "apps")
 if(TARGET wayword::pipeline)
   # Walls assumed where the depth shows none (the tiny replay's frames go through them); a bad list refused by item.
   add_test(NAME wayword.spot.assumed_walls COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_assumed --assume-walls 0,60)
@@ -152,6 +157,14 @@ set_tests_properties(wayword.train.tiny PROPERTIES PASS_REGULAR_EXPRESSION "trai
 add_test(NAME wayword.spot.models_missing COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_nomodels
          --models /nonexistent/models.txt)
 set_tests_properties(wayword.spot.models_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/models.txt: cannot open" LABELS "apps")
+# Models past --max-models are counted, on stderr and in stats.json, not lost unsaid.
+add_test(NAME wayword.spot.models_not_kept COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_capped
+         --models ${CMAKE_CURRENT_SOURCE_DIR}/../data/and_models.txt --max-models 1)
+set_tests_properties(wayword.spot.models_not_kept PROPERTIES FIXTURES_SETUP spot_capped LABELS "apps"
+  PASS_REGULAR_EXPRESSION "and_models.txt: 2 models not kept: their word held 1 already")
+add_test(NAME wayword.spot.stats_models_not_kept COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/spot_capped/stats.json)
+set_tests_properties(wayword.spot.stats_models_not_kept PROPERTIES FIXTURES_REQUIRED spot_capped LABELS "apps"
+  PASS_REGULAR_EXPRESSION "\"models_not_kept\": 2,")
 # Several sessions are learned from in turn (here the tiny replay twice: twice the frames).
 add_test(NAME wayword.train.two_sessions COMMAND wayword train ${tiny} ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_twice.txt --every 1)
 set_tests_properties(wayword.train.two_sessions PROPERTIES PASS_REGULAR_EXPRESSION "train: 20 frames, [0-9]+ models learned" LABELS "apps")

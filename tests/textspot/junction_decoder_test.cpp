@@ -707,6 +707,33 @@ TEST(JunctionDecoder, SavesTheLearnedModelsAloneWhenAsked)
 	std::remove(path.c_str());
 }
 
+TEST(JunctionDecoder, CountsTheModelsAFileHoldsPastTheCap)
+{
+	JunctionDecoder decoder(kLexicon);
+	const int rendered = decoder.modelCount(0);
+	const std::string path = ::testing::TempDir() + "/capped.txt";
+	ASSERT_TRUE(decoder.saveModels(path));
+	DecoderConfig config;
+	config.max_models_per_word = 3;
+	ASSERT_LT(config.max_models_per_word, rendered);
+	JunctionDecoder capped(kLexicon, config);
+	capped.clearModels();
+	ASSERT_TRUE(capped.loadModels(path));
+	/* Each word keeps three; every model past them is counted, none lost unsaid. */
+	std::uint64_t expected = 0;
+	for (std::size_t w = 0; w < kLexicon.size(); ++w) {
+		EXPECT_EQ(capped.modelCount(static_cast<int>(w)), std::min(3, decoder.modelCount(static_cast<int>(w))));
+		expected += static_cast<std::uint64_t>(std::max(0, decoder.modelCount(static_cast<int>(w)) - 3));
+	}
+	EXPECT_GT(expected, 0u);
+	EXPECT_EQ(capped.modelsDroppedAtLoad(), expected);
+	JunctionDecoder roomy(kLexicon);
+	roomy.clearModels();
+	ASSERT_TRUE(roomy.loadModels(path));
+	EXPECT_EQ(roomy.modelsDroppedAtLoad(), 0u);
+	std::remove(path.c_str());
+}
+
 } /* namespace */
 } /* namespace wayword::textspot */
 
