@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Learns junction-decoder models from several simulated training walks (seed 2, then
 # seeds 7, 8, ...: the 25 lexicon signs in other buildings' fonts, sizes and plates),
-# for runs that read more than the main job's one-walk models do. On five held-out walks,
-# models from eight walks read 0.913 of the legible words against 0.855 from one. They
-# cost about 3 ms more a frame (docs/BENCHMARKS.md). Walks already rendered by this
-# simulator are reused; each new one takes about half a minute, two at a time.
+# for runs that read more than the main job's one-walk models do. On five walks, eight
+# walks' models read 0.907 of the legible words (0.928 from sixteen, all kept) against
+# 0.858 from one, at 0.7 ms more a frame (docs/BENCHMARKS.md). Walks already rendered
+# by this simulator are reused; each new one takes about half a minute, two at a time.
 #
 #   toolchains/train-models.sh [--walks N] [--out FILE]
 #     --walks N   training walks, 1-16 (default 8)
@@ -65,3 +65,8 @@ done
 echo "+ $wayword train ${sessions[*]} --out $out"
 "$wayword" train "${sessions[@]}" --out "$out"
 echo "models: $out (load them with --models $out or spotter.models)"
+# A word's models past spotter.max_models_per_word (256, the rendered ones included) are not kept.
+most=$(awk 'NR > 1 && $1 !~ /^!/ { ++n[$1] } END { m = 0; for (w in n) if (n[w] > m) m = n[w]; print m }' "$out")
+if (( most > 192 )); then
+  echo "note: up to $most learned models a word: to keep them all, raise spotter.max_models_per_word (--max-models for spot and decode), e.g. to $(( (most + 255) / 256 * 256 + 256 ))"
+fi
