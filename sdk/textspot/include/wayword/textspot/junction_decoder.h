@@ -180,6 +180,10 @@ struct Decoded {
  * when its score and its margin over the second pass the thresholds: rejection is
  * tuned for precision, as the paper asks.
  *
+ * Memory: scratch images and tables sized from the configuration at construction; a
+ * word's models in a ModelBank. Learning and loading models allocate; the first decode
+ * after them lays the changed banks out for scoring (allocates once); decoding after
+ * that allocates nothing.
  * Thread contract: thread-bound. Ownership: owns its models and scratch images.
  */
 class JunctionDecoder
