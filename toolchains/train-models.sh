@@ -62,8 +62,12 @@ for ((i = 0; i < ${#pending[@]}; i += 2)); do
   for seed in "${batch[@]}"; do render "$seed" "build/sessions/training-seed$seed" & pids+=($!); done
   for pid in "${pids[@]}"; do wait "$pid" || { echo "train-models.sh: rendering a training walk failed" >&2; exit 1; }; done
 done
-echo "+ $wayword train ${sessions[*]} --out $out"
-"$wayword" train "${sessions[@]}" --out "$out"
+# Squeezed crops stand in for the grazing views one walk shows too few of; eight walks show
+# enough (with them: precision 0.987 against 0.989, recall 0.723 against 0.725).
+squeeze=()
+(( walks > 1 )) && squeeze=(--squeeze none)
+echo "+ $wayword train ${sessions[*]} ${squeeze[*]} --out $out"
+"$wayword" train "${sessions[@]}" "${squeeze[@]}" --out "$out"
 echo "models: $out (load them with --models $out or spotter.models)"
 # A word's models past spotter.max_models_per_word (256, the rendered ones included) are not kept.
 most=$(awk 'NR > 1 && $1 !~ /^!/ { ++n[$1] } END { m = 0; for (w in n) if (n[w] > m) m = n[w]; print m }' "$out")

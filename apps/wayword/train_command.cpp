@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <numeric>
 #include <optional>
@@ -12,12 +13,14 @@
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "command_line.h"
 #include "commands.h"
 #include "run_labels.h"
 #include "wayword/hal/replay_dataset.h"
 #ifdef WAYWORD_HAVE_PIPELINE
+#include "wayword/pipeline/pipeline_config.h"
 #include "wayword/pipeline/replay_rectifier.h"
 #endif
 #include "wayword/textspot/placement_check.h"
@@ -33,6 +36,8 @@ const std::vector<OptionSpec> kTrainOptions = {
 	{"frames", "N", "at most N frames of each session (default: all)"},
 	{"per-word", "N", "models (and counter-examples) learned per lexicon word from each session at most (default 48)"},
 	{"no-rendered", nullptr, "leave out the models rendered from TrueType faces"},
+	{"squeeze", "F,...", "also learn each rectified crop squeezed to each share F of its width and stretched back, as a grazing view reads after rectification (default 0.25; none: off)"},
+	{"squeeze-letters", "N", "squeeze the crops of words of at least N letters only (default 4: squeezed, shorter words pass for textures)"},
 	{"no-rectify", nullptr, "learn the windows as they are, not rectified onto their wall (for spotter.rectify 0)"},
 	{"no-counter-examples", nullptr, "skip the second pass, which learns the walk's false readings as counter-examples"},
 	{"labels", "RUN_DIRS", "comma-separated `wayword run` output directories, one per session in order: the readings their map kept are the labels, instead of words.txt (a site without ground truth)"},
@@ -53,6 +58,8 @@ struct Walk {
 	long max_frames = 0;    /* of each session */
 	int cap = 48;           /* models, and counter-examples, per word and session */
 	bool rectify = true;    /* onto the wall the depth frame shows (or the head-on one assumed) */
+	std::vector<float> squeeze{0.25f}; /* each rectified crop also learned squeezed to each of these shares of its width and stretched back */
+	int squeeze_letters = 4; /* of words this long at least: squeezed, shorter ones pass for textures */
 };
 
 /* One frame being learned from: its image, its wall (null where there is none) and the labels at its time. */
@@ -74,10 +81,8 @@ Status walkSession(const hal::ReplayDataset &dataset, const std::vector<hal::Wor
 		   textspot::TextSpotter &spotter, PerFrame perFrame)
 {
 #ifdef WAYWORD_HAVE_PIPELINE
-	/* Windows are learned as the pipeline decodes them: onto the depth frame's wall, or a head-on one where it shows none. */
-	textspot::RectifierConfig wallConfig;
-	wallConfig.assumed_walls = {0.0f};
-	pipeline::ReplayRectifier walls(dataset, walk.rectify, wallConfig);
+	/* Windows are learned as the pipeline decodes them: onto the depth frame's wall, or the walls it assumes where that shows none. */
+	pipeline::ReplayRectifier walls(dataset, walk.rectify, pipeline::rectifierConfigOf(pipeline::PipelineConfig{}));
 #endif
 	const auto &rgb = dataset.rgb();
 	std::size_t nextLabel = 0;
@@ -121,19 +126,38 @@ std::array<double, 8> placedInImage(const Wall &wall, const cv::Mat &crop, float
 }
 #endif
 
-/* What the decoder reads for a window, rectified where a wall (seen or assumed) is under it. */
-cv::Mat cropOf(textspot::TextSpotter &spotter, const cv::Mat &gray, const textspot::Proposal &p, Wall *wall, bool &rectified)
+/*
+ * perCrop(crop, rectified) for each crop the spotter reads a window from: the window on
+ * the depth frame's wall; where that shows none, on each wall the pipeline assumes on the
+ * side the window's text shows (the spotter keeps the best reading of those), or the
+ * window as it is where none fits. Each crop is valid until the next.
+ */
+template <typename PerCrop>
+void forEachCrop(textspot::TextSpotter &spotter, const cv::Mat &gray, const textspot::Proposal &p, Wall *wall, PerCrop perCrop)
 {
-	rectified = false;
 #ifdef WAYWORD_HAVE_PIPELINE
-	cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
-	if (!rectified && wall && wall->assumedWalls() > 0)
-		rectified = wall->rectifyAssumed(gray, p, 0, crop);
-	return crop;
+	bool rectified = false;
+	const cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
+	if (rectified || !wall || wall->assumedWalls() == 0) {
+		perCrop(crop, rectified);
+		return;
+	}
+	const textspot::WallSide side = wall->textSide(gray, p);
+	bool any = false;
+	for (int k = 0; k < wall->assumedWalls(); ++k) {
+		cv::Mat assumed;
+		if (wall->assumedWallOnSide(k, side) && wall->rectifyAssumed(gray, p, k, assumed)) {
+			any = true;
+			perCrop(assumed, true);
+		}
+	}
+	if (!any)
+		perCrop(spotter.cropFor(gray, p, nullptr, rectified), false);
 #else
 	(void)spotter, (void)wall;
-	return gray(cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
-		    cv::Rect(0, 0, gray.cols, gray.rows));
+	perCrop(gray(cv::Rect(static_cast<int>(p.x), static_cast<int>(p.y), static_cast<int>(p.width), static_cast<int>(p.height)) &
+		     cv::Rect(0, 0, gray.cols, gray.rows)),
+		false);
 #endif
 }
 
@@ -178,7 +202,7 @@ Expected<std::vector<RunLabels>> readLabels(const std::vector<std::string> &dirs
 /* What the two passes learned, for the summary line. */
 struct Learned {
 	std::vector<int> models; /* per lexicon word */
-	long frames = 0, refused = 0, counter_examples = 0;
+	long frames = 0, refused = 0, counter_examples = 0, squeezed = 0; /* squeezed: models of squeezed crops (--squeeze), among models */
 	int total() const { return std::accumulate(models.begin(), models.end(), 0); }
 };
 
@@ -196,20 +220,36 @@ Status learnLabelledWords(const hal::ReplayDataset &dataset, const std::vector<h
 				continue;
 			const std::size_t index = static_cast<std::size_t>(it - lexicon.begin());
 			for (const textspot::Proposal &p : spotter.proposer().proposals()) {
-				if (here[index] >= walk.cap || overlap(p, truth.quad) < 0.5f)
+				if (overlap(p, truth.quad) < 0.5f)
 					continue;
-				bool rectified = false;
-				const cv::Mat crop = cropOf(spotter, frame.gray, p, frame.wall, rectified);
-				std::function<bool(float, float)> keep;
+				forEachCrop(spotter, frame.gray, p, frame.wall, [&](const cv::Mat &crop, bool rectified) {
+					if (here[index] >= walk.cap)
+						return;
+					std::function<bool(float, float)> keep;
 #ifdef WAYWORD_HAVE_PIPELINE
-				/* Only where the word was placed over the whole true word: a model of part of it reads parts. */
-				if (rectified)
-					keep = [&](float from, float to) { return textspot::placementCoversWord(placedInImage(*frame.wall, crop, from, to), truth.quad); };
+					/* Only where the word was placed over the whole true word: a model of part of it reads parts (and an assumed wall that is not its wall places it badly). */
+					if (rectified)
+						keep = [&](float from, float to) { return textspot::placementCoversWord(placedInImage(*frame.wall, crop, from, to), truth.quad); };
 #endif
-				const Status learnt = trained.learn(crop, static_cast<int>(index), rectified, keep);
-				here[index] += learnt.isOk();
-				learned.models[index] += learnt.isOk();
-				learned.refused += learnt.code() == StatusCode::kFailedPrecondition;
+					const Status learnt = trained.learn(crop, static_cast<int>(index), rectified, keep);
+					here[index] += learnt.isOk();
+					learned.models[index] += learnt.isOk();
+					learned.refused += learnt.code() == StatusCode::kFailedPrecondition;
+					/*
+					 * A word seen at a grazing angle spans a few image pixels a letter, and its
+					 * rectified crop is those pixels stretched: the view learned as such a crop.
+					 */
+					const bool squeeze = learnt.isOk() && rectified && static_cast<int>(truth.text.size()) >= walk.squeeze_letters;
+					for (std::size_t k = 0; squeeze && k < walk.squeeze.size(); ++k) {
+						const float share = walk.squeeze[k];
+						cv::Mat narrow, stretched;
+						cv::resize(crop, narrow, cv::Size(std::max(8, static_cast<int>(static_cast<float>(crop.cols) * share)), crop.rows), 0, 0, cv::INTER_AREA);
+						cv::resize(narrow, stretched, crop.size(), 0, 0, cv::INTER_LINEAR);
+						const Status squeezed = trained.learn(stretched, static_cast<int>(index), true, keep);
+						learned.models[index] += squeezed.isOk();
+						learned.squeezed += squeezed.isOk();
+					}
+				});
 			}
 		}
 		if (frame.number % 20 == 0)
@@ -231,24 +271,23 @@ Status mineCounterExamples(const hal::ReplayDataset &dataset, const std::vector<
 	const std::vector<std::string> &lexicon = dataset.lexicon();
 	std::vector<int> here(lexicon.size(), 0);
 	return walkSession(dataset, labels, walk, spotter, [&](const LabelledFrame &frame) {
-		for (const textspot::Proposal &p : spotter.proposer().proposals()) {
-			bool rectified = false;
-			const cv::Mat crop = cropOf(spotter, frame.gray, p, frame.wall, rectified);
-			if (!rectified) /* only windows on a wall, seen or assumed, are searched (none without a rectifier) */
-				continue;
-			const textspot::Decoded d = trained.decode(crop, true);
-			if (d.word < 0 || here[static_cast<std::size_t>(d.word)] >= walk.cap)
-				continue;
-			const std::string &read = lexicon[static_cast<std::size_t>(d.word)];
-			const std::array<double, 8> placed = placedInImage(*frame.wall, crop, d.from, d.to);
-			bool there = mapped && std::find(mapped->begin(), mapped->end(), read) != mapped->end();
-			for (const hal::WordTruth &truth : frame.words)
-				there = there || (truth.text == read && textspot::boxOverlap(placed, truth.quad) >= 0.3);
-			if (!there && trained.learnCounterExample(crop, d.word)) {
-				++here[static_cast<std::size_t>(d.word)];
-				++learned.counter_examples;
-			}
-		}
+		for (const textspot::Proposal &p : spotter.proposer().proposals())
+			forEachCrop(spotter, frame.gray, p, frame.wall, [&](const cv::Mat &crop, bool rectified) {
+				if (!rectified) /* only windows on a wall, seen or assumed, are searched (none without a rectifier) */
+					return;
+				const textspot::Decoded d = trained.decode(crop, true);
+				if (d.word < 0 || here[static_cast<std::size_t>(d.word)] >= walk.cap)
+					return;
+				const std::string &read = lexicon[static_cast<std::size_t>(d.word)];
+				const std::array<double, 8> placed = placedInImage(*frame.wall, crop, d.from, d.to);
+				bool there = mapped && std::find(mapped->begin(), mapped->end(), read) != mapped->end();
+				for (const hal::WordTruth &truth : frame.words)
+					there = there || (truth.text == read && textspot::boxOverlap(placed, truth.quad) >= 0.3);
+				if (!there && trained.learnCounterExample(crop, d.word)) {
+					++here[static_cast<std::size_t>(d.word)];
+					++learned.counter_examples;
+				}
+			});
 		if (frame.number % 20 == 0)
 			std::fprintf(stderr, "\rtrain: %s, counter-examples, frame %ld, %ld learned   ", dataset.directory().c_str(), frame.number,
 				     learned.counter_examples);
@@ -260,15 +299,20 @@ Status mineCounterExamples(const hal::ReplayDataset &dataset, const std::vector<
 
 int trainCommand(const std::vector<std::string> &args)
 {
-	static const char *kUsage = "SESSION_DIR... --out MODELS [--every K] [--frames N] [--per-word N] [--no-counter-examples] [--labels RUN_DIR,...]";
+	static const char *kUsage = "SESSION_DIR... --out MODELS [--every K] [--frames N] [--per-word N] [--squeeze F,...] [--no-counter-examples] [--labels RUN_DIR,...]";
 	static const char *kDescription =
 		"Learns junction-decoder models from a session with ground truth (words.txt), e.g. a\n"
 		"simulated walk: every word window the spotter proposes over a true word (overlap at\n"
 		"least a half) becomes a model of that word, so the decoder knows words as its own\n"
 		"proposals cut them, loose edges, blur and perspective included, where the word\n"
-		"was placed over the whole true word. A second pass reads the walk again with those\n"
-		"models: what they read where the true words hold no such word (a sign not in the\n"
-		"lexicon, a word the frame cuts) is learned as a counter-example of the word read.\n"
+		"was placed over the whole true word. Windows without a wall in the depth frame are\n"
+		"learned on the walls the pipeline assumes there, on the side their text shows. Each\n"
+		"rectified crop of a word of four letters or more is also learned squeezed to a\n"
+		"quarter of its width and stretched back (--squeeze): a word seen at a grazing angle\n"
+		"reads so after rectification, and few walks show enough such views. A second pass\n"
+		"reads the walk again with those models: what they read where the true words hold no\n"
+		"such word (a sign not in the lexicon, a word the frame cuts) is learned as a\n"
+		"counter-example of the word read.\n"
 		"Several sessions (walks with the same lexicon) are learned from in turn, and all\n"
 		"their models read each in the second pass. Train on other sessions than the ones\n"
 		"you evaluate on.\n"
@@ -340,6 +384,23 @@ int trainCommand(const std::vector<std::string> &args)
 	walk.step = static_cast<std::size_t>(*every);
 	walk.max_frames = static_cast<long>(*limit);
 	walk.cap = static_cast<int>(*perWord);
+	if (line->value("squeeze"))
+		walk.squeeze.clear();
+	for (const std::string &item : line->value("squeeze") && *line->value("squeeze") != "none" ? splitCommas(*line->value("squeeze")) : std::vector<std::string>{}) {
+		char *end = nullptr;
+		const float share = std::strtof(item.c_str(), &end);
+		if (item.empty() || *end != '\0' || !(share > 0.0f && share < 1.0f)) {
+			std::fprintf(stderr, "wayword train: --squeeze: '%s' is not a share of the width between 0 and 1\n", item.c_str());
+			return 2;
+		}
+		walk.squeeze.push_back(share);
+	}
+	const Expected<double> squeezeLetters = line->number("squeeze-letters", walk.squeeze_letters);
+	if (!squeezeLetters || *squeezeLetters < 1 || *squeezeLetters != static_cast<double>(static_cast<int>(*squeezeLetters))) {
+		std::fprintf(stderr, "wayword train: --squeeze-letters takes a whole number of letters, 1 or more\n");
+		return 2;
+	}
+	walk.squeeze_letters = static_cast<int>(*squeezeLetters);
 	walk.rectify = !line->has("no-rectify");
 	Learned learned;
 	learned.models.assign(lexicon.size(), 0);
@@ -368,9 +429,9 @@ int trainCommand(const std::vector<std::string> &args)
 	}
 	std::fprintf(stderr, "\n");
 	const long none = std::count(learned.models.begin(), learned.models.end(), 0);
-	std::printf("train: %ld frames, %d models learned (%ld lexicon words without any; %ld windows refused: the word placed "
+	std::printf("train: %ld frames, %d models learned (%ld of them from squeezed crops; %ld lexicon words without any; %ld windows refused: the word placed "
 		    "over part of the true word), %ld counter-examples, written to %s\n",
-		    learned.frames, learned.total(), none, learned.refused, learned.counter_examples, line->value("out")->c_str());
+		    learned.frames, learned.total(), learned.squeezed, none, learned.refused, learned.counter_examples, line->value("out")->c_str());
 	return 0;
 }
 

@@ -118,6 +118,9 @@ if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
   add_test(NAME wayword.run.dds_unavailable
     COMMAND ${CMAKE_COMMAND} -DWAYWORD=$<TARGET_FILE:wayword> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/run_no_dds
             -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data -DDDS_BROKEN=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sim.cmake)
+  add_test(NAME wayword.train.sim_squeezed
+    COMMAND ${CMAKE_COMMAND} -DWAYWORD=$<TARGET_FILE:wayword> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/train_sim -P ${CMAKE_CURRENT_SOURCE_DIR}/train_sim.cmake)
+  set_tests_properties(wayword.train.sim_squeezed PROPERTIES LABELS "apps" TIMEOUT 120)
   add_test(NAME wayword.run.bad_config COMMAND wayword run sim:duration=1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad
            --config ${CMAKE_CURRENT_SOURCE_DIR}/../data/bad_pipeline.yaml)
   set_tests_properties(wayword.run.bad_config PROPERTIES PASS_REGULAR_EXPRESSION "bad_pipeline.yaml: unknown key 'mapper.gate'")
@@ -165,6 +168,13 @@ set_tests_properties(wayword.spot.models_not_kept PROPERTIES FIXTURES_SETUP spot
 add_test(NAME wayword.spot.stats_models_not_kept COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/spot_capped/stats.json)
 set_tests_properties(wayword.spot.stats_models_not_kept PROPERTIES FIXTURES_REQUIRED spot_capped LABELS "apps"
   PASS_REGULAR_EXPRESSION "\"models_not_kept\": 2,")
+# Squeezed crops (grazing views) are learned unless --squeeze none; bad shares and letter counts are refused.
+add_test(NAME wayword.train.no_squeeze COMMAND wayword train ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_unsqueezed.txt --every 1 --squeeze none)
+set_tests_properties(wayword.train.no_squeeze PROPERTIES PASS_REGULAR_EXPRESSION "train: 10 frames, [0-9]+ models learned \\(0 of them from squeezed crops" LABELS "apps")
+add_test(NAME wayword.train.bad_squeeze COMMAND wayword train ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_bad.txt --squeeze 0.25,1.5)
+set_tests_properties(wayword.train.bad_squeeze PROPERTIES PASS_REGULAR_EXPRESSION "--squeeze: '1.5' is not a share of the width between 0 and 1" LABELS "apps")
+add_test(NAME wayword.train.bad_squeeze_letters COMMAND wayword train ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_bad.txt --squeeze-letters 2.5)
+set_tests_properties(wayword.train.bad_squeeze_letters PROPERTIES PASS_REGULAR_EXPRESSION "--squeeze-letters takes a whole number of letters" LABELS "apps")
 # Several sessions are learned from in turn (here the tiny replay twice: twice the frames).
 add_test(NAME wayword.train.two_sessions COMMAND wayword train ${tiny} ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_twice.txt --every 1)
 set_tests_properties(wayword.train.two_sessions PROPERTIES PASS_REGULAR_EXPRESSION "train: 20 frames, [0-9]+ models learned" LABELS "apps")
