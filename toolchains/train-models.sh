@@ -2,9 +2,9 @@
 # Learns junction-decoder models from several simulated training walks (seed 2, then
 # seeds 7, 8, ...: the 25 lexicon signs in other buildings' fonts, sizes and plates),
 # for runs that read more than the main job's one-walk models do. On five walks, eight
-# walks' models read 0.907 of the legible words (0.928 from sixteen, all kept) against
-# 0.858 from one, at 0.7 ms more a frame (docs/BENCHMARKS.md). Walks already rendered
-# by this simulator are reused; each new one takes about half a minute, two at a time.
+# walks' models read 0.725 of all words and 0.911 of the legible ones against 0.650 and
+# 0.868 from one, at 0.5 ms more a frame (docs/BENCHMARKS.md; sixteen walks': 0.751 and
+# 0.929, at 2.1 ms more). Rendered walks are reused; each new one takes half a minute.
 #
 #   toolchains/train-models.sh [--walks N] [--out FILE]
 #     --walks N   training walks, 1-16 (default 8)

@@ -57,7 +57,7 @@ struct Walk {
 	std::size_t step = 2;   /* every step-th frame */
 	long max_frames = 0;    /* of each session */
 	int cap = 48;           /* models, and counter-examples, per word and session */
-	bool rectify = true;    /* onto the wall the depth frame shows (or the head-on one assumed) */
+	bool rectify = true;    /* onto the wall the depth frame shows (or the walls the pipeline assumes) */
 	std::vector<float> squeeze{0.25f}; /* each rectified crop also learned squeezed to each of these shares of its width and stretched back */
 	int squeeze_letters = 4; /* of words this long at least: squeezed, shorter ones pass for textures */
 };
