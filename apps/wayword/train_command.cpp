@@ -333,6 +333,25 @@ int trainCommand(const std::vector<std::string> &args)
 		std::fprintf(stderr, "wayword train: expected SESSION_DIR... --out MODELS and positive numbers (see --help)\n");
 		return 2;
 	}
+	/* --squeeze and --squeeze-letters, checked before any session is read. */
+	std::vector<float> squeeze = Walk{}.squeeze;
+	if (line->value("squeeze"))
+		squeeze.clear();
+	for (const std::string &item : line->value("squeeze") && *line->value("squeeze") != "none" ? splitCommas(*line->value("squeeze")) : std::vector<std::string>{}) {
+		char *end = nullptr;
+		const float share = std::strtof(item.c_str(), &end);
+		if (item.empty() || *end != '\0' || !(share > 0.0f && share < 1.0f)) {
+			std::fprintf(stderr, "wayword train: --squeeze: '%s' is not a share of the width between 0 and 1\n", item.c_str());
+			return 2;
+		}
+		squeeze.push_back(share);
+	}
+	const Expected<double> squeezeLettersValue = line->number("squeeze-letters", Walk{}.squeeze_letters);
+	if (!squeezeLettersValue || *squeezeLettersValue < 1 || *squeezeLettersValue != static_cast<double>(static_cast<int>(*squeezeLettersValue))) {
+		std::fprintf(stderr, "wayword train: --squeeze-letters takes a whole number of letters, 1 or more\n");
+		return 2;
+	}
+	const int squeezeLetters = static_cast<int>(*squeezeLettersValue);
 	std::vector<hal::ReplayDataset> sessions;
 	for (const std::string &directory : line->positional()) {
 		Expected<hal::ReplayDataset> dataset = hal::ReplayDataset::open(directory);
@@ -384,23 +403,8 @@ int trainCommand(const std::vector<std::string> &args)
 	walk.step = static_cast<std::size_t>(*every);
 	walk.max_frames = static_cast<long>(*limit);
 	walk.cap = static_cast<int>(*perWord);
-	if (line->value("squeeze"))
-		walk.squeeze.clear();
-	for (const std::string &item : line->value("squeeze") && *line->value("squeeze") != "none" ? splitCommas(*line->value("squeeze")) : std::vector<std::string>{}) {
-		char *end = nullptr;
-		const float share = std::strtof(item.c_str(), &end);
-		if (item.empty() || *end != '\0' || !(share > 0.0f && share < 1.0f)) {
-			std::fprintf(stderr, "wayword train: --squeeze: '%s' is not a share of the width between 0 and 1\n", item.c_str());
-			return 2;
-		}
-		walk.squeeze.push_back(share);
-	}
-	const Expected<double> squeezeLetters = line->number("squeeze-letters", walk.squeeze_letters);
-	if (!squeezeLetters || *squeezeLetters < 1 || *squeezeLetters != static_cast<double>(static_cast<int>(*squeezeLetters))) {
-		std::fprintf(stderr, "wayword train: --squeeze-letters takes a whole number of letters, 1 or more\n");
-		return 2;
-	}
-	walk.squeeze_letters = static_cast<int>(*squeezeLetters);
+	walk.squeeze = squeeze;
+	walk.squeeze_letters = squeezeLetters;
 	walk.rectify = !line->has("no-rectify");
 	Learned learned;
 	learned.models.assign(lexicon.size(), 0);
