@@ -69,9 +69,13 @@ TEST(ModelBank, AModelAddedLaterCountsOnceThePackIsRedone)
 
 TEST(ModelBank, AnEmptyBankOrAnEmptyQueryScoresZero)
 {
+	const std::vector<float> query(54, 0.5f), none(54, 0.0f);
+	/* Never packed and empty: not stale, and nothing to score. */
+	ModelBank never(54);
+	EXPECT_FALSE(never.stale());
+	EXPECT_EQ(never.best(query.data()), 0.0f);
 	ModelBank bank(54);
 	bank.pack();
-	const std::vector<float> query(54, 0.5f), none(54, 0.0f);
 	EXPECT_EQ(bank.best(query.data()), 0.0f);
 	bank.add(query);
 	bank.pack();

@@ -54,6 +54,8 @@ void ModelBank::pack()
 float ModelBank::best(const float *query)
 {
 	assert(!stale());
+	if (packedModels_ == 0) /* nothing to score (nor a query list: a bank never packed has none) */
+		return 0.0f;
 	/* The query's non-zero features, once: the blocks then run without a branch on each. */
 	std::size_t count = 0;
 	for (std::size_t i = 0; i < dims_; ++i)
@@ -62,7 +64,7 @@ float ModelBank::best(const float *query)
 	float best = 0.0f;
 	const std::size_t blocks = (packedModels_ + kBlock - 1) / kBlock;
 	for (std::size_t b = 0; b < blocks; ++b) {
-		/* A block's 16 running sums in four vector registers (GCC and Clang vectors: SSE on x86-64, NEON on aarch64), stored once at its end. */
+		/* A block's 16 running sums in four vector registers (GCC and Clang vectors: SSE on x86-64, NEON on aarch64), reduced once at its end. */
 		Lanes s0{}, s1{}, s2{}, s3{};
 		const float *block = columns_.data() + b * dims_ * kBlock;
 		for (std::size_t k = 0; k < count; ++k) {
