@@ -239,6 +239,7 @@ int main(int argc, char **argv)
 	};
 	std::vector<View> views;
 	std::vector<double> centreAcross, centreUp;
+	std::vector<double> centreOffWidths[2], centreOffPixels[2]; /* |across| of right detections: [0] seen at >= half their width, [1] less */
 	std::vector<double> nJunctions, nProposals, nWindows, nCandidates, nKeypoints;
 	std::vector<double> nRegionPixels, nRegions, nLetters, nRegionProposals, nPriorNormals;
 	int truths = 0, found = 0, processed = 0;
@@ -282,6 +283,11 @@ int main(int argc, char **argv)
 					/* Where the detection's centre lies in the true word, in its widths (heights). */
 					centreAcross.push_back(static_cast<double>((box.x + 0.5f * box.width - 0.5f * (t.x0 + t.x1)) / std::max(1.0f, t.x1 - t.x0)));
 					centreUp.push_back(static_cast<double>((box.y + 0.5f * box.height - 0.5f * (t.y0 + t.y1)) / std::max(1.0f, t.y1 - t.y0)));
+					/* How far off across, in the word's widths and in pixels, by how much of its width it shows. */
+					const int oblique = session.widthShown(t) < 0.5f ? 1 : 0;
+					const double px = std::abs(static_cast<double>(box.x + 0.5f * box.width - 0.5f * (t.x0 + t.x1)));
+					centreOffWidths[oblique].push_back(px / std::max(1.0, static_cast<double>(t.x1 - t.x0)));
+					centreOffPixels[oblique].push_back(px);
 				}
 			correctDetections += right;
 			if (!right && why) {
@@ -532,6 +538,14 @@ int main(int argc, char **argv)
 		    detections ? static_cast<double>(correctDetections) / detections : 0.0, wordsFound, wordTruths,
 		    wordTruths ? static_cast<double>(wordsFound) / wordTruths : 0.0);
 	std::printf("right detections' centres off their word's: median %+.3f of its width across, %+.3f of its height up\n", median(centreAcross), median(centreUp));
+	for (int oblique = 0; oblique < 2; ++oblique) {
+		std::vector<double> &widths = centreOffWidths[oblique], &pixels = centreOffPixels[oblique];
+		std::sort(widths.begin(), widths.end());
+		std::sort(pixels.begin(), pixels.end());
+		const auto at = [](const std::vector<double> &v, double q) { return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))]; };
+		std::printf("  of words seen at %s half their width (%zu): off across by %.3f / %.3f of their width (median / 90th percentile), %.1f / %.1f px\n",
+			    oblique ? "less than" : "at least", widths.size(), at(widths, 0.5), at(widths, 0.9), at(pixels, 0.5), at(pixels, 0.9));
+	}
 	std::printf("recall of words >= 24 px seen at >= half their width (at most 60 degrees off): %d / %d = %.3f\n", readableFound,
 		    readableTruths, readableTruths ? static_cast<double>(readableFound) / readableTruths : 0.0);
 	std::printf("recall of words >= 24 px tall and >= 12 px a letter wide in the image: %d / %d = %.3f\n", legibleFound, legibleTruths,
