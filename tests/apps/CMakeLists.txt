@@ -118,9 +118,9 @@ if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
   add_test(NAME wayword.run.dds_unavailable
     COMMAND ${CMAKE_COMMAND} -DWAYWORD=$<TARGET_FILE:wayword> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/run_no_dds
             -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data -DDDS_BROKEN=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sim.cmake)
-  add_test(NAME wayword.train.sim_squeezed
+  add_test(NAME wayword.sim.train_squeezed
     COMMAND ${CMAKE_COMMAND} -DWAYWORD=$<TARGET_FILE:wayword> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/train_sim -P ${CMAKE_CURRENT_SOURCE_DIR}/train_sim.cmake)
-  set_tests_properties(wayword.train.sim_squeezed PROPERTIES LABELS "apps" TIMEOUT 120)
+  set_tests_properties(wayword.sim.train_squeezed PROPERTIES LABELS "apps" TIMEOUT 120)
   add_test(NAME wayword.run.bad_config COMMAND wayword run sim:duration=1 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad
            --config ${CMAKE_CURRENT_SOURCE_DIR}/../data/bad_pipeline.yaml)
   set_tests_properties(wayword.run.bad_config PROPERTIES PASS_REGULAR_EXPRESSION "bad_pipeline.yaml: unknown key 'mapper.gate'")

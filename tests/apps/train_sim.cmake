@@ -1,6 +1,7 @@
 # wayword train on eight seconds of a simulated walk: windows over true words become
 # models, and crops of words of four letters or more are learned squeezed as well
 # (grazing views); with --squeeze none there are none of those, and fewer models.
+# Named wayword.sim.*: like the other simulator tests, too slow under TSan, which skips them.
 file(REMOVE_RECURSE ${WORK})
 execute_process(COMMAND ${WAYWORD} sim --out ${WORK}/walk --seed 2 --duration 8 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)

@@ -47,8 +47,19 @@ TEST(ModelBank, FindsTheBestDotProductOfAnyModel)
 	}
 	/* A model's own descriptor is its best match: a dot product of one. */
 	EXPECT_NEAR(bank.best(models[123].data()), 1.0f, 1e-5f);
-	/* Models are kept as they were added. */
-	EXPECT_EQ(std::vector<float>(bank.model(42).begin(), bank.model(42).end()), models[42]);
+	/* Models are kept as they were added, and their sum is the sum of what was added. */
+	std::vector<float> back(dims);
+	bank.model(42, back);
+	EXPECT_EQ(back, models[42]);
+	bank.model(299, back);
+	EXPECT_EQ(back, models[299]);
+	std::vector<float> sum(dims, 0.0f), expected(dims, 0.0f);
+	bank.addTo(sum);
+	for (const auto &m : models)
+		for (std::size_t i = 0; i < dims; ++i)
+			expected[i] += m[i];
+	for (std::size_t i = 0; i < dims; ++i)
+		EXPECT_NEAR(sum[i], expected[i], 1e-4f);
 }
 
 TEST(ModelBank, AModelAddedLaterCountsOnceThePackIsRedone)
@@ -62,9 +73,28 @@ TEST(ModelBank, AModelAddedLaterCountsOnceThePackIsRedone)
 	const float before = bank.best(later.data());
 	bank.add(later);
 	EXPECT_TRUE(bank.stale());
+	/* Waiting models read back and count towards the mean before the pack too. */
+	EXPECT_EQ(bank.size(), 2u);
+	std::vector<float> back(dims);
+	bank.model(1, back);
+	EXPECT_EQ(back, later);
 	bank.pack();
 	EXPECT_NEAR(bank.best(later.data()), 1.0f, 1e-5f);
 	EXPECT_LT(before, 0.99f);
+	bank.model(1, back);
+	EXPECT_EQ(back, later);
+	/* A block filled across packs: 40 models, packed after each, score as brute force does. */
+	ModelBank grown(dims);
+	std::vector<std::vector<float>> models;
+	for (int m = 0; m < 40; ++m) {
+		models.push_back(wayword::test::sparseUnitDescriptor(random, dims));
+		grown.add(models.back());
+		grown.pack();
+	}
+	for (int q = 0; q < 10; ++q) {
+		const std::vector<float> query = wayword::test::sparseUnitDescriptor(random, dims);
+		EXPECT_NEAR(grown.best(query.data()), bruteForceBest(models, query), 1e-5f);
+	}
 }
 
 TEST(ModelBank, AnEmptyBankOrAnEmptyQueryScoresZero)

@@ -501,7 +501,10 @@ Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) co
 		return makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 	std::fprintf(out, "%s: WORD n v1 .. vn (n = letters x %d)\n", kModelsHeader, kCellFeatures);
 	/* One line a descriptor; spaces in a word become '_', a counter-example's word is prefixed with '!'. */
-	const auto write = [&](const char *prefix, std::size_t w, std::span<const float> d) {
+	Descriptor d;
+	const auto write = [&](const char *prefix, std::size_t w, const ModelBank &bank, std::size_t m) {
+		d.resize(bank.dims());
+		bank.model(m, d);
 		std::string text = words_[w];
 		std::replace(text.begin(), text.end(), ' ', '_');
 		std::fprintf(out, "%s%s %zu", prefix, text.c_str(), d.size());
@@ -511,10 +514,10 @@ Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) co
 	};
 	for (std::size_t w = 0; w < words_.size(); ++w)
 		for (std::size_t m = learnedOnly ? renderedModels_[w] : 0; m < models_[w].size(); ++m)
-			write("", w, models_[w].model(m));
+			write("", w, models_[w], m);
 	for (std::size_t w = 0; w < words_.size(); ++w)
 		for (std::size_t m = 0; m < counterExamples_[w].size(); ++m)
-			write("!", w, counterExamples_[w].model(m));
+			write("!", w, counterExamples_[w], m);
 	return std::fclose(out) == 0 ? Status::ok() : makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 }
 
@@ -574,11 +577,7 @@ void JunctionDecoder::updateMean(int word)
 	if (models.empty())
 		return;
 	mean.assign(models.dims(), 0.0f);
-	for (std::size_t m = 0; m < models.size(); ++m) {
-		const std::span<const float> model = models.model(m);
-		for (std::size_t i = 0; i < mean.size(); ++i)
-			mean[i] += model[i];
-	}
+	models.addTo(mean);
 	normalise(mean);
 }
 

@@ -25,36 +25,68 @@ Lanes max(Lanes a, Lanes b)
 
 } /* namespace */
 
+void ModelBank::model(std::size_t m, std::span<float> out) const
+{
+	assert(m < size() && out.size() >= dims_);
+	if (m >= packed_) {
+		std::copy_n(waiting_.begin() + static_cast<std::ptrdiff_t>((m - packed_) * dims_), dims_, out.begin());
+		return;
+	}
+	for (std::size_t i = 0; i < dims_; ++i)
+		out[i] = blocks_[at(m, i)];
+}
+
+void ModelBank::addTo(std::span<float> sum) const
+{
+	assert(sum.size() >= dims_);
+	for (std::size_t m = 0; m < packed_; ++m)
+		for (std::size_t i = 0; i < dims_; ++i)
+			sum[i] += blocks_[at(m, i)];
+	for (std::size_t k = 0; k < waiting_.size(); ++k)
+		sum[k % dims_] += waiting_[k];
+}
+
 void ModelBank::add(std::span<const float> model)
 {
 	assert(model.size() == dims_);
-	rows_.insert(rows_.end(), model.begin(), model.end());
+	waiting_.insert(waiting_.end(), model.begin(), model.end());
+	/* Packed as they come, a few at a time: a models file is never held twice over (learned and blocked). */
+	if (waiting_.size() >= kPackEvery * dims_)
+		pack();
 }
 
 void ModelBank::clear()
 {
-	rows_.clear();
-	columns_.clear();
+	blocks_.clear();
+	waiting_.clear();
 	nonZero_.clear();
-	packedModels_ = 0;
+	packed_ = 0;
 }
 
 void ModelBank::pack()
 {
 	const std::size_t n = size(), blocks = (n + kBlock - 1) / kBlock;
-	/* Block b, feature i, model k of the block at ((b * dims + i) * kBlock + k); models past the last are zeros. */
-	columns_.assign(blocks * dims_ * kBlock, 0.0f);
-	for (std::size_t m = 0; m < n; ++m)
+	/* New blocks start as zeros; the models already packed keep their places. Grown to the size needed, no more. */
+	const std::size_t needed = blocks * dims_ * kBlock;
+	if (blocks_.capacity() < needed) {
+		std::vector<float> grown;
+		grown.reserve(needed);
+		grown.assign(blocks_.begin(), blocks_.end());
+		blocks_.swap(grown);
+	}
+	blocks_.resize(needed, 0.0f);
+	for (std::size_t m = packed_; m < n; ++m)
 		for (std::size_t i = 0; i < dims_; ++i)
-			columns_[((m / kBlock) * dims_ + i) * kBlock + m % kBlock] = rows_[m * dims_ + i];
+			blocks_[at(m, i)] = waiting_[(m - packed_) * dims_ + i];
+	packed_ = n;
+	std::vector<float>().swap(waiting_); /* each model is kept once */
 	nonZero_.resize(dims_);
-	packedModels_ = n;
 }
 
 float ModelBank::best(const float *query)
 {
 	assert(!stale());
-	if (packedModels_ == 0) /* nothing to score (nor a query list: a bank never packed has none) */
+	if (packed_ == 0) /* nothing to score (nor a query list: a bank never packed has none) */
 		return 0.0f;
 	/* The query's non-zero features, once: the blocks then run without a branch on each. */
 	std::size_t count = 0;
@@ -62,11 +94,11 @@ float ModelBank::best(const float *query)
 		if (query[i] != 0.0f)
 			nonZero_[count++] = {static_cast<std::uint32_t>(i), query[i]};
 	float best = 0.0f;
-	const std::size_t blocks = (packedModels_ + kBlock - 1) / kBlock;
+	const std::size_t blocks = (packed_ + kBlock - 1) / kBlock;
 	for (std::size_t b = 0; b < blocks; ++b) {
 		/* A block's 16 running sums in four vector registers (GCC and Clang vectors: SSE on x86-64, NEON on aarch64), reduced once at its end. */
 		Lanes s0{}, s1{}, s2{}, s3{};
-		const float *block = columns_.data() + b * dims_ * kBlock;
+		const float *block = blocks_.data() + b * dims_ * kBlock;
 		for (std::size_t k = 0; k < count; ++k) {
 			const float q = nonZero_[k].value;
 			const float *models = block + static_cast<std::size_t>(nonZero_[k].feature) * kBlock;
