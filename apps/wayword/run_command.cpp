@@ -351,9 +351,16 @@ int runCommand(const std::vector<std::string> &args)
 		std::fprintf(stats,
 			     "  \"evaluation\": {\"ate_slam_m\": %.4f, \"ate_vio_m\": %.4f, \"ate_ratio\": %.3f, \"relative_error_slam\": %.4f, "
 			     "\"relative_error_vio\": %.4f, \"signs\": %d, \"mapped_signs\": %d, \"duplicates\": %d, \"spurious\": %d, "
-			     "\"median_landmark_error_m\": %.4f, \"wrong_loop_closures\": %d},\n",
+			     "\"median_landmark_error_m\": %.4f, \"wrong_loop_closures\": %d, \"reading_error_by_incidence\": [",
 			     te.ate_slam, te.ate_vio, te.ate_vio > 0 ? te.ate_slam / te.ate_vio : 0.0, te.relative_slam, te.relative_vio, me.signs,
 			     me.mapped_signs, me.duplicates, me.spurious, me.median_error, me.wrong_loop_closures);
+	for (std::size_t b = 0; !truth.empty() && b < me.readings_by_incidence.size(); ++b) {
+		const IncidenceBin &bin = me.readings_by_incidence[b];
+		std::fprintf(stats, "%s{\"from_deg\": %.0f, \"to_deg\": %.0f, \"readings\": %d, \"median_m\": %.4f, \"p90_m\": %.4f}", b ? ", " : "", bin.from_deg,
+			     bin.to_deg, bin.readings, bin.median_error, bin.p90_error);
+	}
+	if (!truth.empty())
+		std::fprintf(stats, "]},\n");
 	std::fprintf(stats, "  \"dds\": {\"status\": \"%s\"", ddsStatus.c_str());
 #ifdef WAYWORD_HAVE_PUBSUB
 	if (dds)
@@ -428,6 +435,13 @@ int runCommand(const std::vector<std::string> &args)
 		return 1;
 	}
 	const TimingSummary latency = run.latencyTimer().summary(), spot = run.spotTimer().summary(), map = run.mapTimer().summary();
+	std::string incidenceLines;
+	for (const IncidenceBin &bin : me.readings_by_incidence) {
+		char text[160];
+		std::snprintf(text, sizeof text, "    %2.0f-%2.0f degrees       %5d readings, %.3f / %.3f\n", bin.from_deg, bin.to_deg, bin.readings, bin.median_error,
+			      bin.p90_error);
+		incidenceLines += text;
+	}
 	std::fprintf(report,
 		     "Wayword run report\n==================\nsource            %s\ndecoder           %s, proposals from %s\n"
 		     "session           %.1f s, %llu RGB frames, run in %.1f s (%.1fx real time)\n\n"
@@ -439,7 +453,8 @@ int runCommand(const std::vector<std::string> &args)
 		     "Map\n  signs of the lexicon   %d, mapped %d, duplicate landmarks %d, spurious landmarks %d\n"
 		     "  landmark error         median %.3f m, max %.3f m\n"
 		     "  loop closures          %d (wrong: %d), associations rejected by the gate: %llu\n"
-		     "  candidates             %llu started, %llu mapped, %llu expired unconfirmed, %llu misreadings of a mapped sign\n\n"
+		     "  candidates             %llu started, %llu mapped, %llu expired unconfirmed, %llu misreadings of a mapped sign\n"
+		     "  readings' error by the wall's incidence (the true pose; median / 90th percentile, m)\n%s\n"
 		     "Spotter\n  words accepted         %llu in %llu frames; %llu without depth, %llu on depth edges\n\n"
 		     "Timing (ms: median / p99 / max)\n"
 		     "  spot a frame           %.2f / %.2f / %.2f\n"
@@ -453,7 +468,7 @@ int runCommand(const std::vector<std::string> &args)
 		     me.mapped_signs, me.duplicates, me.spurious, me.median_error, me.max_error, me.loop_closures, me.wrong_loop_closures,
 		     static_cast<unsigned long long>(ms.rejected_associations), static_cast<unsigned long long>(ms.candidates_created),
 		     static_cast<unsigned long long>(ms.candidates_promoted), static_cast<unsigned long long>(ms.candidates_expired),
-		     static_cast<unsigned long long>(ms.candidates_excluded), static_cast<unsigned long long>(s.detections), static_cast<unsigned long long>(s.spotted_frames),
+		     static_cast<unsigned long long>(ms.candidates_excluded), incidenceLines.c_str(), static_cast<unsigned long long>(s.detections), static_cast<unsigned long long>(s.spotted_frames),
 		     static_cast<unsigned long long>(s.words_no_depth), static_cast<unsigned long long>(s.words_depth_edge), spot.median_ms,
 		     spot.p99_ms, spot.max_ms, map.median_ms, map.p99_ms, map.max_ms, latency.median_ms, latency.p99_ms, latency.max_ms,
 		     static_cast<unsigned long long>(s.frames_dropped_spotter), static_cast<unsigned long long>(s.words_dropped),

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 namespace wayword::app {
@@ -135,6 +136,41 @@ MapEvaluation evaluateMap(const mapping::TextMapper &mapper, const GroundTruth &
 		const int mapped = e.matches[static_cast<std::size_t>(r.landmark)].truth;
 		if (seen != mapped)
 			++e.wrong_loop_closures;
+	}
+	/* Each reading against the true centre of the sign its landmark is on, by incidence. */
+	constexpr double kEdges[] = {0.0, 45.0, 60.0, 70.0, 90.0};
+	std::vector<std::vector<double>> binned(std::size(kEdges) - 1);
+	for (const mapping::AssociationRecord &r : mapper.associations()) {
+		Eigen::Isometry3d T_true;
+		if (r.landmark < 0 || static_cast<std::size_t>(r.landmark) >= e.matches.size() || !truePose(truth, r.timestamp, T_true))
+			continue;
+		const int sign = e.matches[static_cast<std::size_t>(r.landmark)].truth;
+		if (sign < 0)
+			continue;
+		const hal::LandmarkTruth &t = truth.landmarks[static_cast<std::size_t>(sign)];
+		const Eigen::Vector3d centre(t.position[0], t.position[1], t.position[2]), normal(t.normal[0], t.normal[1], t.normal[2]);
+		const Eigen::Vector3d point = T_true * r.point_camera.cast<double>();
+		const Eigen::Vector3d ray = point - T_true.translation();
+		if (ray.norm() <= 0.0 || normal.norm() <= 0.0)
+			continue;
+		const double incidence = std::acos(std::min(1.0, std::abs(ray.normalized().dot(normal.normalized())))) * 180.0 / M_PI;
+		for (std::size_t b = 0; b + 1 < std::size(kEdges); ++b)
+			if (incidence < kEdges[b + 1] || b + 2 == std::size(kEdges)) {
+				binned[b].push_back((point - centre).norm());
+				break;
+			}
+	}
+	for (std::size_t b = 0; b < binned.size(); ++b) {
+		IncidenceBin bin;
+		bin.from_deg = kEdges[b], bin.to_deg = kEdges[b + 1];
+		std::vector<double> &off = binned[b];
+		bin.readings = static_cast<int>(off.size());
+		if (!off.empty()) {
+			std::sort(off.begin(), off.end());
+			bin.median_error = off[off.size() / 2];
+			bin.p90_error = off[std::min(off.size() - 1, off.size() * 9 / 10)];
+		}
+		e.readings_by_incidence.push_back(bin);
 	}
 	return e;
 }

@@ -45,6 +45,18 @@ struct LandmarkMatch {
 	double error = 0.0;     /* m */
 };
 
+/*
+ * The readings that went into the map (mapped, closing a loop, promoted or gated out),
+ * each placed with the true pose, against the true centre of the sign they read, by the
+ * angle between the camera's ray and the sign's normal: how a reading's error grows as
+ * the wall is seen more obliquely.
+ */
+struct IncidenceBin {
+	double from_deg = 0.0, to_deg = 0.0;
+	int readings = 0;
+	double median_error = 0.0, p90_error = 0.0; /* m */
+};
+
 struct MapEvaluation {
 	std::vector<LandmarkMatch> matches;
 	int signs = 0;            /* true signs whose text is in the lexicon */
@@ -55,6 +67,7 @@ struct MapEvaluation {
 	double max_error = 0.0;
 	int loop_closures = 0;
 	int wrong_loop_closures = 0; /* a closure whose reading was of another sign */
+	std::vector<IncidenceBin> readings_by_incidence; /* 0-45, 45-60, 60-70, 70-90 degrees */
 };
 
 TrajectoryEvaluation evaluateTrajectory(const mapping::TextMapper &mapper, const GroundTruth &truth);
