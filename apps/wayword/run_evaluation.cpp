@@ -137,12 +137,13 @@ MapEvaluation evaluateMap(const mapping::TextMapper &mapper, const GroundTruth &
 		if (seen != mapped)
 			++e.wrong_loop_closures;
 	}
-	/* Each reading against the true centre of the sign its landmark is on, by incidence. */
+	/* Each measurement of a landmark against the true centre of the sign it is on, by incidence (a reading gated out measured no landmark). */
 	constexpr double kEdges[] = {0.0, 45.0, 60.0, 70.0, 90.0};
 	std::vector<std::vector<double>> binned(std::size(kEdges) - 1);
 	for (const mapping::AssociationRecord &r : mapper.associations()) {
 		Eigen::Isometry3d T_true;
-		if (r.landmark < 0 || static_cast<std::size_t>(r.landmark) >= e.matches.size() || !truePose(truth, r.timestamp, T_true))
+		if (r.outcome == mapping::AssociationOutcome::kRejected || r.landmark < 0 || static_cast<std::size_t>(r.landmark) >= e.matches.size() ||
+		    !truePose(truth, r.timestamp, T_true))
 			continue;
 		const int sign = e.matches[static_cast<std::size_t>(r.landmark)].truth;
 		if (sign < 0)

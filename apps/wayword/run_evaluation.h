@@ -46,10 +46,10 @@ struct LandmarkMatch {
 };
 
 /*
- * The readings that went into the map (mapped, closing a loop, promoted or gated out),
- * each placed with the true pose, against the true centre of the sign they read, by the
- * angle between the camera's ray and the sign's normal: how a reading's error grows as
- * the wall is seen more obliquely.
+ * The readings that went into the map as measurements of a landmark (mapped, closing a
+ * loop, or promoting a candidate), each placed with the true pose, against the true
+ * centre of the sign its landmark is on, by the angle between the camera's ray and the
+ * sign's normal: how a reading's error grows as the wall is seen more obliquely.
  */
 struct IncidenceBin {
 	double from_deg = 0.0, to_deg = 0.0;
