@@ -91,10 +91,11 @@ Status walkSession(const hal::ReplayDataset &dataset, const std::vector<hal::Wor
 		const cv::Mat gray = cv::imread(dataset.imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
 #ifdef WAYWORD_HAVE_PIPELINE
 		Wall *wall = walls.at(rgb[i].timestamp);
-		const bool spotted = !gray.empty() && spotter.spot(gray, wall);
+		/* Only the windows: the passes read them with the decoder being trained. */
+		const bool spotted = !gray.empty() && spotter.propose(gray, wall);
 #else
 		Wall *wall = nullptr;
-		const bool spotted = !gray.empty() && spotter.spot(gray);
+		const bool spotted = !gray.empty() && spotter.propose(gray);
 #endif
 		if (!spotted)
 			return makeError(StatusCode::kInvalidArgument, dataset.imagePath(rgb[i]), ": cannot read, or larger than 1280x720");

@@ -72,6 +72,29 @@ TEST(TextSpotter, NoAllocationsPerFrame)
 	EXPECT_EQ(allocations, 0u);
 }
 
+/* propose() gives the windows spot() decodes, and decodes none (a trainer reads them with its own decoder). */
+TEST(TextSpotter, ProposesTheWindowsItWouldDecodeWithoutDecoding)
+{
+	cv::Mat frame(720, 1280, CV_8UC1);
+	cv::RNG rng(5);
+	rng.fill(frame, cv::RNG::NORMAL, 150, 12);
+	cv::putText(frame, "SCORE", cv::Point(300, 300), cv::FONT_HERSHEY_DUPLEX, 2.5, cv::Scalar(30), 5, cv::LINE_AA);
+	textspot::TextSpotter spotter({"FOUR", "SCORE", "AND"});
+	ASSERT_TRUE(spotter.spot(frame));
+	ASSERT_FALSE(spotter.detections().empty());
+	const std::vector<textspot::Proposal> spotted(spotter.windows().begin(), spotter.windows().end());
+	ASSERT_TRUE(spotter.propose(frame));
+	EXPECT_TRUE(spotter.detections().empty());
+	ASSERT_EQ(spotter.windows().size(), spotted.size());
+	for (std::size_t i = 0; i < spotted.size(); ++i) {
+		EXPECT_EQ(spotter.windows()[i].x, spotted[i].x);
+		EXPECT_EQ(spotter.windows()[i].y, spotted[i].y);
+		EXPECT_EQ(spotter.windows()[i].width, spotted[i].width);
+		EXPECT_EQ(spotter.windows()[i].word, spotted[i].word);
+	}
+	EXPECT_FALSE(spotter.propose(cv::Mat()));
+}
+
 TEST(TextSpotter, RefusesFramesItWasNotSizedFor)
 {
 	textspot::TextSpotter spotter({"FOUR"});

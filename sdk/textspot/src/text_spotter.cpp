@@ -96,6 +96,14 @@ bool TextSpotter::spot(const cv::Mat &gray, WallRectifier *rectifier)
 	return ok;
 }
 
+bool TextSpotter::propose(const cv::Mat &gray, WallRectifier *rectifier)
+{
+	rectifier_ = rectifier;
+	const bool ok = propose(gray);
+	rectifier_ = nullptr;
+	return ok;
+}
+
 cv::Mat TextSpotter::cropFor(const cv::Mat &gray, const Proposal &p, WallRectifier *rectifier, bool &rectified)
 {
 	rectified = rectifier && rectifier->rectify(gray, p, rectified_);
@@ -108,6 +116,15 @@ cv::Mat TextSpotter::cropFor(const cv::Mat &gray, const Proposal &p, WallRectifi
 #endif
 
 bool TextSpotter::spot(const cv::Mat &gray)
+{
+	if (!propose(gray))
+		return false;
+	StageTimer::Scope timed(decodeTimer_);
+	decodeWindows(gray);
+	return true;
+}
+
+bool TextSpotter::propose(const cv::Mat &gray)
 {
 	count_ = 0;
 	windowCount_ = 0;
@@ -148,8 +165,6 @@ bool TextSpotter::spot(const cv::Mat &gray)
 				windows_[windowCount_++] = p;
 	}
 #endif
-	StageTimer::Scope timed(decodeTimer_);
-	decodeWindows(gray);
 	return true;
 }
 

@@ -75,8 +75,8 @@ struct SpotterConfig {
  * each stage is kept (median, p99, max).
  *
  * Thread contract: thread-bound (the spotter thread). Ownership: owns its stages;
- * borrows the rectifier for the length of spot(); detections() is valid until the
- * next spot().
+ * borrows the rectifier for the length of spot() or propose(); detections() and
+ * windows() are valid until the next of them.
  */
 class TextSpotter
 {
@@ -85,7 +85,11 @@ public:
 
 	/* An 8-bit grey frame; false when it exceeds the configured size. */
 	bool spot(const cv::Mat &gray);
+	/* Only the word windows of a frame (windows()), none decoded: for a trainer, which decodes them itself. */
+	bool propose(const cv::Mat &gray);
 #ifdef WAYWORD_HAVE_RECTIFIER
+	/* The same, with the rectifier's scene priors for the region proposals. */
+	bool propose(const cv::Mat &gray, WallRectifier *rectifier);
 	/*
 	 * The same, with each word window rectified onto its wall (from the rectifier's
 	 * depth frame) before it is decoded; windows with no wall under them are decoded
