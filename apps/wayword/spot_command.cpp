@@ -67,6 +67,19 @@ bool readMaxModels(const CommandLine &line, const char *command, int &kept)
 	return true;
 }
 
+/* --models FILE into the decoder, saying how many its cap of `kept` a word left out; false, with a message, where the file is refused. */
+bool loadModelsFile(textspot::JunctionDecoder &decoder, const std::string &path, const char *command, int kept)
+{
+	if (const Status loaded = decoder.loadModels(path); !loaded) {
+		std::fprintf(stderr, "wayword %s: %s\n", command, loaded.toString().c_str());
+		return false;
+	}
+	if (const std::uint64_t notKept = decoder.modelsDroppedAtLoad(); notKept > 0)
+		std::fprintf(stderr, "wayword %s: %s: %llu models not kept: their word held %d already (max_models_per_word)\n", command, path.c_str(),
+			     static_cast<unsigned long long>(notKept), kept);
+	return true;
+}
+
 Status learnList(textspot::JunctionDecoder &decoder, const std::string &list)
 {
 	std::ifstream in(list);
@@ -216,16 +229,8 @@ int spotCommand(const std::vector<std::string> &args)
 			return 1;
 		}
 	}
-	if (const auto models = line->value("models")) {
-		Status loaded = spotter.decoder().loadModels(*models);
-		if (!loaded) {
-			std::fprintf(stderr, "wayword spot: %s\n", loaded.toString().c_str());
-			return 1;
-		}
-		if (const std::uint64_t notKept = spotter.decoder().modelsDroppedAtLoad(); notKept > 0)
-			std::fprintf(stderr, "wayword spot: %s: %llu models not kept: their word held %d already (max_models_per_word)\n", models->c_str(),
-				     static_cast<unsigned long long>(notKept), config.decoder.max_models_per_word);
-	}
+	if (const auto models = line->value("models"); models && !loadModelsFile(spotter.decoder(), *models, "spot", config.decoder.max_models_per_word))
+		return 1;
 	const std::optional<std::string> debug = line->value("debug-dir");
 	if (debug)
 		std::filesystem::create_directories(*debug);
@@ -374,16 +379,8 @@ int decodeCommand(const std::vector<std::string> &args)
 			return 1;
 		}
 	}
-	if (const auto models = line->value("models")) {
-		Status loaded = decoder.loadModels(*models);
-		if (!loaded) {
-			std::fprintf(stderr, "wayword decode: %s\n", loaded.toString().c_str());
-			return 1;
-		}
-		if (const std::uint64_t notKept = decoder.modelsDroppedAtLoad(); notKept > 0)
-			std::fprintf(stderr, "wayword decode: %s: %llu models not kept: their word held %d already (max_models_per_word)\n", models->c_str(),
-				     static_cast<unsigned long long>(notKept), decoderConfig.max_models_per_word);
-	}
+	if (const auto models = line->value("models"); models && !loadModelsFile(decoder, *models, "decode", decoderConfig.max_models_per_word))
+		return 1;
 #ifdef WAYWORD_HAVE_TESSERACT
 	std::unique_ptr<textspot::TesseractDecoder> tesseract;
 	if (decoderName == "tesseract") {
