@@ -143,16 +143,7 @@ void forEachCrop(textspot::TextSpotter &spotter, const cv::Mat &gray, const text
 		perCrop(crop, rectified);
 		return;
 	}
-	const textspot::WallSide side = wall->textSide(gray, p);
-	bool any = false;
-	for (int k = 0; k < wall->assumedWalls(); ++k) {
-		cv::Mat assumed;
-		if (wall->assumedWallOnSide(k, side) && wall->rectifyAssumed(gray, p, k, assumed)) {
-			any = true;
-			perCrop(assumed, true);
-		}
-	}
-	if (!any)
+	if (wall->forEachAssumedCrop(gray, p, [&](const cv::Mat &assumed) { perCrop(assumed, true); }) == 0)
 		perCrop(spotter.cropFor(gray, p, nullptr, rectified), false);
 #else
 	(void)spotter, (void)wall;

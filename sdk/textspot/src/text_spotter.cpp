@@ -229,19 +229,16 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 			quadOf(d, box, crop, rectified, quad);
 #ifdef WAYWORD_HAVE_RECTIFIER
 		/* No wall under the window in the depth frame: the walls assumed instead, the best read kept. */
-		if (!rectified && rectifier_ && rectifier_->assumedWalls() > 0) {
-			const WallSide side = rectifier_->textSide(gray, p);
-			for (int k = 0; k < rectifier_->assumedWalls(); ++k) {
-				cv::Mat assumed;
-				if (!rectifier_->assumedWallOnSide(k, side) || !rectifier_->rectifyAssumed(gray, p, k, assumed) || (config_.skip_without_text_line && rectifier_->lastWithoutLine()))
-					continue;
+		if (!rectified && rectifier_ && rectifier_->assumedWalls() > 0)
+			rectifier_->forEachAssumedCrop(gray, p, [&](const cv::Mat &assumed) {
+				if (config_.skip_without_text_line && rectifier_->lastWithoutLine())
+					return;
 				const Decoded a = decodeCrop(assumed, true);
 				if (a.word < 0 || (d.word >= 0 && a.score <= d.score))
-					continue;
+					return;
 				d = a;
 				quadOf(d, box, assumed, true, quad);
-			}
-		}
+			});
 #endif
 		if (d.word < 0)
 			continue;

@@ -172,6 +172,26 @@ public:
 	WallSide textSide(const cv::Mat &gray, const Proposal &window);
 	/* Whether assumed wall k is to be tried for a window whose text shows `side`; counts the walls passed over. */
 	bool assumedWallOnSide(int k, WallSide side);
+	/*
+	 * perCrop(crop) for the window's frontal crop on each assumed wall on the side its
+	 * text shows (textSide, assumedWallOnSide) that it fits on (rectifyAssumed), as the
+	 * spotter and the trainer read a window the depth frame shows no wall under. Each
+	 * crop is valid until the next; returns how many there were.
+	 */
+	template <typename PerCrop>
+	int forEachAssumedCrop(const cv::Mat &gray, const Proposal &window, PerCrop perCrop)
+	{
+		const WallSide side = textSide(gray, window);
+		int crops = 0;
+		for (int k = 0; k < assumedWalls(); ++k) {
+			cv::Mat crop;
+			if (assumedWallOnSide(k, side) && rectifyAssumed(gray, window, k, crop)) {
+				++crops;
+				perCrop(crop);
+			}
+		}
+		return crops;
+	}
 
 	/* A point of the last frontal crop (pixels) in the image it came from. */
 	void toImage(float x, float y, float &u, float &v) const;
