@@ -356,8 +356,8 @@ int runCommand(const std::vector<std::string> &args)
 			     me.mapped_signs, me.duplicates, me.spurious, me.median_error, me.wrong_loop_closures);
 	for (std::size_t b = 0; !truth.empty() && b < me.readings_by_incidence.size(); ++b) {
 		const IncidenceBin &bin = me.readings_by_incidence[b];
-		std::fprintf(stats, "%s{\"from_deg\": %.0f, \"to_deg\": %.0f, \"readings\": %d, \"median_m\": %.4f, \"p90_m\": %.4f}", b ? ", " : "", bin.from_deg,
-			     bin.to_deg, bin.readings, bin.median_error, bin.p90_error);
+		std::fprintf(stats, "%s{\"from_deg\": %.0f, \"to_deg\": %.0f, \"readings\": %d, \"median_m\": %.4f, \"p90_m\": %.4f, \"median_mahalanobis\": %.2f, \"p90_mahalanobis\": %.2f}",
+			     b ? ", " : "", bin.from_deg, bin.to_deg, bin.readings, bin.median_error, bin.p90_error, bin.median_mahalanobis, bin.p90_mahalanobis);
 	}
 	if (!truth.empty())
 		std::fprintf(stats, "]},\n");
@@ -438,8 +438,8 @@ int runCommand(const std::vector<std::string> &args)
 	std::string incidenceLines;
 	for (const IncidenceBin &bin : me.readings_by_incidence) {
 		char text[160];
-		std::snprintf(text, sizeof text, "    %2.0f-%2.0f degrees       %5d readings, %.3f / %.3f\n", bin.from_deg, bin.to_deg, bin.readings, bin.median_error,
-			      bin.p90_error);
+		std::snprintf(text, sizeof text, "    %2.0f-%2.0f degrees       %5d readings, %.3f / %.3f, whitened %.2f / %.2f\n", bin.from_deg, bin.to_deg,
+			      bin.readings, bin.median_error, bin.p90_error, bin.median_mahalanobis, bin.p90_mahalanobis);
 		incidenceLines += text;
 	}
 	std::fprintf(report,
@@ -454,7 +454,7 @@ int runCommand(const std::vector<std::string> &args)
 		     "  landmark error         median %.3f m, max %.3f m\n"
 		     "  loop closures          %d (wrong: %d), associations rejected by the gate: %llu\n"
 		     "  candidates             %llu started, %llu mapped, %llu expired unconfirmed, %llu misreadings of a mapped sign\n"
-		     "  readings' error by the wall's incidence (the true pose; median / 90th percentile, m)\n%s\n"
+		     "  readings' error by the wall's incidence (the true pose; median / 90th percentile, m; whitened by each reading's covariance, 1.54 / 2.50 if it is right)\n%s\n"
 		     "Spotter\n  words accepted         %llu in %llu frames; %llu without depth, %llu on depth edges\n\n"
 		     "Timing (ms: median / p99 / max)\n"
 		     "  spot a frame           %.2f / %.2f / %.2f\n"

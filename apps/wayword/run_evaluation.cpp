@@ -139,7 +139,7 @@ MapEvaluation evaluateMap(const mapping::TextMapper &mapper, const GroundTruth &
 	}
 	/* Each measurement of a landmark against the true centre of the sign it is on, by incidence (a reading gated out measured no landmark). */
 	constexpr double kEdges[] = {0.0, 45.0, 60.0, 70.0, 90.0};
-	std::vector<std::vector<double>> binned(std::size(kEdges) - 1);
+	std::vector<std::vector<double>> binned(std::size(kEdges) - 1), whitened(std::size(kEdges) - 1);
 	for (const mapping::AssociationRecord &r : mapper.associations()) {
 		Eigen::Isometry3d T_true;
 		if (r.outcome == mapping::AssociationOutcome::kRejected || r.landmark < 0 || static_cast<std::size_t>(r.landmark) >= e.matches.size() ||
@@ -158,6 +158,10 @@ MapEvaluation evaluateMap(const mapping::TextMapper &mapper, const GroundTruth &
 		for (std::size_t b = 0; b + 1 < std::size(kEdges); ++b)
 			if (incidence < kEdges[b + 1] || b + 2 == std::size(kEdges)) {
 				binned[b].push_back((point - centre).norm());
+				const Eigen::Vector3d error = r.point_camera.cast<double>() - T_true.inverse() * centre;
+				const Eigen::LDLT<Eigen::Matrix3d> covariance(r.covariance_camera.cast<double>());
+				if (covariance.info() == Eigen::Success && covariance.isPositive())
+					whitened[b].push_back(std::sqrt(std::max(0.0, error.dot(covariance.solve(error)))));
 				break;
 			}
 	}
@@ -170,6 +174,12 @@ MapEvaluation evaluateMap(const mapping::TextMapper &mapper, const GroundTruth &
 			std::sort(off.begin(), off.end());
 			bin.median_error = off[off.size() / 2];
 			bin.p90_error = off[std::min(off.size() - 1, off.size() * 9 / 10)];
+		}
+		std::vector<double> &distances = whitened[b];
+		if (!distances.empty()) {
+			std::sort(distances.begin(), distances.end());
+			bin.median_mahalanobis = distances[distances.size() / 2];
+			bin.p90_mahalanobis = distances[std::min(distances.size() - 1, distances.size() * 9 / 10)];
 		}
 		e.readings_by_incidence.push_back(bin);
 	}

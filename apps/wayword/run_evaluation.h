@@ -50,11 +50,15 @@ struct LandmarkMatch {
  * loop, or promoting a candidate), each placed with the true pose, against the true
  * centre of the sign its landmark is on, by the angle between the camera's ray and the
  * sign's normal: how a reading's error grows as the wall is seen more obliquely.
+ * Each error is also whitened by the covariance the reading came with (the Mahalanobis
+ * distance): were that covariance right, the distances would follow a chi distribution
+ * of 3 degrees of freedom, median 1.54 and 90th percentile 2.50, in every bin.
  */
 struct IncidenceBin {
 	double from_deg = 0.0, to_deg = 0.0;
 	int readings = 0;
 	double median_error = 0.0, p90_error = 0.0; /* m */
+	double median_mahalanobis = 0.0, p90_mahalanobis = 0.0;
 };
 
 struct MapEvaluation {

@@ -214,6 +214,7 @@ Status TextMapper::observe(const WordObservation &observation)
 	measurement.keyframe = frame.keyframe;
 	measurement.timestamp = observation.timestamp;
 	measurement.point_camera = observation.point_camera.cast<float>();
+	measurement.covariance_camera = observation.covariance.cast<float>();
 	const Eigen::Matrix3d R = frame.T_keyframe_frame.rotation();
 	measurement.point_keyframe = frame.T_keyframe_frame * observation.point_camera;
 	measurement.covariance = R * observation.covariance * R.transpose() +
@@ -405,6 +406,7 @@ void TextMapper::log(const Measurement &measurement, int landmark, AssociationOu
 	record.outcome = outcome;
 	record.mahalanobis2 = static_cast<float>(mahalanobis2);
 	record.point_camera = measurement.point_camera;
+	record.covariance_camera = measurement.covariance_camera;
 	if (!log_.push_back(record))
 		++stats_.log_over_capacity;
 }

@@ -100,6 +100,7 @@ struct AssociationRecord {
 	AssociationOutcome outcome = AssociationOutcome::kMapped;
 	float mahalanobis2 = 0.0f;
 	Eigen::Vector3f point_camera = Eigen::Vector3f::Zero();
+	Eigen::Matrix3f covariance_camera = Eigen::Matrix3f::Zero(); /* the reading's own, as the spotter gave it (m^2) */
 };
 
 struct MapperStats {
@@ -193,6 +194,7 @@ private:
 		Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
 		Timestamp timestamp = 0;
 		Eigen::Vector3f point_camera = Eigen::Vector3f::Zero();
+		Eigen::Matrix3f covariance_camera = Eigen::Matrix3f::Zero();
 	};
 	static constexpr int kMaxPending = 8;
 	struct Candidate {
