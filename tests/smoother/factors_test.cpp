@@ -52,12 +52,13 @@ Factor makeFactor(FactorKind kind, std::mt19937 &rng, VariableType priorType = V
 	f.prior_type = priorType;
 	f.variables = {0, 1, 2};
 	f.sqrt_information = Eigen::Matrix<double, 6, 6>::Identity();
+	f.drift_distance = 0.8;
 	/* A measurement of the right type, not exactly consistent with the values. */
 	if (kind == FactorKind::kPrior)
 		f.z = randomValue(priorType, rng);
 	else if (kind == FactorKind::kBetweenPose2)
 		f.z = randomValue(VariableType::kPose2, rng);
-	else if (kind == FactorKind::kBetweenPose3)
+	else if (kind == FactorKind::kBetweenPose3 || kind == FactorKind::kDriftingBetweenPose3)
 		f.z = randomValue(VariableType::kPose3, rng);
 	else if (kind == FactorKind::kWallLine2)
 		f.z = line2Value(0.2, 3.0);
@@ -105,7 +106,8 @@ INSTANTIATE_TEST_SUITE_P(
 			  Case{FactorKind::kBetweenPose2, {}}, Case{FactorKind::kBetweenPose3, {}},
 			  Case{FactorKind::kPointInPose2, {}}, Case{FactorKind::kPointInPose3, {}},
 			  Case{FactorKind::kRangeBearing2, {}}, Case{FactorKind::kRangeBearing3, {}},
-			  Case{FactorKind::kCameraPoint3, {}}, Case{FactorKind::kWallLine2, {}}),
+			  Case{FactorKind::kCameraPoint3, {}}, Case{FactorKind::kWallLine2, {}},
+			  Case{FactorKind::kDriftingBetweenPose3, {}}, Case{FactorKind::kBetweenPoint3, {}}),
 	[](const ::testing::TestParamInfo<Case> &test) {
 		std::string name = factorKindName(test.param.kind);
 		if (test.param.kind == FactorKind::kPrior)
@@ -209,6 +211,43 @@ TEST(Factors, ValidationNamesWhatIsWrong)
 	kernel.kernel = RobustKernel::kHuber;
 	kernel.kernel_width = -1.0;
 	EXPECT_FALSE(validateFactor(kernel));
+
+	const Value identity = pose3Value(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+	Factor walked = driftingBetweenFactor(0, 1, 2, identity, 1.0, Eigen::Matrix<double, 6, 6>::Identity());
+	EXPECT_TRUE(validateFactor(walked));
+	walked.drift_distance = -0.5;
+	EXPECT_NE(validateFactor(walked).message().find("distance walked"), std::string::npos);
+	walked.drift_distance = std::nan("");
+	EXPECT_FALSE(validateFactor(walked));
+	walked.drift_distance = 1.0;
+	walked.variables[2] = -1;
+	EXPECT_FALSE(validateFactor(walked));
+}
+
+TEST(Factors, DriftingBetweenSeesTheDriftGatheredOnTheStep)
+{
+	/* Two poses 2 m apart; an odometry drifting 1 cm east and 2 cm south per metre walked. */
+	const Value a = pose3Value({1, 2, 0}, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ())));
+	const Value b = pose3Value({1, 4, 0}, Eigen::Quaterniond(Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitZ())));
+	const Value rate = point3Value({0.01, -0.02, 0.0});
+	const double walked = 2.0;
+	const Eigen::Quaterniond qa = rotationOf(a);
+	const Eigen::Vector3d seen = translationOf(b) + walked * rate.head<3>();
+	const Value z = pose3Value(qa.conjugate() * (seen - translationOf(a)), qa.conjugate() * rotationOf(b));
+	ResidualVector r;
+	const Factor drifting = driftingBetweenFactor(0, 1, 2, z, walked, Eigen::Matrix<double, 6, 6>::Identity());
+	evaluateFactor(drifting, {&a, &b, &rate}, r, nullptr);
+	EXPECT_LT(r.norm(), 1e-12);
+	/* Without the rate the same measurement is off by the 4.5 cm gathered. */
+	const Factor plain = betweenFactor(FactorKind::kBetweenPose3, 0, 1, z, Eigen::Matrix<double, 6, 6>::Identity());
+	evaluateFactor(plain, {&a, &b, nullptr}, r, nullptr);
+	EXPECT_NEAR(r.head<3>().norm(), walked * rate.head<3>().norm(), 1e-9);
+
+	/* A random walk of the rate: b - a. */
+	const Value next = point3Value({0.012, -0.019, 0.0});
+	const Factor walk = betweenFactor(FactorKind::kBetweenPoint3, 0, 1, point3Value({0.002, 0.001, 0.0}), Eigen::Matrix<double, 6, 6>::Identity());
+	evaluateFactor(walk, {&rate, &next, nullptr}, r, nullptr);
+	EXPECT_LT(r.head<3>().norm(), 1e-12);
 }
 
 TEST(Factors, NoiseFromCovarianceAndInformation)

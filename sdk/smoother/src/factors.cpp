@@ -20,6 +20,8 @@ const char *factorKindName(FactorKind kind)
 	case FactorKind::kRangeBearing3: return "range-bearing 3D";
 	case FactorKind::kCameraPoint3: return "camera point";
 	case FactorKind::kWallLine2: return "wall line";
+	case FactorKind::kDriftingBetweenPose3: return "drifting between Pose3";
+	case FactorKind::kBetweenPoint3: return "between Point3";
 	}
 	return "?";
 }
@@ -28,7 +30,8 @@ int factorArity(FactorKind kind)
 {
 	switch (kind) {
 	case FactorKind::kPrior: return 1;
-	case FactorKind::kCameraPoint3: return 3;
+	case FactorKind::kCameraPoint3:
+	case FactorKind::kDriftingBetweenPose3: return 3;
 	default: return 2;
 	}
 }
@@ -45,6 +48,8 @@ int residualDim(const Factor &factor)
 	case FactorKind::kRangeBearing3: return 3;
 	case FactorKind::kCameraPoint3: return 3;
 	case FactorKind::kWallLine2: return 2;
+	case FactorKind::kDriftingBetweenPose3: return 6;
+	case FactorKind::kBetweenPoint3: return 3;
 	}
 	return 0;
 }
@@ -61,6 +66,8 @@ VariableType requiredType(const Factor &factor, int slot)
 	case FactorKind::kRangeBearing3: return slot == 0 ? VariableType::kPose3 : VariableType::kPoint3;
 	case FactorKind::kCameraPoint3: return slot == 2 ? VariableType::kPoint3 : VariableType::kPose3;
 	case FactorKind::kWallLine2: return slot == 0 ? VariableType::kPose2 : VariableType::kLine2;
+	case FactorKind::kDriftingBetweenPose3: return slot == 2 ? VariableType::kPoint3 : VariableType::kPose3;
+	case FactorKind::kBetweenPoint3: return VariableType::kPoint3;
 	}
 	return VariableType::kPose2;
 }
@@ -195,6 +202,15 @@ Factor wallLineFactor(int pose, int line, double phi, double rho, const Eigen::M
 	return f;
 }
 
+Factor driftingBetweenFactor(int a, int b, int drift_rate, const Value &z, double distance,
+			     const Eigen::Matrix<double, 6, 6> &sqrt_information)
+{
+	Factor f = betweenFactor(FactorKind::kDriftingBetweenPose3, a, b, z, sqrt_information);
+	f.variables[2] = drift_rate;
+	f.drift_distance = distance;
+	return f;
+}
+
 Status validateFactor(const Factor &factor)
 {
 	const int arity = factorArity(factor.kind);
@@ -204,7 +220,10 @@ Status validateFactor(const Factor &factor)
 					 " is not set");
 	if (!factor.z.allFinite())
 		return makeError(StatusCode::kInvalidArgument, factorKindName(factor.kind), " factor: non-finite measurement");
-	const bool poseValued = factor.kind == FactorKind::kBetweenPose3 ||
+	if (factor.kind == FactorKind::kDriftingBetweenPose3 && !(factor.drift_distance >= 0.0 && std::isfinite(factor.drift_distance)))
+		return makeError(StatusCode::kInvalidArgument, factorKindName(factor.kind), " factor: the distance walked (", factor.drift_distance,
+				 " m) must be finite and not negative");
+	const bool poseValued = factor.kind == FactorKind::kBetweenPose3 || factor.kind == FactorKind::kDriftingBetweenPose3 ||
 				(factor.kind == FactorKind::kPrior && factor.prior_type == VariableType::kPose3);
 	if (poseValued && std::abs(factor.z.tail<4>().norm() - 1.0) > 1e-6)
 		return makeError(StatusCode::kInvalidArgument, factorKindName(factor.kind),
@@ -277,11 +296,15 @@ void evaluateFactor(const Factor &factor, const std::array<const Value *, 3> &va
 		}
 		return;
 	}
-	case FactorKind::kBetweenPose3: {
+	case FactorKind::kBetweenPose3:
+	case FactorKind::kDriftingBetweenPose3: {
 		const Value &b = *values[1];
+		const bool drifting = factor.kind == FactorKind::kDriftingBetweenPose3;
 		const Eigen::Quaterniond qi = rotationOf(a), qj = rotationOf(b), qz = rotationOf(factor.z);
 		const Eigen::Matrix3d Rzt = qz.conjugate().toRotationMatrix();
-		const Eigen::Vector3d D = qi.conjugate() * (translationOf(b) - translationOf(a));
+		/* The odometry saw b where it lies plus the drift it gathered on the way. */
+		const Eigen::Vector3d drift = drifting ? Eigen::Vector3d(factor.drift_distance * values[2]->head<3>()) : Eigen::Vector3d::Zero();
+		const Eigen::Vector3d D = qi.conjugate() * (translationOf(b) + drift - translationOf(a));
 		Eigen::Quaterniond e = qz.conjugate() * qi.conjugate() * qj;
 		r.head<3>() = Rzt * (D - translationOf(factor.z));
 		r.segment<3>(3) = rotationError(e);
@@ -291,6 +314,16 @@ void evaluateFactor(const Factor &factor, const std::array<const Value *, 3> &va
 			(*J)[0].block<3, 3>(3, 3) = -leftRotationJacobian(e) * Rzt;
 			(*J)[1].topLeftCorner<3, 3>() = Rzt * (qi.conjugate() * qj).toRotationMatrix();
 			(*J)[1].block<3, 3>(3, 3) = rightRotationJacobian(e);
+			if (drifting)
+				(*J)[2].topLeftCorner<3, 3>() = factor.drift_distance * Rzt * qi.conjugate().toRotationMatrix();
+		}
+		return;
+	}
+	case FactorKind::kBetweenPoint3: {
+		r.head<3>() = values[1]->head<3>() - a.head<3>() - factor.z.head<3>();
+		if (J) {
+			(*J)[0].topLeftCorner<3, 3>() = -Eigen::Matrix3d::Identity();
+			(*J)[1].topLeftCorner<3, 3>().setIdentity();
 		}
 		return;
 	}

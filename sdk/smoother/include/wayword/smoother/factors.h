@@ -27,6 +27,14 @@ enum class FactorKind : std::uint8_t {
 	kCameraPoint3,   /* a = body Pose3, b = extrinsic Pose3 (camera in body), c = Point3;
 			    z = the point in the camera frame (a depth-measured sign centre) */
 	kWallLine2,      /* a = Pose2, b = Line2; z = (phi, rho) of the wall in the pose frame */
+	/*
+	 * a, b = Pose3, c = Point3: the odometry's drift rate (world frame, metres of error
+	 * per metre walked). z = pose b in pose a as a drifting odometry measured it: its
+	 * translation carries the rate times drift_distance, the metres walked over the
+	 * step. The residual is kBetweenPose3's with b moved by that drift.
+	 */
+	kDriftingBetweenPose3,
+	kBetweenPoint3,  /* z = (x, y, z) of point b minus point a (a random walk of a rate) */
 };
 
 enum class RobustKernel : std::uint8_t { kNone, kHuber, kCauchy };
@@ -42,6 +50,8 @@ struct Factor {
 	double kernel_width = 1.345; /* in whitened units (sigmas) */
 	/* For kPrior only: the type of its variable, which fixes the residual. */
 	VariableType prior_type = VariableType::kPose2;
+	/* For kDriftingBetweenPose3 only: metres walked over the step (scales the drift rate). */
+	double drift_distance = 0.0;
 };
 
 /* Number of variables and residual dimension of a factor. */
@@ -67,6 +77,8 @@ Factor pointFactor(FactorKind kind, int pose, int point, const Value &z, const E
 Factor cameraPointFactor(int body, int extrinsic, int point, const Eigen::Vector3d &in_camera,
 			 const Eigen::Matrix<double, 6, 6> &sqrt_information);
 Factor wallLineFactor(int pose, int line, double phi, double rho, const Eigen::Matrix<double, 6, 6> &sqrt_information);
+Factor driftingBetweenFactor(int a, int b, int drift_rate, const Value &z, double distance,
+			     const Eigen::Matrix<double, 6, 6> &sqrt_information);
 
 /* Checks what a factor carries: finite numbers, positive-definite noise, kernel width. */
 Status validateFactor(const Factor &factor);
