@@ -83,20 +83,23 @@ void showProgress(void *context, double streamSeconds, std::uint64_t frames, std
 		     static_cast<unsigned long long>(frames), static_cast<unsigned long long>(detections));
 }
 
-/* The 3-sigma bound of the VIO alone: its noise model composed along the keyframes. */
+/* The 3-sigma bound of the VIO alone: its noise model composed along the keyframes, and the drift its rate gathers. */
 std::vector<double> vioSigmaBounds(const mapping::TextMapper &mapper)
 {
 	std::vector<double> bounds;
 	smoother::OdometryComposer composer(smoother::VariableType::kPose3);
 	const auto keyframes = mapper.keyframes();
+	double walked = 0.0;
 	for (std::size_t k = 0; k < keyframes.size(); ++k) {
 		if (k > 0) {
 			const Eigen::Isometry3d relative = keyframes[k - 1].vio.inverse() * keyframes[k].vio;
 			const Eigen::Quaterniond q(relative.rotation());
 			(void)composer.add(smoother::pose3Value(relative.translation(), q),
 					   mapping::vioRelativeCovariance(keyframes[k - 1].vio, keyframes[k].vio, mapper.config().vio, false));
+			walked += relative.translation().norm();
 		}
-		bounds.push_back(k == 0 ? 0.0 : 3.0 * std::sqrt(composer.covariance().topLeftCorner<3, 3>().trace()));
+		const double drift = 2.0 * mapping::vioDriftVariance(mapper.config().vio, walked); /* two horizontal axes */
+		bounds.push_back(k == 0 ? 0.0 : 3.0 * std::sqrt(composer.covariance().topLeftCorner<3, 3>().trace() + drift));
 	}
 	return bounds;
 }

@@ -71,8 +71,10 @@ public:
 		const Eigen::Matrix3d yaw = Eigen::AngleAxisd(0.0008 * 0.2, Eigen::Vector3d(0, -1, 0)).toRotationMatrix(); /* camera -y is up */
 		step.linear() = yaw * step.linear();
 		vio_ = vio_ * step;
+		vio_.translation() += 0.2 * drift_rate_; /* a velocity bias: metres of error per metre walked */
 		return vio_;
 	}
+	void setDriftRate(const Eigen::Vector3d &rate) { drift_rate_ = rate; }
 	/* Readings of every sign in view: point in the camera frame with 2 cm noise. */
 	std::vector<WordObservation> observe(int k, Timestamp t)
 	{
@@ -100,6 +102,7 @@ private:
 	std::mt19937 rng_;
 	std::vector<Sign> signs_;
 	Eigen::Isometry3d vio_ = Eigen::Isometry3d::Identity();
+	Eigen::Vector3d drift_rate_ = Eigen::Vector3d::Zero();
 };
 
 Timestamp timeOf(int k) { return 1'000 * kNanosecondsPerSecond + k * kFrame; }
@@ -168,6 +171,48 @@ TEST(TextMapper, ClosesLoopsAndKeepsRepeatedWordsApart)
 	ASSERT_TRUE(mapper.landmarkCovariance(0, covariance));
 	EXPECT_GT(covariance.trace(), 0.0);
 	EXPECT_LT(covariance.trace(), 0.1);
+}
+
+/*
+ * A VIO whose position drifts by a velocity bias (here 2 cm east, 1 cm north per metre
+ * walked, with the yaw error): steps trusted as independent must be loose enough to
+ * hold the drift over a lap, and then let each reading's noise bend the path. With the
+ * drift rate a state, the steps are tight and the rate is learned from the signs.
+ */
+TEST(TextMapper, LearnsTheVioDriftRateFromTheSigns)
+{
+	const int steps = 3 * 200;
+	auto run = [&](bool modelDrift, Eigen::Vector3d &rate) {
+		LoopWalk walk(13);
+		walk.setDriftRate({0.02, 0.01, 0.0});
+		MapperConfig config = smallConfig();
+		if (modelDrift) {
+			config.vio.drift_rate_sigma = 0.03;
+			config.vio.horizontal_sigma_per_sqrt_m = 0.005;
+		} else {
+			config.vio.drift_rate_sigma = 0.0;
+			config.vio.horizontal_sigma_per_sqrt_m = 0.06;
+		}
+		TextMapper mapper(config);
+		for (int k = 0; k < steps; ++k) {
+			EXPECT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+			EXPECT_TRUE(mapper.addObservations(walk.observe(k, timeOf(k))));
+			EXPECT_TRUE(mapper.update());
+		}
+		EXPECT_TRUE(mapper.finish());
+		EXPECT_GT(mapper.stats().loop_closures, 4u);
+		rate = mapper.vioDriftRate();
+		double squared = 0;
+		for (int k = 0; k < steps; ++k)
+			squared += (mapper.framePose(k).translation() - walk.truth(k).translation()).squaredNorm();
+		return std::sqrt(squared / steps);
+	};
+	Eigen::Vector3d withRate, withoutRate;
+	const double modelled = run(true, withRate), steps_alone = run(false, withoutRate);
+	EXPECT_EQ(withoutRate, Eigen::Vector3d::Zero()) << "no drift state without drift_rate_sigma";
+	EXPECT_NEAR(withRate.x(), 0.02, 0.006) << withRate.transpose();
+	EXPECT_NEAR(withRate.y(), 0.01, 0.006) << withRate.transpose();
+	EXPECT_LT(modelled, 0.7 * steps_alone) << "RMS error " << modelled << " m with the drift rate a state, " << steps_alone << " m without";
 }
 
 TEST(TextMapper, WrongPlaceIsRejectedNotMerged)

@@ -53,6 +53,7 @@ Factor makeFactor(FactorKind kind, std::mt19937 &rng, VariableType priorType = V
 	f.variables = {0, 1, 2};
 	f.sqrt_information = Eigen::Matrix<double, 6, 6>::Identity();
 	f.drift_distance = 0.8;
+	f.decay = 0.9;
 	/* A measurement of the right type, not exactly consistent with the values. */
 	if (kind == FactorKind::kPrior)
 		f.z = randomValue(priorType, rng);
@@ -243,11 +244,17 @@ TEST(Factors, DriftingBetweenSeesTheDriftGatheredOnTheStep)
 	evaluateFactor(plain, {&a, &b, nullptr}, r, nullptr);
 	EXPECT_NEAR(r.head<3>().norm(), walked * rate.head<3>().norm(), 1e-9);
 
-	/* A random walk of the rate: b - a. */
-	const Value next = point3Value({0.012, -0.019, 0.0});
-	const Factor walk = betweenFactor(FactorKind::kBetweenPoint3, 0, 1, point3Value({0.002, 0.001, 0.0}), Eigen::Matrix<double, 6, 6>::Identity());
+	/* The rate walks and reverts: b - decay * a. */
+	const Value next = point3Value({0.010, -0.019, 0.0});
+	Factor walk = betweenFactor(FactorKind::kBetweenPoint3, 0, 1, point3Value({0.002, -0.003, 0.0}), Eigen::Matrix<double, 6, 6>::Identity());
+	walk.decay = 0.8;
 	evaluateFactor(walk, {&rate, &next, nullptr}, r, nullptr);
 	EXPECT_LT(r.head<3>().norm(), 1e-12);
+	EXPECT_TRUE(validateFactor(walk));
+	walk.decay = 0.0;
+	EXPECT_NE(validateFactor(walk).message().find("decay"), std::string::npos);
+	walk.decay = 1.5;
+	EXPECT_FALSE(validateFactor(walk));
 }
 
 TEST(Factors, NoiseFromCovarianceAndInformation)

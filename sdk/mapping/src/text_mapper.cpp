@@ -30,7 +30,8 @@ Eigen::Isometry3d poseOf(const smoother::Value &value)
 smoother::SmootherCapacities capacitiesFor(const MapperConfig &config)
 {
 	smoother::SmootherCapacities capacities;
-	capacities.variables = config.max_keyframes + config.max_landmarks;
+	const bool drift = config.vio.drift_rate_sigma > 0.0;
+	capacities.variables = (drift ? 2 : 1) * config.max_keyframes + config.max_landmarks;
 	capacities.factors = config.max_factors;
 	capacities.nonzeros = config.smoother_nonzeros;
 	return capacities;
@@ -100,13 +101,28 @@ Status TextMapper::addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio, b
 				smoother::sqrtInformationFromSigmas({1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-4})));
 			if (!prior)
 				return prior.status();
+			if (config_.vio.drift_rate_sigma > 0.0) {
+				Expected<int> drift = smoother_->addVariable(smoother::VariableType::kPoint3, smoother::point3Value(Eigen::Vector3d::Zero()));
+				if (!drift)
+					return drift.status();
+				record.drift_variable = *drift;
+				const double h = config_.vio.drift_rate_sigma;
+				const Expected<int> ratePrior = smoother_->addFactor(
+					smoother::priorFactor(record.drift_variable, smoother::VariableType::kPoint3, smoother::point3Value(Eigen::Vector3d::Zero()),
+							      smoother::sqrtInformationFromSigmas({h, h, config_.vio.drift_rate_vertical_sigma})));
+				if (!ratePrior)
+					return ratePrior.status();
+			}
 		} else {
 			const KeyframeRecord &last = keyframes_.back();
 			const Eigen::Isometry3d relative = last.vio.inverse() * vio;
 			if (jump)
 				++stats_.vio_jumps;
-			/* Start from the corrected previous keyframe, so corrections carry forward. */
-			const Eigen::Isometry3d initial = poseOf(smoother_->value(last.variable)) * relative;
+			const double walked = relative.translation().norm();
+			/* Start from the corrected previous keyframe, less the drift estimated meanwhile, so corrections carry forward. */
+			Eigen::Isometry3d initial = poseOf(smoother_->value(last.variable)) * relative;
+			if (last.drift_variable >= 0 && !jump)
+				initial.translation() -= walked * smoother_->value(last.drift_variable).head<3>();
 			Expected<int> variable = smoother_->addVariable(smoother::VariableType::kPose3, poseValue(initial));
 			if (!variable)
 				return variable.status();
@@ -115,10 +131,32 @@ Status TextMapper::addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio, b
 				smoother::sqrtInformationFromCovariance(vioRelativeCovariance(last.vio, vio, config_.vio, jump));
 			if (!information)
 				return information.status();
-			const Expected<int> between = smoother_->addFactor(
-				smoother::betweenFactor(smoother::FactorKind::kBetweenPose3, last.variable, record.variable, poseValue(relative), *information));
+			/* A jump is trusted to jump_sigma whatever the drift: it is not a step walked. */
+			const smoother::Factor step =
+				last.drift_variable >= 0 && !jump
+					? smoother::driftingBetweenFactor(last.variable, record.variable, last.drift_variable, poseValue(relative), walked, *information)
+					: smoother::betweenFactor(smoother::FactorKind::kBetweenPose3, last.variable, record.variable, poseValue(relative), *information);
+			const Expected<int> between = smoother_->addFactor(step);
 			if (!between)
 				return between.status();
+			if (last.drift_variable >= 0) {
+				/* The rate keeps most of itself over a step and takes the rest anew (Gauss-Markov over the distance walked). */
+				const double keep = std::exp(-walked / config_.vio.drift_rate_correlation_m);
+				const double renewed = std::sqrt(std::max(1.0 - keep * keep, 1e-12));
+				Expected<int> drift =
+					smoother_->addVariable(smoother::VariableType::kPoint3, smoother::point3Value(keep * smoother_->value(last.drift_variable).head<3>()));
+				if (!drift)
+					return drift.status();
+				record.drift_variable = *drift;
+				smoother::Factor walk = smoother::betweenFactor(
+					smoother::FactorKind::kBetweenPoint3, last.drift_variable, record.drift_variable, smoother::point3Value(Eigen::Vector3d::Zero()),
+					smoother::sqrtInformationFromSigmas({renewed * config_.vio.drift_rate_sigma, renewed * config_.vio.drift_rate_sigma,
+									     renewed * config_.vio.drift_rate_vertical_sigma}));
+				walk.decay = keep;
+				const Expected<int> walked_on = smoother_->addFactor(walk);
+				if (!walked_on)
+					return walked_on.status();
+			}
 		}
 		(void)keyframes_.push_back(record);
 		++stats_.keyframes;
@@ -455,6 +493,13 @@ Status TextMapper::finish()
 Eigen::Isometry3d TextMapper::keyframePose(int keyframe) const
 {
 	return poseOf(smoother_->value(keyframes_[static_cast<std::size_t>(keyframe)].variable));
+}
+
+Eigen::Vector3d TextMapper::vioDriftRate() const
+{
+	if (keyframes_.empty() || keyframes_.back().drift_variable < 0)
+		return Eigen::Vector3d::Zero();
+	return smoother_->value(keyframes_.back().drift_variable).head<3>();
 }
 
 Eigen::Isometry3d TextMapper::framePose(int frame) const

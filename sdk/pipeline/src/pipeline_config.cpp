@@ -102,6 +102,9 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"vio", "max_step", &v.max_step, 0, kInf, "m between frames beyond which the VIO jumped"},
 		{"vio", "max_gap", &v.max_gap, 0, kInf, "s between frames beyond which the VIO had a gap"},
 		{"vio", "jump_sigma", &v.jump_sigma, 1e-6, kInf, "m and rad: how far a jump is trusted"},
+		{"vio", "drift_rate_sigma", &v.drift_rate_sigma, 0, 1, "m per m walked: the drift rate's spread, each horizontal axis; the rate is then a state of the smoother (0: steps alone)"},
+		{"vio", "drift_rate_vertical_sigma", &v.drift_rate_vertical_sigma, 1e-9, 1, "m per m walked: the drift rate's spread, vertical"},
+		{"vio", "drift_rate_correlation_m", &v.drift_rate_correlation_m, 1e-3, kInf, "m walked over which the drift rate decorrelates"},
 	};
 }
 

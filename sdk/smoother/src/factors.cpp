@@ -223,6 +223,8 @@ Status validateFactor(const Factor &factor)
 	if (factor.kind == FactorKind::kDriftingBetweenPose3 && !(factor.drift_distance >= 0.0 && std::isfinite(factor.drift_distance)))
 		return makeError(StatusCode::kInvalidArgument, factorKindName(factor.kind), " factor: the distance walked (", factor.drift_distance,
 				 " m) must be finite and not negative");
+	if (factor.kind == FactorKind::kBetweenPoint3 && !(factor.decay > 0.0 && factor.decay <= 1.0))
+		return makeError(StatusCode::kInvalidArgument, factorKindName(factor.kind), " factor: decay ", factor.decay, " is outside (0, 1]");
 	const bool poseValued = factor.kind == FactorKind::kBetweenPose3 || factor.kind == FactorKind::kDriftingBetweenPose3 ||
 				(factor.kind == FactorKind::kPrior && factor.prior_type == VariableType::kPose3);
 	if (poseValued && std::abs(factor.z.tail<4>().norm() - 1.0) > 1e-6)
@@ -320,9 +322,9 @@ void evaluateFactor(const Factor &factor, const std::array<const Value *, 3> &va
 		return;
 	}
 	case FactorKind::kBetweenPoint3: {
-		r.head<3>() = values[1]->head<3>() - a.head<3>() - factor.z.head<3>();
+		r.head<3>() = values[1]->head<3>() - factor.decay * a.head<3>() - factor.z.head<3>();
 		if (J) {
-			(*J)[0].topLeftCorner<3, 3>() = -Eigen::Matrix3d::Identity();
+			(*J)[0].topLeftCorner<3, 3>() = -factor.decay * Eigen::Matrix3d::Identity();
 			(*J)[1].topLeftCorner<3, 3>().setIdentity();
 		}
 		return;

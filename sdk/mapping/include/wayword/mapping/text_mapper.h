@@ -82,6 +82,7 @@ struct FrameRecord {
 struct KeyframeRecord {
 	Timestamp timestamp = 0;
 	int variable = -1;
+	int drift_variable = -1; /* the VIO's drift rate from here to the next keyframe (Point3); -1: not modelled */
 	int frame = -1;
 	Eigen::Isometry3d vio = Eigen::Isometry3d::Identity();
 };
@@ -171,6 +172,8 @@ public:
 	/* The latest estimate of frame i's T_world_camera. */
 	Eigen::Isometry3d framePose(int frame) const;
 	Eigen::Isometry3d keyframePose(int keyframe) const;
+	/* The VIO's drift rate at the latest keyframe (m per m walked, world frame); zero where it is not modelled (vio.drift_rate_sigma 0). */
+	Eigen::Vector3d vioDriftRate() const;
 	/* Marginal covariance of a keyframe's position (world frame, m^2). */
 	Status keyframePositionCovariance(int keyframe, Eigen::Matrix3d &out) const;
 	Eigen::Vector3d landmarkPosition(int landmark) const;

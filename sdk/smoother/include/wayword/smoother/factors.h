@@ -34,7 +34,7 @@ enum class FactorKind : std::uint8_t {
 	 * step. The residual is kBetweenPose3's with b moved by that drift.
 	 */
 	kDriftingBetweenPose3,
-	kBetweenPoint3,  /* z = (x, y, z) of point b minus point a (a random walk of a rate) */
+	kBetweenPoint3,  /* z = (x, y, z) of point b minus decay * point a (a rate that walks, and reverts to 0 with decay < 1) */
 };
 
 enum class RobustKernel : std::uint8_t { kNone, kHuber, kCauchy };
@@ -52,6 +52,8 @@ struct Factor {
 	VariableType prior_type = VariableType::kPose2;
 	/* For kDriftingBetweenPose3 only: metres walked over the step (scales the drift rate). */
 	double drift_distance = 0.0;
+	/* For kBetweenPoint3 only: how much of point a point b keeps, in (0, 1]. */
+	double decay = 1.0;
 };
 
 /* Number of variables and residual dimension of a factor. */
