@@ -426,7 +426,16 @@ int runCommand(const std::vector<std::string> &args)
 	}
 	for (const FrameError &f : te.frames)
 		slamError.emplace_back(f.t, f.slam), vioError.emplace_back(f.t, f.vio);
-	error.addBand(zeroVio, vioUpper, "#3b7dd8", 0.15, "VIO 3-sigma");
+	/*
+	 * The VIO's bound holds a device's 1 % drift, far above what this VIO did; drawn whole,
+	 * it would flatten both errors to the axis, so it is cut at 1.5 times the VIO's largest.
+	 */
+	const double vioCap = 1.5 * te.max_vio;
+	bool capped = false;
+	for (auto &point : vioUpper)
+		if (vioCap > 0.0 && point.second > vioCap)
+			point.second = vioCap, capped = true;
+	error.addBand(zeroVio, vioUpper, "#3b7dd8", 0.15, capped ? "VIO 3-sigma, cut" : "VIO 3-sigma");
 	error.addBand(zeroSlam, slamUpper, "#e4572e", 0.25, "text-SLAM 3-sigma");
 	error.addLine(vioError, "#3b7dd8", 1.2, "VIO alone");
 	error.addLine(slamError, "#e4572e", 1.2, "text-SLAM");
