@@ -387,6 +387,29 @@ TEST(TextMapper, LateAndUnknownObservations)
 	EXPECT_FALSE(mapper.addFrame(timeOf(5), walk.vio(5)));
 }
 
+TEST(TextMapper, StandingStillThenWalkingOn)
+{
+	/* A minute in front of the first sign (a keyframe a second, no distance walked), then the walk. */
+	LoopWalk walk(17);
+	TextMapper mapper(smallConfig());
+	const Eigen::Isometry3d still = walk.vio(0);
+	int k = 0;
+	for (; k < 300; ++k) {
+		ASSERT_TRUE(mapper.addFrame(timeOf(k), still));
+		ASSERT_TRUE(mapper.addObservations(walk.observe(0, timeOf(k))));
+		ASSERT_TRUE(mapper.update());
+	}
+	for (int step = 1; step < 250; ++step, ++k) {
+		ASSERT_TRUE(mapper.addFrame(timeOf(k), walk.vio(step)));
+		ASSERT_TRUE(mapper.addObservations(walk.observe(step, timeOf(k))));
+		ASSERT_TRUE(mapper.update());
+	}
+	ASSERT_TRUE(mapper.finish());
+	EXPECT_GE(mapper.stats().keyframes, 60u);
+	EXPECT_TRUE(mapper.vioDriftRate().allFinite());
+	EXPECT_LT((mapper.framePose(k - 1).translation() - walk.truth(249).translation()).norm(), 0.25);
+}
+
 TEST(TextMapper, VioJumpIsCountedAndSurvived)
 {
 	LoopWalk walk(9);

@@ -142,7 +142,8 @@ Status TextMapper::addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio, b
 			if (last.drift_variable >= 0) {
 				/* The rate keeps most of itself over a step and takes the rest anew (Gauss-Markov over the distance walked). */
 				const double keep = std::exp(-walked / config_.vio.drift_rate_correlation_m);
-				const double renewed = std::sqrt(std::max(1.0 - keep * keep, 1e-12));
+				/* At least what 5 mm of walking renews: standing still must not tie the rates rigidly (a badly conditioned factor). */
+				const double renewed = std::sqrt(std::max(1.0 - keep * keep, 1e-6));
 				Expected<int> drift =
 					smoother_->addVariable(smoother::VariableType::kPoint3, smoother::point3Value(keep * smoother_->value(last.drift_variable).head<3>()));
 				if (!drift)
