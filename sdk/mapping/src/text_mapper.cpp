@@ -101,18 +101,8 @@ Status TextMapper::addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio, b
 				smoother::sqrtInformationFromSigmas({1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-4})));
 			if (!prior)
 				return prior.status();
-			if (config_.vio.drift_rate_sigma > 0.0) {
-				Expected<int> drift = smoother_->addVariable(smoother::VariableType::kPoint3, smoother::point3Value(Eigen::Vector3d::Zero()));
-				if (!drift)
-					return drift.status();
-				record.drift_variable = *drift;
-				const double h = config_.vio.drift_rate_sigma;
-				const Expected<int> ratePrior = smoother_->addFactor(
-					smoother::priorFactor(record.drift_variable, smoother::VariableType::kPoint3, smoother::point3Value(Eigen::Vector3d::Zero()),
-							      smoother::sqrtInformationFromSigmas({h, h, config_.vio.drift_rate_vertical_sigma})));
-				if (!ratePrior)
-					return ratePrior.status();
-			}
+			if (config_.vio.drift_rate_sigma > 0.0)
+				WAYWORD_RETURN_IF_ERROR(addDriftRate(nullptr, 0.0, record));
 		} else {
 			const KeyframeRecord &last = keyframes_.back();
 			const Eigen::Isometry3d relative = last.vio.inverse() * vio;
@@ -139,25 +129,8 @@ Status TextMapper::addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio, b
 			const Expected<int> between = smoother_->addFactor(step);
 			if (!between)
 				return between.status();
-			if (last.drift_variable >= 0) {
-				/* The rate keeps most of itself over a step and takes the rest anew (Gauss-Markov over the distance walked). */
-				const double keep = std::exp(-walked / config_.vio.drift_rate_correlation_m);
-				/* At least what 5 mm of walking renews: standing still must not tie the rates rigidly (a badly conditioned factor). */
-				const double renewed = std::sqrt(std::max(1.0 - keep * keep, 1e-6));
-				Expected<int> drift =
-					smoother_->addVariable(smoother::VariableType::kPoint3, smoother::point3Value(keep * smoother_->value(last.drift_variable).head<3>()));
-				if (!drift)
-					return drift.status();
-				record.drift_variable = *drift;
-				smoother::Factor walk = smoother::betweenFactor(
-					smoother::FactorKind::kBetweenPoint3, last.drift_variable, record.drift_variable, smoother::point3Value(Eigen::Vector3d::Zero()),
-					smoother::sqrtInformationFromSigmas({renewed * config_.vio.drift_rate_sigma, renewed * config_.vio.drift_rate_sigma,
-									     renewed * config_.vio.drift_rate_vertical_sigma}));
-				walk.decay = keep;
-				const Expected<int> walked_on = smoother_->addFactor(walk);
-				if (!walked_on)
-					return walked_on.status();
-			}
+			if (last.drift_variable >= 0)
+				WAYWORD_RETURN_IF_ERROR(addDriftRate(&last, walked, record));
 		}
 		(void)keyframes_.push_back(record);
 		++stats_.keyframes;
@@ -338,6 +311,37 @@ Status TextMapper::observe(const WordObservation &observation)
 	join->last_seen = observation.timestamp;
 	join->last_frame = observation.timestamp;
 	return Status::ok();
+}
+
+Status TextMapper::addDriftRate(const KeyframeRecord *previous, double walked, KeyframeRecord &record)
+{
+	const VioNoiseModel &vio = config_.vio;
+	if (!previous) {
+		/* The first keyframe's rate: a device's drift, unknown in direction. */
+		Expected<int> drift = smoother_->addVariable(smoother::VariableType::kPoint3, smoother::point3Value(Eigen::Vector3d::Zero()));
+		if (!drift)
+			return drift.status();
+		record.drift_variable = *drift;
+		const Expected<int> prior = smoother_->addFactor(
+			smoother::priorFactor(record.drift_variable, smoother::VariableType::kPoint3, smoother::point3Value(Eigen::Vector3d::Zero()),
+					      smoother::sqrtInformationFromSigmas({vio.drift_rate_sigma, vio.drift_rate_sigma, vio.drift_rate_vertical_sigma})));
+		return prior ? Status::ok() : prior.status();
+	}
+	/* The rate keeps most of itself over a step and takes the rest anew (Gauss-Markov over the distance walked). */
+	const double keep = std::exp(-walked / vio.drift_rate_correlation_m);
+	/* At least what 5 mm of walking renews: standing still must not tie the rates rigidly (a badly conditioned factor). */
+	const double renewed = std::sqrt(std::max(1.0 - keep * keep, 1e-6));
+	Expected<int> drift =
+		smoother_->addVariable(smoother::VariableType::kPoint3, smoother::point3Value(keep * smoother_->value(previous->drift_variable).head<3>()));
+	if (!drift)
+		return drift.status();
+	record.drift_variable = *drift;
+	smoother::Factor walk = smoother::betweenFactor(
+		smoother::FactorKind::kBetweenPoint3, previous->drift_variable, record.drift_variable, smoother::point3Value(Eigen::Vector3d::Zero()),
+		smoother::sqrtInformationFromSigmas({renewed * vio.drift_rate_sigma, renewed * vio.drift_rate_sigma, renewed * vio.drift_rate_vertical_sigma}));
+	walk.decay = keep;
+	const Expected<int> added = smoother_->addFactor(walk);
+	return added ? Status::ok() : added.status();
 }
 
 bool TextMapper::gate(int landmarkId, const Measurement &measurement, double &mahalanobis2) const

@@ -221,6 +221,8 @@ private:
 	/* Maps the confirmed candidates of the frame's readings, the most read first. */
 	Status promoteConfirmed();
 	void log(const Measurement &measurement, int landmark, AssociationOutcome outcome, double mahalanobis2);
+	/* The VIO's drift rate at a new keyframe: its prior at the first (previous null), else the previous one's, walked on. */
+	Status addDriftRate(const KeyframeRecord *previous, double walked, KeyframeRecord &record);
 	void markChanged(int landmark);
 
 	MapperConfig config_;
