@@ -30,8 +30,7 @@ Eigen::Isometry3d poseOf(const smoother::Value &value)
 smoother::SmootherCapacities capacitiesFor(const MapperConfig &config)
 {
 	smoother::SmootherCapacities capacities;
-	const bool drift = config.vio.drift_rate_sigma > 0.0;
-	capacities.variables = (drift ? 2 : 1) * config.max_keyframes + config.max_landmarks;
+	capacities.variables = (config.vio.modelsDriftRate() ? 2 : 1) * config.max_keyframes + config.max_landmarks;
 	capacities.factors = config.max_factors;
 	capacities.nonzeros = config.smoother_nonzeros;
 	return capacities;
@@ -101,7 +100,7 @@ Status TextMapper::addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio, b
 				smoother::sqrtInformationFromSigmas({1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-4})));
 			if (!prior)
 				return prior.status();
-			if (config_.vio.drift_rate_sigma > 0.0)
+			if (config_.vio.modelsDriftRate())
 				WAYWORD_RETURN_IF_ERROR(addDriftRate(nullptr, 0.0, record));
 		} else {
 			const KeyframeRecord &last = keyframes_.back();
@@ -109,9 +108,11 @@ Status TextMapper::addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio, b
 			if (jump)
 				++stats_.vio_jumps;
 			const double walked = relative.translation().norm();
+			/* A jump is trusted to jump_sigma whatever the drift: it is not a step walked. */
+			const bool drifting = last.drift_variable >= 0 && !jump;
 			/* Start from the corrected previous keyframe, less the drift estimated meanwhile, so corrections carry forward. */
 			Eigen::Isometry3d initial = poseOf(smoother_->value(last.variable)) * relative;
-			if (last.drift_variable >= 0 && !jump)
+			if (drifting)
 				initial.translation() -= walked * smoother_->value(last.drift_variable).head<3>();
 			Expected<int> variable = smoother_->addVariable(smoother::VariableType::kPose3, poseValue(initial));
 			if (!variable)
@@ -121,10 +122,8 @@ Status TextMapper::addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio, b
 				smoother::sqrtInformationFromCovariance(vioRelativeCovariance(last.vio, vio, config_.vio, jump));
 			if (!information)
 				return information.status();
-			/* A jump is trusted to jump_sigma whatever the drift: it is not a step walked. */
 			const smoother::Factor step =
-				last.drift_variable >= 0 && !jump
-					? smoother::driftingBetweenFactor(last.variable, record.variable, last.drift_variable, poseValue(relative), walked, *information)
+				drifting ? smoother::driftingBetweenFactor(last.variable, record.variable, last.drift_variable, poseValue(relative), walked, *information)
 					: smoother::betweenFactor(smoother::FactorKind::kBetweenPose3, last.variable, record.variable, poseValue(relative), *information);
 			const Expected<int> between = smoother_->addFactor(step);
 			if (!between)

@@ -27,7 +27,7 @@ Eigen::Matrix<double, 6, 6> vioRelativeCovariance(const Eigen::Isometry3d &T_w_a
 
 double vioDriftVariance(const VioNoiseModel &model, double walked)
 {
-	if (!(model.drift_rate_sigma > 0.0) || !(walked > 0.0))
+	if (!model.modelsDriftRate() || !(walked > 0.0))
 		return 0.0;
 	const double sigma = model.drift_rate_sigma, l = model.drift_rate_correlation_m;
 	return 2.0 * sigma * sigma * l * l * (walked / l - 1.0 + std::exp(-walked / l));

@@ -41,6 +41,8 @@ struct VioNoiseModel {
 	double drift_rate_sigma = 0.01;
 	double drift_rate_vertical_sigma = 0.001;
 	double drift_rate_correlation_m = 100.0;
+
+	bool modelsDriftRate() const { return drift_rate_sigma > 0.0; }
 };
 
 /*
