@@ -158,7 +158,7 @@ MapEvaluation evaluateMap(const mapping::TextMapper &mapper, const GroundTruth &
 		for (std::size_t b = 0; b + 1 < std::size(kEdges); ++b)
 			if (incidence < kEdges[b + 1] || b + 2 == std::size(kEdges)) {
 				binned[b].push_back((point - centre).norm());
-				const Eigen::Vector3d error = r.point_camera.cast<double>() - T_true.inverse() * centre;
+				const Eigen::Vector3d error = T_true.rotation().transpose() * (point - centre); /* in the camera frame, as the covariance is */
 				const Eigen::LDLT<Eigen::Matrix3d> covariance(r.covariance_camera.cast<double>());
 				if (covariance.info() == Eigen::Success && covariance.isPositive())
 					whitened[b].push_back(std::sqrt(std::max(0.0, error.dot(covariance.solve(error)))));
