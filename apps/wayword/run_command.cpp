@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "result_format.h"
 #include "run_evaluation.h"
+#include "run_spotting.h"
 #include "svg_plot.h"
 #include "wayword/hal/open_source.h"
 #include "wayword/hal/replay_dataset.h"
@@ -51,7 +52,10 @@ void writePose(std::FILE *out, Timestamp t, const Eigen::Isometry3d &T)
 		     T.translation().z(), q.x(), q.y(), q.z(), q.w());
 }
 
-/* detections.txt, written on the publisher thread as words are accepted. */
+/*
+ * detections.txt, written on the publisher thread as words are accepted, and the
+ * words kept for scoring the run against the true words where there are any.
+ */
 class DetectionWriter final : public pipeline::PipelineSink
 {
 public:
@@ -60,7 +64,9 @@ public:
 	void onDetection(const mapping::WordObservation &d) override
 	{
 		std::fprintf(out_, "%s %s\n", hal::formatTimestamp(d.timestamp).c_str(), detectionFields(d.text.view(), d.score, d.quad).c_str());
+		published_.push_back({d.timestamp, std::string(d.text.view()), d.quad, d.near_miss});
 	}
+	const std::vector<SpottedWord> &published() const { return published_; }
 	void onLandmark(const pipeline::LandmarkState &) override { ++landmarkUpdates_; }
 	void onMapComplete(Timestamp) override { ++maps_; }
 	std::uint64_t landmarkUpdates() const { return landmarkUpdates_; }
@@ -68,6 +74,7 @@ public:
 
 private:
 	std::FILE *out_;
+	std::vector<SpottedWord> published_;
 	std::uint64_t landmarkUpdates_ = 0, maps_ = 0;
 };
 
@@ -112,8 +119,9 @@ bool writeAssociations(const std::string &path, const mapping::TextMapper &mappe
 		return false;
 	std::fprintf(f, "# the mapper's decision on each reading with depth, in the order taken\n"
 			"# timestamp OUTCOME landmark TEXT mahalanobis2 x y z (camera frame, m)\n"
-			"# OUTCOME: mapped, loop_closure, promoted (a candidate became the landmark), rejected (outside\n"
-			"# the gate of this landmark, the nearest of its text; the reading became a candidate)\n");
+			"# OUTCOME: mapped, loop_closure, promoted (a candidate became the landmark), verified (a reading\n"
+			"# the spotter refused for its score alone, inside the gate of this landmark of its word), rejected\n"
+			"# (outside the gate of this landmark, the nearest of its text; the reading became a candidate)\n");
 	for (const mapping::AssociationRecord &r : mapper.associations()) {
 		const char *outcome = "mapped";
 		switch (r.outcome) {
@@ -121,6 +129,7 @@ bool writeAssociations(const std::string &path, const mapping::TextMapper &mappe
 		case mapping::AssociationOutcome::kLoopClosure: outcome = "loop_closure"; break;
 		case mapping::AssociationOutcome::kPromoted: outcome = "promoted"; break;
 		case mapping::AssociationOutcome::kRejected: outcome = "rejected"; break;
+		case mapping::AssociationOutcome::kVerified: outcome = "verified"; break;
 		}
 		const mapping::TextLandmark &l = mapper.landmarks()[static_cast<std::size_t>(r.landmark)];
 		std::fprintf(f, "%s %s %d %s %.3f %.4f %.4f %.4f\n", hal::formatTimestamp(r.timestamp).c_str(), outcome, r.landmark,
@@ -184,6 +193,7 @@ int runCommand(const std::vector<std::string> &args)
 	std::string uri = line->positional()[0];
 	const bool directory = std::filesystem::is_directory(uri);
 	GroundTruth truth;
+	std::vector<hal::WordTruth> trueWords; /* words.txt, where there is one */
 	if (directory) {
 		Expected<hal::ReplayDataset> dataset = hal::ReplayDataset::open(uri);
 		if (!dataset) {
@@ -192,6 +202,7 @@ int runCommand(const std::vector<std::string> &args)
 		}
 		truth.poses = dataset->groundTruth();
 		truth.landmarks = dataset->landmarksGt();
+		trueWords = dataset->words();
 		uri = "replay:" + uri;
 	}
 	if (line->has("paced")) {
@@ -222,7 +233,8 @@ int runCommand(const std::vector<std::string> &args)
 		std::fprintf(stderr, "wayword run: cannot write into %s\n", out.c_str());
 		return 1;
 	}
-	std::fprintf(detections, "# words accepted by the spotter\n# timestamp TEXT score u0 v0 u1 v1 u2 v2 u3 v3\n");
+	std::fprintf(detections, "# words accepted by the spotter, and the readings it refused for their score that the map verified\n"
+				 "# timestamp TEXT score u0 v0 u1 v1 u2 v2 u3 v3\n");
 	Progress progress{line->has("quiet")};
 	DetectionWriter writer(detections);
 	run.addSink(&writer);
@@ -262,6 +274,7 @@ int runCommand(const std::vector<std::string> &args)
 	if (auto *sim = dynamic_cast<hal::sim::SimSource *>(source->get())) {
 		truth.poses = sim->groundTruth();
 		truth.landmarks = sim->landmarks();
+		trueWords = sim->words();
 	}
 #endif
 	const mapping::TextMapper &mapper = run.mapper();
@@ -301,6 +314,11 @@ int runCommand(const std::vector<std::string> &args)
 	const TrajectoryEvaluation te = evaluateTrajectory(mapper, truth);
 	const MapEvaluation me = evaluateMap(mapper, truth, (*source)->info().lexicon);
 	const long peakKiB = peakResidentKiB();
+	std::vector<Timestamp> mappedFrames;
+	for (const mapping::FrameRecord &f : frames)
+		mappedFrames.push_back(f.timestamp);
+	const SpottingEvaluation se = evaluateSpotting(writer.published(), trueWords, mappedFrames);
+	const auto share = [](int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; };
 
 	std::FILE *stats = std::fopen((out + "/stats.json").c_str(), "w");
 	if (!stats) {
@@ -332,7 +350,9 @@ int runCommand(const std::vector<std::string> &args)
 		{"words_bad_quad", s.words_bad_quad}, {"mapper_errors", s.mapper_errors}, {"published_updates", s.published_updates},
 		{"proposals_dropped_detections", run.spotter().dropped()},
 		{"words_cut_by_frame", run.spotter().cutByFrame()}, {"words_inside_longer", run.spotter().insideLonger()},
-		{"words_occluded", run.spotter().occluded()}, {"readings_refused_letter_count", run.spotter().decoder().refusedByLetterCount()},
+		{"words_occluded", run.spotter().occluded()}, {"near_misses", s.near_misses}, {"near_misses_no_point", s.near_misses_no_point},
+		{"near_misses_verified", s.near_misses_verified}, {"near_misses_along_ray", ms.near_misses_along_ray}, {"near_misses_stale", ms.near_misses_stale},
+		{"near_misses_dropped", run.spotter().nearMissesDropped()}, {"readings_refused_letter_count", run.spotter().decoder().refusedByLetterCount()},
 		{"readings_refused_counter_example", run.spotter().decoder().refusedByCounterExample()},
 		{"models_not_kept", run.spotter().decoder().modelsDroppedAtLoad()},
 		{"keyframes", ms.keyframes}, {"observations", ms.observations}, {"observations_without_point", ms.observations_without_point},
@@ -364,6 +384,16 @@ int runCommand(const std::vector<std::string> &args)
 	}
 	if (!truth.empty())
 		std::fprintf(stats, "]},\n");
+	if (!trueWords.empty())
+		std::fprintf(stats,
+			     "  \"spotting\": {\"frames\": %d, \"words\": %d, \"recall_spotter\": %.4f, \"recall_with_map\": %.4f, "
+			     "\"legible_words\": %d, \"legible_recall_spotter\": %.4f, \"legible_recall_with_map\": %.4f, "
+			     "\"accepted\": %d, \"precision_accepted\": %.4f, \"near_misses_verified\": %d, \"precision_near_misses\": %.4f, "
+			     "\"precision_with_map\": %.4f},\n",
+			     se.frames, se.all.words, share(se.all.by_spotter, se.all.words), share(se.all.with_map, se.all.words), se.legible.words,
+			     share(se.legible.by_spotter, se.legible.words), share(se.legible.with_map, se.legible.words), se.accepted,
+			     share(se.accepted_right, se.accepted), se.near_misses, share(se.near_misses_right, se.near_misses),
+			     share(se.accepted_right + se.near_misses_right, se.accepted + se.near_misses));
 	std::fprintf(stats, "  \"dds\": {\"status\": \"%s\"", ddsStatus.c_str());
 #ifdef WAYWORD_HAVE_PUBSUB
 	if (dds)
@@ -454,6 +484,19 @@ int runCommand(const std::vector<std::string> &args)
 			      bin.readings, bin.median_error, bin.p90_error, bin.median_mahalanobis, bin.p90_mahalanobis);
 		incidenceLines += text;
 	}
+	std::string spottingLines;
+	if (!trueWords.empty()) {
+		char text[768];
+		std::snprintf(text, sizeof text,
+			      "  true words >= 24 px   %d in %d frames: read %.3f by the spotter, %.3f with the map's near misses\n"
+			      "  of those, legible     %d (>= 12 px a letter): %.3f, %.3f\n"
+			      "  precision             accepted %.3f (%d of %d), near misses verified %.3f (%d of %d), together %.3f\n",
+			      se.all.words, se.frames, share(se.all.by_spotter, se.all.words), share(se.all.with_map, se.all.words), se.legible.words,
+			      share(se.legible.by_spotter, se.legible.words), share(se.legible.with_map, se.legible.words), share(se.accepted_right, se.accepted),
+			      se.accepted_right, se.accepted, share(se.near_misses_right, se.near_misses), se.near_misses_right, se.near_misses,
+			      share(se.accepted_right + se.near_misses_right, se.accepted + se.near_misses));
+		spottingLines = text;
+	}
 	std::fprintf(report,
 		     "Wayword run report\n==================\nsource            %s\ndecoder           %s, proposals from %s\n"
 		     "session           %.1f s, %llu RGB frames, run in %.1f s (%.1fx real time)\n\n"
@@ -467,7 +510,8 @@ int runCommand(const std::vector<std::string> &args)
 		     "  loop closures          %d (wrong: %d), associations rejected by the gate: %llu\n"
 		     "  candidates             %llu started, %llu mapped, %llu expired unconfirmed, %llu misreadings of a mapped sign\n"
 		     "  readings' error by the wall's incidence (the true pose; median / 90th percentile, m; whitened by each reading's covariance, 1.54 / 2.50 if it is right)\n%s\n"
-		     "Spotter\n  words accepted         %llu in %llu frames; %llu without depth, %llu on depth edges\n\n"
+		     "Spotter\n  words accepted         %llu in %llu frames; %llu without depth, %llu on depth edges\n"
+		     "  near misses            %llu handed to the map, %llu verified by a landmark of their word\n%s\n"
 		     "Timing (ms: median / p99 / max)\n"
 		     "  spot a frame           %.2f / %.2f / %.2f\n"
 		     "  map a frame or words   %.2f / %.2f / %.2f\n"
@@ -481,7 +525,8 @@ int runCommand(const std::vector<std::string> &args)
 		     static_cast<unsigned long long>(ms.rejected_associations), static_cast<unsigned long long>(ms.candidates_created),
 		     static_cast<unsigned long long>(ms.candidates_promoted), static_cast<unsigned long long>(ms.candidates_expired),
 		     static_cast<unsigned long long>(ms.candidates_excluded), incidenceLines.c_str(), static_cast<unsigned long long>(s.detections), static_cast<unsigned long long>(s.spotted_frames),
-		     static_cast<unsigned long long>(s.words_no_depth), static_cast<unsigned long long>(s.words_depth_edge), spot.median_ms,
+		     static_cast<unsigned long long>(s.words_no_depth), static_cast<unsigned long long>(s.words_depth_edge),
+		     static_cast<unsigned long long>(s.near_misses), static_cast<unsigned long long>(s.near_misses_verified), spottingLines.c_str(), spot.median_ms,
 		     spot.p99_ms, spot.max_ms, map.median_ms, map.p99_ms, map.max_ms, latency.median_ms, latency.p99_ms, latency.max_ms,
 		     static_cast<unsigned long long>(s.frames_dropped_spotter), static_cast<unsigned long long>(s.words_dropped),
 		     static_cast<unsigned long long>(s.events_dropped), static_cast<unsigned long long>(s.updates_dropped),
@@ -491,6 +536,9 @@ int runCommand(const std::vector<std::string> &args)
 		    "median landmark error %.3f m, %d wrong loop closures\n",
 		    te.ate_slam, te.ate_vio, te.ate_vio > 0 ? te.ate_slam / te.ate_vio : 0.0, me.mapped_signs, me.signs, me.duplicates, me.spurious,
 		    me.median_error, me.wrong_loop_closures);
+	if (!trueWords.empty())
+		std::printf("run: words >= 24 px read %.3f by the spotter, %.3f with the map's near misses; precision %.3f\n", share(se.all.by_spotter, se.all.words),
+			    share(se.all.with_map, se.all.words), share(se.accepted_right + se.near_misses_right, se.accepted + se.near_misses));
 	std::printf("run: results, report.txt, trajectory.svg and error.svg in %s\n", out.c_str());
 	return 0;
 }

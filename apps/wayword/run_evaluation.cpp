@@ -142,7 +142,9 @@ MapEvaluation evaluateMap(const mapping::TextMapper &mapper, const GroundTruth &
 	std::vector<std::vector<double>> binned(std::size(kEdges) - 1), whitened(std::size(kEdges) - 1);
 	for (const mapping::AssociationRecord &r : mapper.associations()) {
 		Eigen::Isometry3d T_true;
-		if (r.outcome == mapping::AssociationOutcome::kRejected || r.landmark < 0 || static_cast<std::size_t>(r.landmark) >= e.matches.size() ||
+		const bool measured = r.outcome != mapping::AssociationOutcome::kRejected &&
+				      (r.outcome != mapping::AssociationOutcome::kVerified || mapper.config().near_miss_measurements != 0);
+		if (!measured || r.landmark < 0 || static_cast<std::size_t>(r.landmark) >= e.matches.size() ||
 		    !truePose(truth, r.timestamp, T_true))
 			continue;
 		const int sign = e.matches[static_cast<std::size_t>(r.landmark)].truth;

@@ -71,8 +71,9 @@ Expected<RunLabels> readRunLabels(const std::string &runDir, int minReadings)
 		if (!parseTimestamp(f[0], t))
 			return makeError(StatusCode::kParseError, associationsPath, ":", line, ": timestamp '", f[0], "' is not a decimal number of seconds");
 		const std::string_view outcome = f[1];
-		if (outcome != "mapped" && outcome != "loop_closure" && outcome != "promoted" && outcome != "rejected")
-			return makeError(StatusCode::kParseError, associationsPath, ":", line, ": outcome '", outcome, "' is not mapped, loop_closure, promoted or rejected");
+		if (outcome != "mapped" && outcome != "loop_closure" && outcome != "promoted" && outcome != "verified" && outcome != "rejected")
+			return makeError(StatusCode::kParseError, associationsPath, ":", line, ": outcome '", outcome,
+					 "' is not mapped, loop_closure, promoted, verified or rejected");
 		int id = -1;
 		if (!parseInt(f[2], id))
 			return makeError(StatusCode::kParseError, associationsPath, ":", line, ": landmark '", f[2], "' is not an integer");

@@ -153,6 +153,12 @@ wayword_add_gtest(run_labels_test LABEL portable
   LIBRARIES wayword::hal wayword::core)
 target_include_directories(run_labels_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/wayword)
 
+# The run's word spotting scored against the true words (an app source, tested as a unit).
+wayword_add_gtest(run_spotting_test LABEL portable
+  SOURCES run_spotting_test.cpp ${PROJECT_SOURCE_DIR}/apps/wayword/run_spotting.cpp
+  LIBRARIES wayword::hal wayword::core)
+target_include_directories(run_spotting_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/wayword)
+
 # wayword train on the tiny replay writes a model file the spotter then loads; a
 # missing model file is an error naming it.
 add_test(NAME wayword.train.tiny COMMAND wayword train ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models.txt --every 1)

@@ -464,3 +464,159 @@ TEST(TextMapper, NoAllocationsPerFrame)
 	EXPECT_GT(mapper.stats().loop_closures, 0u);
 	EXPECT_EQ(allocations, 0u);
 }
+
+namespace {
+
+/* The walk's readings of frame k as near misses only. */
+std::vector<WordObservation> asNearMisses(std::vector<WordObservation> words)
+{
+	for (WordObservation &w : words)
+		w.near_miss = true;
+	return words;
+}
+
+/* Walks (readings accepted) until two landmarks are mapped and the next frame reads a sign; returns that frame, announced, not yet read. */
+int walkUntilTwoMappedAndOneInView(TextMapper &mapper, LoopWalk &walk)
+{
+	int k = 0;
+	for (; k < 200; ++k) {
+		EXPECT_TRUE(mapper.addFrame(timeOf(k), walk.vio(k)));
+		if (mapper.landmarks().size() >= 2 && !walk.observe(k, timeOf(k)).empty())
+			return k;
+		EXPECT_TRUE(mapper.addObservations(walk.observe(k, timeOf(k))));
+	}
+	return k;
+}
+
+} /* namespace */
+
+TEST(TextMapper, NearMissesAreVerifiedOnlyByALandmarkOfTheirWord)
+{
+	MapperConfig config = smallConfig();
+	config.near_miss_measurements = 1;
+	TextMapper mapper(config);
+	LoopWalk walk(21);
+	const int k = walkUntilTwoMappedAndOneInView(mapper, walk);
+	ASSERT_LT(k, 200);
+	ASSERT_EQ(mapper.landmarks().size(), 2u);
+	const std::uint64_t measurements = mapper.stats().measurements;
+
+	/* This frame's readings, refused by the spotter: those of a mapped sign are verified. */
+	std::vector<WordObservation> words = asNearMisses(walk.observe(k, timeOf(k)));
+	const auto mapped = [&](const WordObservation &w) {
+		for (const TextLandmark &l : mapper.landmarks())
+			if (l.word == w.word)
+				return true;
+		return false;
+	};
+	std::size_t ofMapped = 0;
+	for (const WordObservation &w : words)
+		ofMapped += mapped(w) ? 1u : 0u;
+	ASSERT_GT(ofMapped, 0u);
+	/* A near miss of a mapped word 2 m from its sign, and of a word never mapped. */
+	WordObservation elsewhere = words.front();
+	elsewhere.word = mapper.landmarks()[0].word, elsewhere.text = mapper.landmarks()[0].text;
+	elsewhere.point_camera += Eigen::Vector3d(2.0, 0.0, 0.0);
+	WordObservation unmapped = words.front();
+	unmapped.word = 3, unmapped.text.assign("SEVEN");
+	words.push_back(elsewhere);
+	words.push_back(unmapped);
+	std::vector<ObservationFate> fates(words.size(), ObservationFate::kNoPoint);
+	ASSERT_TRUE(mapper.addObservations(words, fates));
+	for (std::size_t i = 0; i + 2 < words.size(); ++i)
+		EXPECT_EQ(fates[i], mapped(words[i]) ? ObservationFate::kVerified : ObservationFate::kUnverified) << words[i].text.view();
+	EXPECT_EQ(fates[words.size() - 2], ObservationFate::kUnverified) << "2 m from its sign: outside the gate";
+	EXPECT_EQ(fates[words.size() - 1], ObservationFate::kUnverified);
+	EXPECT_EQ(mapper.stats().near_misses, words.size());
+	EXPECT_EQ(mapper.stats().near_misses_verified, ofMapped);
+	/* Verified near misses are measurements (near_miss_measurements 1); the others start nothing. */
+	EXPECT_EQ(mapper.stats().measurements, measurements + ofMapped);
+	EXPECT_EQ(mapper.associations().back().outcome, AssociationOutcome::kVerified);
+	const std::uint64_t candidates = mapper.stats().candidates_created;
+	for (int j = 1; j <= 4; ++j) {
+		ASSERT_TRUE(mapper.addFrame(timeOf(k + j), walk.vio(k + j)));
+		unmapped.timestamp = timeOf(k + j);
+		ASSERT_TRUE(mapper.addObservations(std::vector<WordObservation>{unmapped}));
+	}
+	EXPECT_EQ(mapper.landmarks().size(), 2u) << "near misses of an unmapped word must never become a landmark";
+	EXPECT_EQ(mapper.stats().candidates_created, candidates);
+}
+
+TEST(TextMapper, NearMissesNeedNotBeMeasuredAndMeasuredOnesCloseNoLoop)
+{
+	MapperConfig config = smallConfig();
+	TextMapper mapper(config);
+	LoopWalk walk(22);
+	const int k = walkUntilTwoMappedAndOneInView(mapper, walk);
+	ASSERT_LT(k, 200);
+	const std::uint64_t measurements = mapper.stats().measurements;
+	std::vector<WordObservation> words;
+	for (const WordObservation &w : asNearMisses(walk.observe(k, timeOf(k))))
+		for (const TextLandmark &l : mapper.landmarks())
+			if (l.word == w.word)
+				words.push_back(w);
+	ASSERT_FALSE(words.empty());
+	std::vector<ObservationFate> fates(words.size());
+	ASSERT_TRUE(mapper.addObservations(words, fates));
+	for (const ObservationFate f : fates)
+		EXPECT_EQ(f, ObservationFate::kVerified);
+	EXPECT_EQ(mapper.stats().measurements, measurements) << "near_miss_measurements 0 (the default): verified, but no factor";
+
+	/*
+	 * Standing still past loop_closure_gap: unmeasured, the same readings are verified
+	 * again (they close nothing); measured, they would close a loop, and are not kept.
+	 */
+	for (const int measured : {0, 1}) {
+		config.near_miss_measurements = measured;
+		TextMapper again(config);
+		LoopWalk same(22);
+		ASSERT_EQ(walkUntilTwoMappedAndOneInView(again, same), k);
+		const Eigen::Isometry3d still = again.frames().back().vio; /* where frame k was read from */
+		int j = k + 1;
+		for (; toSeconds(timeOf(j) - timeOf(k)) < config.loop_closure_gap + 1.0; ++j)
+			ASSERT_TRUE(again.addFrame(timeOf(j), still));
+		std::vector<WordObservation> late = words;
+		for (WordObservation &w : late)
+			w.timestamp = timeOf(j - 1);
+		std::vector<ObservationFate> lateFates(late.size());
+		ASSERT_TRUE(again.addObservations(late, lateFates));
+		for (const ObservationFate f : lateFates)
+			EXPECT_EQ(f, measured ? ObservationFate::kUnverified : ObservationFate::kVerified);
+		EXPECT_EQ(again.stats().near_misses_stale, measured ? late.size() : 0u);
+		EXPECT_EQ(again.stats().loop_closures, 0u);
+	}
+}
+
+/* Without depth, a near miss is verified when a landmark of its word lies inside its quad's ray cone; it is not a measurement. */
+TEST(TextMapper, NearMissesWithoutDepthAreVerifiedAlongTheirRay)
+{
+	TextMapper mapper(smallConfig());
+	LoopWalk walk(23);
+	const int k = walkUntilTwoMappedAndOneInView(mapper, walk);
+	ASSERT_LT(k, 200);
+	std::vector<WordObservation> words;
+	for (WordObservation w : asNearMisses(walk.observe(k, timeOf(k))))
+		for (const TextLandmark &l : mapper.landmarks())
+			if (l.word == w.word) {
+				w.has_point = false;
+				w.ray_camera = w.point_camera.normalized();
+				w.ray_radius = 0.05; /* a word of 0.2 m seen from 2 m */
+				words.push_back(w);
+			}
+	ASSERT_FALSE(words.empty());
+	WordObservation aside = words.front();
+	aside.ray_camera = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()) * aside.ray_camera).normalized();
+	WordObservation noRay = words.front();
+	noRay.ray_radius = 0.0;
+	words.push_back(aside);
+	words.push_back(noRay);
+	const std::uint64_t measurements = mapper.stats().measurements;
+	std::vector<ObservationFate> fates(words.size());
+	ASSERT_TRUE(mapper.addObservations(words, fates));
+	for (std::size_t i = 0; i + 2 < words.size(); ++i)
+		EXPECT_EQ(fates[i], ObservationFate::kVerified) << words[i].text.view();
+	EXPECT_EQ(fates[words.size() - 2], ObservationFate::kUnverified) << "a ray 0.3 rad off the landmark";
+	EXPECT_EQ(fates[words.size() - 1], ObservationFate::kNoPoint) << "no point and no ray: nothing to verify with";
+	EXPECT_EQ(mapper.stats().near_misses_along_ray, words.size() - 2);
+	EXPECT_EQ(mapper.stats().measurements, measurements) << "a ray is no measurement";
+}

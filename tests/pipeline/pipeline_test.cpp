@@ -42,10 +42,16 @@ class CountingSink final : public PipelineSink
 public:
 	explicit CountingSink(int delay_ms = 0) : delay_(delay_ms) {}
 	void onPose(Timestamp, const Eigen::Isometry3d &) override { ++poses; wait(); }
-	void onDetection(const mapping::WordObservation &) override { ++detections; }
+	void onDetection(const mapping::WordObservation &d) override
+	{
+		++detections;
+		if (d.near_miss)
+			nearMisses.emplace_back(d.text.view());
+	}
 	void onLandmark(const LandmarkState &) override { ++landmarks; }
 	void onMapComplete(Timestamp) override { ++maps; }
 	int poses = 0, detections = 0, landmarks = 0, maps = 0;
+	std::vector<std::string> nearMisses; /* texts of the near misses published (verified by the map) */
 
 private:
 	void wait() const
@@ -95,7 +101,7 @@ TEST(Pipeline, EveryFrameThroughAllStages)
 	EXPECT_EQ(s.frames_dropped_spotter + s.words_dropped + s.events_dropped + s.updates_dropped, 0u);
 	EXPECT_EQ(run.pipeline->mapper().frames().size(), 10u);
 	EXPECT_EQ(sink.poses, 10);
-	EXPECT_EQ(sink.detections, static_cast<int>(s.detections));
+	EXPECT_EQ(sink.detections, static_cast<int>(s.detections + s.near_misses_verified));
 	EXPECT_EQ(s.frames_without_depth, 0u);
 	EXPECT_EQ(run.pipeline->spotTimer().summary().count, 10u);
 }
@@ -160,3 +166,39 @@ TEST(Pipeline, RefusesSourcesItCannotMap)
 	ASSERT_TRUE(again);
 	EXPECT_FALSE(Pipeline::create(**again, bad));
 }
+
+#ifdef WAYWORD_HAVE_SIM
+/*
+ * Thirty seconds of the simulated walk: the spotter hands on near misses, the map
+ * verifies some against the landmarks it holds, and only those are published, each
+ * of a word the map holds; without near misses asked for, none is handed on.
+ */
+TEST(Pipeline, PublishesOnlyTheNearMissesTheMapVerified)
+{
+	CountingSink sink;
+	const PipelineRun run = runOn("sim:duration=30", PipelineConfig{}, &sink);
+	ASSERT_TRUE(run.pipeline);
+	const PipelineStats &s = run.pipeline->stats();
+	EXPECT_GT(s.near_misses, 0u);
+	EXPECT_GT(s.near_misses_verified, 0u);
+	EXPECT_LT(s.near_misses_verified, s.near_misses);
+	ASSERT_EQ(sink.nearMisses.size(), s.near_misses_verified);
+	EXPECT_EQ(sink.detections, static_cast<int>(s.detections + s.near_misses_verified));
+	for (const std::string &text : sink.nearMisses) {
+		bool mapped = false;
+		for (const mapping::TextLandmark &l : run.pipeline->mapper().landmarks())
+			mapped = mapped || l.text.view() == text;
+		EXPECT_TRUE(mapped) << text << ": a near miss published for a word the map does not hold";
+	}
+	EXPECT_EQ(run.pipeline->mapper().stats().near_misses_verified, s.near_misses_verified);
+
+	PipelineConfig off;
+	off.spotter.max_near_misses = 0;
+	CountingSink plain;
+	const PipelineRun without = runOn("sim:duration=30", off, &plain);
+	ASSERT_TRUE(without.pipeline);
+	EXPECT_EQ(without.pipeline->stats().near_misses, 0u);
+	EXPECT_TRUE(plain.nearMisses.empty());
+	EXPECT_EQ(without.pipeline->stats().detections, s.detections) << "near misses must not change what the spotter accepts";
+}
+#endif

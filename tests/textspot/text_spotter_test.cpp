@@ -241,3 +241,80 @@ TEST(TextSpotter, DropsAWordInsideALongerOne)
 	EXPECT_EQ(nested[0].word, 1);
 	EXPECT_EQ(nested[1].word, 0);
 }
+
+/*
+ * A word refused for its score alone is handed on as a near miss, with its quad, when
+ * near misses are asked for; a word accepted is not a near miss too, and a
+ * near miss costs no allocation per frame.
+ */
+TEST(TextSpotter, HandsOnNearMissesForTheMapToVerify)
+{
+	cv::RNG rng(5);
+	std::vector<cv::Mat> frames;
+	for (int i = 0; i < 3; ++i) {
+		cv::Mat frame(720, 1280, CV_8UC1);
+		rng.fill(frame, cv::RNG::NORMAL, 190, 4);
+		/* In the middle: a near miss keeps its own width from the frame's sides. */
+		cv::putText(frame, "SEVEN", cv::Point(480 + 7 * i, 300), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
+		frames.push_back(frame);
+	}
+	const std::vector<std::string> lexicon = {"SEVEN", "YEARS", "AGO"};
+	textspot::SpotterConfig plain;
+	textspot::TextSpotter reference(lexicon, plain);
+	ASSERT_TRUE(reference.spot(frames[0]));
+	ASSERT_FALSE(reference.detections().empty()) << "the premise: SEVEN reads at the default acceptance";
+	const float score = reference.detections()[0].score;
+	EXPECT_TRUE(reference.nearMisses().empty()) << "no near misses unless asked for";
+
+	/* Acceptance above what SEVEN scores: refused, and handed on where near misses are asked for. */
+	textspot::SpotterConfig strict = plain;
+	strict.decoder.accept_score = std::min(1.0f, score + 0.01f);
+	strict.decoder.short_word_score = strict.decoder.accept_score;
+	strict.decoder.near_miss_score = 0.5f;
+	strict.max_near_misses = 4;
+	textspot::TextSpotter spotter(lexicon, strict);
+	ASSERT_TRUE(spotter.spot(frames[0]));
+	EXPECT_TRUE(std::none_of(spotter.detections().begin(), spotter.detections().end(), [](const textspot::Detection &d) { return d.word == 0; }));
+	const auto seven = std::find_if(spotter.nearMisses().begin(), spotter.nearMisses().end(), [](const textspot::Detection &d) { return d.word == 0; });
+	ASSERT_NE(seven, spotter.nearMisses().end());
+	EXPECT_GE(seven->score, 0.5f);
+	EXPECT_LT(seven->score, strict.decoder.accept_score);
+	/* Its quad is where the word is, about as an accepted reading's is. */
+	const cv::Rect near = cv::boundingRect(std::vector<cv::Point2f>{{seven->quad[0], seven->quad[1]}, {seven->quad[4], seven->quad[5]}});
+	const auto &r = reference.detections()[0].quad;
+	const cv::Rect accepted = cv::boundingRect(std::vector<cv::Point2f>{{r[0], r[1]}, {r[4], r[5]}});
+	EXPECT_GE(static_cast<double>((near & accepted).area()) / static_cast<double>((near | accepted).area()), 0.6);
+	EXPECT_LE(spotter.nearMisses().size(), 4u);
+	/* One near miss per word and place. */
+	EXPECT_EQ(std::count_if(spotter.nearMisses().begin(), spotter.nearMisses().end(), [](const textspot::Detection &d) { return d.word == 0; }), 1);
+
+	/* Accepted words are never also near misses. */
+	textspot::SpotterConfig accepting = plain;
+	accepting.decoder.near_miss_score = 0.5f;
+	accepting.max_near_misses = 4;
+	textspot::TextSpotter both(lexicon, accepting);
+	ASSERT_TRUE(both.spot(frames[0]));
+	ASSERT_FALSE(both.detections().empty());
+	for (const textspot::Detection &n : both.nearMisses())
+		for (const textspot::Detection &d : both.detections()) {
+			const float x0 = std::max(n.quad[0], d.quad[0]), x1 = std::min(n.quad[2], d.quad[2]);
+			EXPECT_TRUE(x1 <= x0 || n.word != d.word) << "a near miss on an accepted word";
+		}
+
+	/* Within its own width of the frame's side: the edge may cut it, so it is no near miss. */
+	cv::Mat atEdge(720, 1280, CV_8UC1);
+	rng.fill(atEdge, cv::RNG::NORMAL, 190, 4);
+	cv::putText(atEdge, "SEVEN", cv::Point(60, 300), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
+	ASSERT_TRUE(reference.spot(atEdge));
+	ASSERT_FALSE(reference.detections().empty()) << "the premise: SEVEN reads there when accepted";
+	ASSERT_TRUE(spotter.spot(atEdge));
+	EXPECT_TRUE(std::none_of(spotter.nearMisses().begin(), spotter.nearMisses().end(), [](const textspot::Detection &d) { return d.word == 0; }));
+
+	std::uint64_t allocations = 0;
+	for (std::size_t i = 1; i < frames.size(); ++i) {
+		test::AllocationScope scope;
+		ASSERT_TRUE(spotter.spot(frames[i]));
+		allocations += scope.allocations();
+	}
+	EXPECT_EQ(allocations, 0u);
+}

@@ -161,12 +161,15 @@ bool TextMapper::sameText(int word_a, std::string_view text_a, int word_b, std::
 	return textsMatch(text_a, text_b, config_.text_match_coverage);
 }
 
-Status TextMapper::addObservations(std::span<const WordObservation> observations)
+Status TextMapper::addObservations(std::span<const WordObservation> observations, std::span<ObservationFate> fates)
 {
 	/* Keyframes announced since the last update must be in the estimate to gate against. */
 	Status first = observations.empty() ? Status::ok() : update();
-	for (const WordObservation &observation : observations) {
-		Status status = observe(observation);
+	for (std::size_t i = 0; i < observations.size(); ++i) {
+		ObservationFate fate = ObservationFate::kNoPoint;
+		Status status = observe(observations[i], fate);
+		if (i < fates.size())
+			fates[i] = fate;
 		if (!status && first)
 			first = std::move(status);
 	}
@@ -208,11 +211,14 @@ Status TextMapper::promoteConfirmed()
 	}
 }
 
-Status TextMapper::observe(const WordObservation &observation)
+Status TextMapper::observe(const WordObservation &observation, ObservationFate &fate)
 {
+	fate = ObservationFate::kNoPoint;
 	++stats_.observations;
 	if (!observation.has_point) {
 		++stats_.observations_without_point;
+		if (observation.near_miss && observation.ray_radius > 0.0)
+			return verifyAlongRay(observation, fate);
 		return Status::ok();
 	}
 	const int frameIndex = findFrame(observation.timestamp);
@@ -232,6 +238,8 @@ Status TextMapper::observe(const WordObservation &observation)
 				 Eigen::Matrix3d::Identity() * (config_.frame_offset_sigma * config_.frame_offset_sigma);
 	const KeyframeRecord &keyframe = keyframes_[static_cast<std::size_t>(frame.keyframe)];
 	const Eigen::Vector3d world = poseOf(smoother_->value(keyframe.variable)) * measurement.point_keyframe;
+	if (observation.near_miss)
+		++stats_.near_misses;
 
 	/* Mapped landmarks of the same text: the smallest Mahalanobis distance inside the gate wins. */
 	int best = -1;
@@ -254,16 +262,25 @@ Status TextMapper::observe(const WordObservation &observation)
 	if (best >= 0) {
 		if (landmarkLastFrame_[static_cast<std::size_t>(best)] == observation.timestamp) {
 			++stats_.duplicate_in_frame;
+			fate = ObservationFate::kDuplicate;
 			return Status::ok();
 		}
 		TextLandmark &landmark = landmarks_[static_cast<std::size_t>(best)];
 		const bool closure = seconds(observation.timestamp - landmark.last_seen) >= config_.loop_closure_gap;
+		if (observation.near_miss)
+			return verifyNearMiss(best, measurement, closure, bestDistance, fate);
 		WAYWORD_RETURN_IF_ERROR(addMeasurement(best, measurement));
+		fate = ObservationFate::kMeasured;
 		if (closure) {
 			++stats_.loop_closures;
 			++landmark.loop_closures;
 		}
 		log(measurement, best, closure ? AssociationOutcome::kLoopClosure : AssociationOutcome::kMapped, bestDistance);
+		return Status::ok();
+	}
+	/* A near miss is verified by a landmark or not kept: it never starts a landmark of its own. */
+	if (observation.near_miss) {
+		fate = ObservationFate::kUnverified;
 		return Status::ok();
 	}
 	if (rejected >= 0) {
@@ -309,6 +326,70 @@ Status TextMapper::observe(const WordObservation &observation)
 	++join->count;
 	join->last_seen = observation.timestamp;
 	join->last_frame = observation.timestamp;
+	fate = ObservationFate::kCandidate;
+	return Status::ok();
+}
+
+Status TextMapper::verifyAlongRay(const WordObservation &observation, ObservationFate &fate)
+{
+	const int frameIndex = findFrame(observation.timestamp);
+	if (frameIndex < 0) {
+		++stats_.observations_unknown_frame;
+		return Status::ok();
+	}
+	++stats_.near_misses;
+	fate = ObservationFate::kUnverified;
+	const Eigen::Isometry3d T_camera_world = framePose(frameIndex).inverse();
+	int found = -1;
+	for (const TextLandmark &landmark : landmarks_) {
+		if (!sameText(observation.word, observation.text.view(), landmark.word, landmark.text.view()))
+			continue;
+		const Eigen::Vector3d p = T_camera_world * landmarkPosition(landmark.id);
+		const double range = p.norm();
+		if (p.z() <= 0.0 || range > config_.max_association_distance)
+			continue;
+		if (std::acos(std::clamp(p.dot(observation.ray_camera) / range, -1.0, 1.0)) > observation.ray_radius)
+			continue;
+		/* Two landmarks of the word along one ray: the ray cannot tell which was read. */
+		if (found >= 0)
+			return Status::ok();
+		found = landmark.id;
+	}
+	if (found < 0)
+		return Status::ok();
+	if (landmarkLastFrame_[static_cast<std::size_t>(found)] == observation.timestamp) {
+		++stats_.duplicate_in_frame;
+		fate = ObservationFate::kDuplicate;
+		return Status::ok();
+	}
+	landmarkLastFrame_[static_cast<std::size_t>(found)] = observation.timestamp;
+	++stats_.near_misses_verified;
+	++stats_.near_misses_along_ray;
+	fate = ObservationFate::kVerified;
+	return Status::ok();
+}
+
+Status TextMapper::verifyNearMiss(int landmarkId, const Measurement &measurement, bool closure, double mahalanobis2, ObservationFate &fate)
+{
+	/*
+	 * A loop's gate is the widest (the drift since the landmark was last seen), so a
+	 * misreading passes it most easily, and a wrong closure costs the most: where near
+	 * misses are measurements, a loop is closed by accepted readings alone, and near
+	 * misses follow them.
+	 */
+	if (closure && config_.near_miss_measurements != 0) {
+		++stats_.near_misses_stale;
+		fate = ObservationFate::kUnverified;
+		return Status::ok();
+	}
+	/* Unmeasured, it leaves last_seen alone: the accepted reading that measures the landmark after a gap still closes the loop. */
+	if (config_.near_miss_measurements != 0)
+		WAYWORD_RETURN_IF_ERROR(addMeasurement(landmarkId, measurement));
+	else
+		landmarkLastFrame_[static_cast<std::size_t>(landmarkId)] = measurement.timestamp;
+	++stats_.near_misses_verified;
+	log(measurement, landmarkId, AssociationOutcome::kVerified, mahalanobis2);
+	fate = ObservationFate::kVerified;
 	return Status::ok();
 }
 

@@ -42,7 +42,7 @@ struct FrameJob {
 	Timestamp entered = 0; /* wall clock when the source delivered it */
 };
 
-/* Spotter -> mapper: the accepted words of one frame. */
+/* Spotter -> mapper: the accepted words of one frame, then its near misses. */
 struct FrameWords {
 	Timestamp timestamp = 0;
 	Timestamp entered = 0;
@@ -60,6 +60,22 @@ struct PublishMessage {
 	LandmarkState landmark;
 };
 
+
+/* The ray through a quad's centre (unit, camera frame) and the angle from it to the farthest corner. */
+void rayOf(const geometry::PinholeCamera &camera, const std::array<float, 8> &quad, Eigen::Vector3d &ray, double &radius)
+{
+	const auto rayAt = [&](double u, double v) {
+		const Eigen::Vector2d n = camera.undistortPixel(Eigen::Vector2d(u, v));
+		return Eigen::Vector3d(n.x(), n.y(), 1.0).normalized();
+	};
+	double u = 0.0, v = 0.0;
+	for (std::size_t c = 0; c < 4; ++c)
+		u += 0.25 * static_cast<double>(quad[2 * c]), v += 0.25 * static_cast<double>(quad[2 * c + 1]);
+	ray = rayAt(u, v);
+	radius = 0.0;
+	for (std::size_t c = 0; c < 4; ++c)
+		radius = std::max(radius, std::acos(std::clamp(ray.dot(rayAt(static_cast<double>(quad[2 * c]), static_cast<double>(quad[2 * c + 1]))), -1.0, 1.0)));
+}
 
 /* One writer, any readers: a counter bumped by its stage thread. */
 void bump(std::uint64_t &counter) { __atomic_store_n(&counter, __atomic_load_n(&counter, __ATOMIC_RELAXED) + 1, __ATOMIC_RELAXED); }
@@ -116,6 +132,7 @@ Eigen::Isometry3d interpolatePose(Timestamp ta, const Eigen::Isometry3d &a, Time
 struct Pipeline::Impl {
 	hal::Source &source;
 	textspot::TextSpotter spotter;
+	geometry::PinholeCamera rgbCamera;
 	geometry::WordPointEstimator points;
 	textspot::WallRectifier rectifier;
 	bool rectify = true;
@@ -131,7 +148,7 @@ struct Pipeline::Impl {
 	Status sourceError;
 
 	Impl(hal::Source &s, const PipelineConfig &config)
-		: source(s), spotter(s.info().lexicon, spotterConfigOf(config)),
+		: source(s), spotter(s.info().lexicon, spotterConfigOf(config)), rgbCamera(cameraOf(s.info().calibration.rgb)),
 		  points(cameraOf(s.info().calibration.rgb), cameraOf(s.info().calibration.depth),
 			 transformOf(s.info().calibration.T_rgb_depth), config.depth),
 		  rectifier(makeRectifier(s.info().calibration, config.depth, rectifierConfigOf(config))), rectify(config.rectify != 0), mapper(config.mapper), covariances(static_cast<std::size_t>(config.mapper.max_landmarks)),
@@ -154,8 +171,8 @@ Expected<std::unique_ptr<Pipeline>> Pipeline::create(hal::Source &source, const 
 		return makeError(StatusCode::kInvalidArgument, info.uri, ": RGB frames of ", info.calibration.rgb.width, "x",
 				 info.calibration.rgb.height, " exceed the spotter's ", config.spotter.junctions.max_width, "x",
 				 config.spotter.junctions.max_height);
-	if (config.spotter.max_detections > kMaxWordsPerFrame)
-		return makeError(StatusCode::kOutOfRange, "spotter.max_detections: at most ", kMaxWordsPerFrame);
+	if (config.spotter.max_detections + config.spotter.max_near_misses > kMaxWordsPerFrame)
+		return makeError(StatusCode::kOutOfRange, "spotter.max_detections + spotter.max_near_misses: at most ", kMaxWordsPerFrame, " a frame");
 	auto impl = std::make_unique<Impl>(source, config);
 	if (!config.models.empty())
 		WAYWORD_RETURN_IF_ERROR(impl->spotter.decoder().loadModels(config.models));
@@ -352,9 +369,9 @@ Status Pipeline::run(Progress progress, void *context)
 							     job.depth.scale};
 			{ /* the depth lookups alone, not the wait for the mapper's queue */
 				StageTimer::Scope timed(depthTimer_);
-				for (const textspot::Detection &d : m.spotter.detections()) {
+				const auto observe = [&](const textspot::Detection &d, bool nearMiss) {
 					if (out.count == kMaxWordsPerFrame)
-						break;
+						return;
 					mapping::WordObservation &word = out.words[static_cast<std::size_t>(out.count++)];
 					word = mapping::WordObservation{};
 					word.timestamp = rgb.timestamp;
@@ -362,6 +379,8 @@ Status Pipeline::run(Progress progress, void *context)
 					word.text.assign(m.spotter.lexicon()[static_cast<std::size_t>(d.word)]);
 					word.score = d.score;
 					word.quad = d.quad;
+					word.near_miss = nearMiss;
+					rayOf(m.rgbCamera, d.quad, word.ray_camera, word.ray_radius);
 					geometry::WordPoint point;
 					switch (m.points.estimate(d.quad.data(), depth, point)) {
 					case geometry::WordPointOutcome::kOk:
@@ -369,12 +388,16 @@ Status Pipeline::run(Progress progress, void *context)
 						word.point_camera = point.point_camera;
 						word.covariance = point.covariance;
 						break;
-					case geometry::WordPointOutcome::kNoDepth: bump(stats_.words_no_depth); break;
-					case geometry::WordPointOutcome::kDepthEdge: bump(stats_.words_depth_edge); break;
-					case geometry::WordPointOutcome::kBadQuad: bump(stats_.words_bad_quad); break;
+					case geometry::WordPointOutcome::kNoDepth: bump(nearMiss ? stats_.near_misses_no_point : stats_.words_no_depth); break;
+					case geometry::WordPointOutcome::kDepthEdge: bump(nearMiss ? stats_.near_misses_no_point : stats_.words_depth_edge); break;
+					case geometry::WordPointOutcome::kBadQuad: bump(nearMiss ? stats_.near_misses_no_point : stats_.words_bad_quad); break;
 					}
-					bump(stats_.detections);
-				}
+					bump(nearMiss ? stats_.near_misses : stats_.detections);
+				};
+				for (const textspot::Detection &d : m.spotter.detections())
+					observe(d, false);
+				for (const textspot::Detection &d : m.spotter.nearMisses())
+					observe(d, true);
 			}
 			job = FrameJob{}; /* the frame buffers go back to the source's pools now */
 			push(*m.words, std::move(out), stats_.words_dropped);
@@ -406,17 +429,27 @@ Status Pipeline::run(Progress progress, void *context)
 				publish(std::move(pose));
 			}
 		};
+		std::array<mapping::ObservationFate, kMaxWordsPerFrame> fates{};
+		auto publishDetection = [&](const FrameWords &w, int i) {
+			PublishMessage detection;
+			detection.kind = PublishMessage::Kind::kDetection;
+			detection.timestamp = w.timestamp;
+			detection.detection = w.words[static_cast<std::size_t>(i)];
+			publish(std::move(detection));
+		};
 		auto handleWords = [&](const FrameWords &w) {
 			StageTimer::Scope timed(mapTimer_);
-			for (int i = 0; i < w.count; ++i) {
-				PublishMessage detection;
-				detection.kind = PublishMessage::Kind::kDetection;
-				detection.timestamp = w.timestamp;
-				detection.detection = w.words[static_cast<std::size_t>(i)];
-				publish(std::move(detection));
-			}
-			if (!m.mapper.addObservations({w.words.data(), static_cast<std::size_t>(w.count)}) || !m.mapper.update())
+			/* Accepted words are shown at once; a near miss only once the map verified it. */
+			for (int i = 0; i < w.count; ++i)
+				if (!w.words[static_cast<std::size_t>(i)].near_miss)
+					publishDetection(w, i);
+			if (!m.mapper.addObservations({w.words.data(), static_cast<std::size_t>(w.count)}, fates) || !m.mapper.update())
 				bump(stats_.mapper_errors);
+			for (int i = 0; i < w.count; ++i)
+				if (w.words[static_cast<std::size_t>(i)].near_miss && fates[static_cast<std::size_t>(i)] == mapping::ObservationFate::kVerified) {
+					bump(stats_.near_misses_verified);
+					publishDetection(w, i);
+				}
 			const std::span<const int> changed = m.mapper.takeChangedLandmarks();
 			if (changed.empty())
 				return;

@@ -343,6 +343,15 @@ void JunctionDecoder::describeInto(int word, float *d) const
 
 namespace {
 
+/* Refuses a reading about to be accepted or handed on as a near miss; 1 when it was about to be accepted (the refusal counters count those). */
+std::uint64_t refuse(Decoded &d)
+{
+	const std::uint64_t accepted = d.word >= 0 ? 1 : 0;
+	d.word = -1;
+	d.near_miss = false;
+	return accepted;
+}
+
 /* Four partial sums: the loop vectorises without -ffast-math reassociating a single one. */
 float dot(const float *a, const float *b, std::size_t n)
 {
@@ -762,8 +771,8 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop, bool search)
 		}
 	}
 	result = verdict(bestWord, best, second, bestJunctions);
-	if (result.word >= 0 && otherWordReadsBetter(best, false))
-		result.word = -1, result.other_word = true;
+	if ((result.word >= 0 || result.near_miss) && otherWordReadsBetter(best, false))
+		refuse(result), result.other_word = true;
 	return result;
 }
 
@@ -808,6 +817,9 @@ Decoded JunctionDecoder::verdict(int bestWord, float best, float second, int jun
 								    config_.min_junctions_per_letter * static_cast<float>(words_[static_cast<std::size_t>(bestWord)].size());
 	if (bestWord >= 0 && enoughEvidence && best >= needed && result.margin >= config_.accept_margin)
 		result.word = bestWord;
+	else if (bestWord >= 0 && enoughEvidence && config_.near_miss_score > 0.0f && result.margin > 0.0f &&
+		 best >= (shortWord ? std::max(config_.near_miss_score, config_.near_miss_short_score) : config_.near_miss_score))
+		result.near_miss = true;
 	return result;
 }
 
@@ -899,15 +911,16 @@ Decoded JunctionDecoder::decodeSearching()
 		}
 	}
 	Decoded result = verdict(bestWord, best, second, bestJunctions);
-	/* Read only when a lexicon word is about to be accepted: the other words cost nothing otherwise. */
-	if (result.word >= 0 && otherWordReadsBetter(best, true))
-		result.word = -1, result.other_word = true;
+	/* Read only when a lexicon word is about to be accepted (or handed on as a near miss): the other words cost nothing otherwise. */
+	const auto pending = [&result] { return result.word >= 0 || result.near_miss; };
+	if (pending() && otherWordReadsBetter(best, true))
+		refuse(result), result.other_word = true;
 	/* Nearer a crop read as the word where it was not than the word's models: not the word either. */
 	ModelBank *counter = bestWord >= 0 ? &counterExamples_[static_cast<std::size_t>(bestWord)] : nullptr;
-	if (result.word >= 0 && config_.counter_examples && !counter->empty() && searchedScore(bestWord, bestFrom, bestTo, counter) >= best)
-		result.word = -1, result.counter_example = true, ++refusedByCounterExample_;
-	if (result.word >= 0 && config_.count_letters && holdsAnotherWord(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo))
-		result.word = -1, result.too_many_letters = true, ++refusedByLetterCount_;
+	if (pending() && config_.counter_examples && !counter->empty() && searchedScore(bestWord, bestFrom, bestTo, counter) >= best)
+		refusedByCounterExample_ += refuse(result), result.counter_example = true;
+	if (pending() && config_.count_letters && holdsAnotherWord(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo))
+		refusedByLetterCount_ += refuse(result), result.too_many_letters = true;
 	if (bestWord >= 0)
 		snapToInk(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo);
 	result.from = static_cast<float>(bestFrom) / static_cast<float>(width_);

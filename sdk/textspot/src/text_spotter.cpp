@@ -17,6 +17,24 @@ cv::Rect boundsOf(const std::array<float, 8> &q)
 	return cv::Rect(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1 - x0) + 1, static_cast<int>(y1 - y0) + 1);
 }
 
+/* Accepted readings outrank near misses, which outrank the rest. */
+int readingRank(const Decoded &d) { return d.word >= 0 ? 2 : d.near_miss ? 1 : 0; }
+
+/* One reading per word and place: true when `word` overlaps a listed reading of it, which keeps the better score and its quad. */
+bool mergeInto(std::span<Detection> listed, int word, float score, const std::array<float, 8> &quad)
+{
+	const cv::Rect found = boundsOf(quad);
+	bool merged = false;
+	for (Detection &other : listed) {
+		if (merged || other.word != word || (boundsOf(other.quad) & found).area() <= 0)
+			continue;
+		merged = true;
+		if (score > other.score)
+			other.score = score, other.quad = quad;
+	}
+	return merged;
+}
+
 bool blank(char c)
 {
 	return std::isspace(static_cast<unsigned char>(c)) != 0;
@@ -73,6 +91,7 @@ TextSpotter::TextSpotter(const std::vector<std::string> &lexicon, const SpotterC
 	  decoder_(lexicon, config.decoder)
 {
 	detections_.resize(static_cast<std::size_t>(std::max(1, config.max_detections)));
+	nearMisses_.resize(static_cast<std::size_t>(std::max(0, config.max_near_misses)));
 	insideScratch_.resize(detections_.size());
 	std::size_t windows = static_cast<std::size_t>(std::max(0, config.proposals.max_proposals));
 #ifdef WAYWORD_HAVE_RECTIFIER
@@ -127,6 +146,7 @@ bool TextSpotter::spot(const cv::Mat &gray)
 bool TextSpotter::propose(const cv::Mat &gray)
 {
 	count_ = 0;
+	nearMissCount_ = 0;
 	windowCount_ = 0;
 	if (gray.empty() || gray.type() != CV_8UC1)
 		return false;
@@ -225,49 +245,51 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 #endif
 		Decoded d = decodeCrop(crop, rectified);
 		std::array<float, 8> quad;
-		if (d.word >= 0)
+		if (d.word >= 0 || d.near_miss)
 			quadOf(d, box, crop, rectified, quad);
 #ifdef WAYWORD_HAVE_RECTIFIER
-		/* No wall under the window in the depth frame: the walls assumed instead, the best read kept. */
+		/* No wall under the window in the depth frame: the walls assumed instead, the best read kept (accepted over near misses). */
 		if (!rectified && rectifier_ && rectifier_->assumedWalls() > 0)
 			rectifier_->forEachAssumedCrop(gray, p, [&](const cv::Mat &assumed) {
 				if (config_.skip_without_text_line && rectifier_->lastWithoutLine())
 					return;
 				const Decoded a = decodeCrop(assumed, true);
-				if (a.word < 0 || (d.word >= 0 && a.score <= d.score))
+				const int rankA = readingRank(a), rankD = readingRank(d);
+				if (rankA == 0 || rankA < rankD || (rankA == rankD && a.score <= d.score))
 					return;
 				d = a;
 				quadOf(d, box, assumed, true, quad);
 			});
 #endif
-		if (d.word < 0)
+		if (d.word < 0 && !d.near_miss)
 			continue;
+		const bool nearMiss = d.word < 0;
 #ifdef WAYWORD_HAVE_RECTIFIER
-		if (hiddenWhereLongerGoesOn(d.word, quad)) {
-			++occluded_;
+		if (hiddenWhereLongerGoesOn(nearMiss ? d.best : d.word, quad)) {
+			occluded_ += nearMiss ? 0 : 1;
 			continue;
 		}
 #endif
 		const cv::Rect found = boundsOf(quad);
-		/* A word at the frame's edge may run on beyond it: what is read may be part of it, and its centre is off. */
+		/*
+		 * A word at the frame's edge may run on beyond it: what is read may be part of it,
+		 * and its centre is off. A near miss must keep its own width from the side edges:
+		 * a word the edge cuts scores low for it, and so often reads as a shorter word, or
+		 * as itself, on the letters left (ALL on the AL of a cut ALL, PROPOSITION on
+		 * PROPOSIT: on the default session most wrong near misses the map verified).
+		 */
 		const int margin = config_.frame_margin;
-		if (margin > 0 && (found.x < margin || found.y < margin || found.x + found.width > gray.cols - margin || found.y + found.height > gray.rows - margin)) {
-			++cutByFrame_;
+		const int side = nearMiss && margin > 0 ? std::max(margin, found.width) : margin;
+		if (margin > 0 && (found.x < side || found.y < margin || found.x + found.width > gray.cols - side || found.y + found.height > gray.rows - margin)) {
+			cutByFrame_ += nearMiss ? 0 : 1;
+			continue;
+		}
+		if (nearMiss) {
+			keepNearMiss(d.best, d.score, quad);
 			continue;
 		}
 		/* One detection per word and place: a better-scored overlapping one replaces it. */
-		bool merged = false;
-		for (std::size_t k = 0; k < count_ && !merged; ++k) {
-			Detection &other = detections_[k];
-			if (other.word == d.word && (boundsOf(other.quad) & found).area() > 0) {
-				merged = true;
-				if (d.score <= other.score)
-					continue;
-				other.score = d.score;
-				other.quad = quad;
-			}
-		}
-		if (merged)
+		if (mergeInto({detections_.data(), count_}, d.word, d.score, quad))
 			continue;
 		if (count_ == detections_.size()) {
 			++dropped_;
@@ -283,6 +305,43 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 		insideLonger_ += count_ - kept;
 		count_ = kept;
 	}
+	dropNearMissesOnDetections();
+}
+
+void TextSpotter::keepNearMiss(int word, float score, const std::array<float, 8> &quad)
+{
+	if (nearMisses_.empty())
+		return;
+	if (mergeInto({nearMisses_.data(), nearMissCount_}, word, score, quad))
+		return;
+	/* Full: the lowest scored gives way to a better one. */
+	if (nearMissCount_ == nearMisses_.size()) {
+		Detection *lowest = &nearMisses_[0];
+		for (Detection &n : nearMisses_)
+			if (n.score < lowest->score)
+				lowest = &n;
+		++nearMissesDropped_;
+		if (lowest->score >= score)
+			return;
+		*lowest = Detection{word, score, quad};
+		return;
+	}
+	nearMisses_[nearMissCount_++] = Detection{word, score, quad};
+}
+
+void TextSpotter::dropNearMissesOnDetections()
+{
+	/* Where a word was accepted, a near miss overlapping it by half is a poorer reading of that place. */
+	std::size_t kept = 0;
+	for (std::size_t i = 0; i < nearMissCount_; ++i) {
+		const cv::Rect box = boundsOf(nearMisses_[i].quad);
+		bool covered = false;
+		for (std::size_t k = 0; k < count_ && !covered; ++k)
+			covered = 2.0 * static_cast<double>((boundsOf(detections_[k].quad) & box).area()) >= static_cast<double>(box.area());
+		if (!covered)
+			nearMisses_[kept++] = nearMisses_[i];
+	}
+	nearMissCount_ = kept;
 }
 
 std::size_t dropWordsInsideLonger(std::span<Detection> detections, const std::vector<std::string> &lexicon, std::span<std::uint8_t> inside)

@@ -55,6 +55,14 @@ struct MapperConfig {
 	double text_match_coverage = 0.6;  /* free OCR strings: LCS coverage (the second paper) */
 	double observation_huber = 2.0;    /* sigmas: robust kernel on landmark measurements */
 	double frame_offset_sigma = 0.005; /* m: VIO between a frame and its keyframe */
+	/*
+	 * 1: near misses (WordObservation::near_miss) the map verified inside a landmark's
+	 * gate are also measurements of it (and then none closes a loop); 0: they are only
+	 * reported, a word verified for the user. Measured, they made the default
+	 * session's map worse (ATE 0.013 -> 0.017 m; docs/RESULTS.md): the readings the
+	 * decoder is least sure of frame their word worst.
+	 */
+	int near_miss_measurements = 0;
 
 	smoother::SmootherOptions smoother;
 };
@@ -92,6 +100,7 @@ enum class AssociationOutcome : std::uint8_t {
 	kLoopClosure,     /* the same, after the landmark was not seen for loop_closure_gap */
 	kPromoted,        /* a candidate reached confirm_observations and became a landmark */
 	kRejected,        /* same text nearby but outside the gate: landmark is the nearest such, in Mahalanobis terms */
+	kVerified,        /* a near miss inside the gate of a landmark of its word (a measurement with config.near_miss_measurements) */
 };
 
 /* A measurement that went into the map (or was gated out of it), for evaluation and the map's history. */
@@ -104,6 +113,16 @@ struct AssociationRecord {
 	Eigen::Matrix3f covariance_camera = Eigen::Matrix3f::Zero(); /* the reading's own, as the spotter gave it (m^2) */
 };
 
+/* What became of each observation handed to addObservations. */
+enum class ObservationFate : std::uint8_t {
+	kNoPoint,      /* no depth, or its frame was never announced: counted, not mapped */
+	kMeasured,     /* a measurement of a landmark (a loop closure among them) */
+	kCandidate,    /* joined or started a candidate: not mapped yet */
+	kDuplicate,    /* a second reading of one landmark in one frame: dropped */
+	kVerified,     /* a near miss inside the gate of a landmark of its word */
+	kUnverified,   /* a near miss on no landmark of its word (measured ones: or one unseen for loop_closure_gap): dropped */
+};
+
 struct MapperStats {
 	std::uint64_t frames = 0;
 	std::uint64_t keyframes = 0;
@@ -114,6 +133,10 @@ struct MapperStats {
 	std::uint64_t loop_closures = 0;
 	std::uint64_t rejected_associations = 0; /* same text nearby, but outside the gate */
 	std::uint64_t duplicate_in_frame = 0;    /* a second reading of one landmark in one frame */
+	std::uint64_t near_misses = 0;           /* near misses handed in for an announced frame */
+	std::uint64_t near_misses_verified = 0;  /* inside the gate of a landmark of their word */
+	std::uint64_t near_misses_stale = 0;     /* measured near misses refused: their landmark was unseen for loop_closure_gap (they close no loop) */
+	std::uint64_t near_misses_along_ray = 0; /* of the verified, without a point: a landmark of their word lies inside their quad's ray cone */
 	std::uint64_t candidates_created = 0;
 	std::uint64_t candidates_promoted = 0;
 	std::uint64_t candidates_expired = 0;    /* never confirmed: false positives, mostly */
@@ -162,8 +185,11 @@ public:
 	 * vio_gap: the pose was bridged over a VIO outage, so the step is trusted like a jump.
 	 */
 	Status addFrame(Timestamp timestamp, const Eigen::Isometry3d &vio_T_world_camera, bool vio_gap = false);
-	/* Words of an announced frame; other frames' words may have come in between. */
-	Status addObservations(std::span<const WordObservation> observations);
+	/*
+	 * Words of an announced frame; other frames' words may have come in between.
+	 * `fates`, when given (as long as observations, or shorter), receives what became of each.
+	 */
+	Status addObservations(std::span<const WordObservation> observations, std::span<ObservationFate> fates = {});
 	/* Folds what was added into the estimate (one smoother update). */
 	Status update();
 	/* A final re-linearisation of everything (end of a run). */
@@ -214,13 +240,20 @@ private:
 
 	int findFrame(Timestamp timestamp) const;
 	bool sameText(int word_a, std::string_view text_a, int word_b, std::string_view text_b) const;
-	Status observe(const WordObservation &observation);
+	Status observe(const WordObservation &observation, ObservationFate &fate);
 	Status addMeasurement(int landmark, const Measurement &measurement);
 	bool gate(int landmark, const Measurement &measurement, double &mahalanobis2) const;
 	Status promote(Candidate &candidate);
 	/* Maps the confirmed candidates of the frame's readings, the most read first. */
 	Status promoteConfirmed();
 	void log(const Measurement &measurement, int landmark, AssociationOutcome outcome, double mahalanobis2);
+	/*
+	 * A near miss without a point: verified (never measured) when exactly one landmark
+	 * of its word lies inside its ray's cone (in front, within max_association_distance).
+	 */
+	Status verifyAlongRay(const WordObservation &observation, ObservationFate &fate);
+	/* A near miss inside the gate of landmarkId: verified, and measured by config (then not where it would close a loop). */
+	Status verifyNearMiss(int landmarkId, const Measurement &measurement, bool closure, double mahalanobis2, ObservationFate &fate);
 	/* The VIO's drift rate at a new keyframe: its prior at the first (previous null), else the previous one's, walked on. */
 	Status addDriftRate(const KeyframeRecord *previous, double walked, KeyframeRecord &record);
 	void markChanged(int landmark);

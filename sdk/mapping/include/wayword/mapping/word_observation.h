@@ -28,7 +28,7 @@ struct WordText {
 	std::string_view view() const { return {chars.data()}; }
 };
 
-/* One accepted word of one RGB frame. */
+/* One accepted word of one RGB frame, or a near miss for the map to verify. */
 struct WordObservation {
 	Timestamp timestamp = 0;        /* capture time of the RGB frame */
 	int word = -1;                  /* lexicon index, -1 for free OCR text */
@@ -38,6 +38,20 @@ struct WordObservation {
 	bool has_point = false;         /* false when depth gave no 3D point (counted, not mapped) */
 	Eigen::Vector3d point_camera = Eigen::Vector3d::Zero(); /* m, RGB camera frame */
 	Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity(); /* m^2 */
+	/*
+	 * The ray through the quad's centre (unit, RGB camera frame) and the angle from it to
+	 * the quad's farthest corner (rad; 0: not set): where the word lies when depth gave
+	 * no point, so that the map can still verify a near miss along it.
+	 */
+	Eigen::Vector3d ray_camera = Eigen::Vector3d::UnitZ();
+	double ray_radius = 0.0;
+	/*
+	 * Refused by the spotter for its score alone (textspot::SpotterConfig::max_near_misses):
+	 * the mapper keeps it only as a reading of a landmark of its word whose gate it
+	 * passes (without a point: that its ray passes through), and a publisher shows it
+	 * only then (ObservationFate::kVerified).
+	 */
+	bool near_miss = false;
 };
 
 } /* namespace wayword::mapping */

@@ -57,7 +57,7 @@ public:
 	virtual ~PipelineSink() = default;
 	/* The camera pose of an RGB frame (best estimate when the frame was mapped). */
 	virtual void onPose(Timestamp timestamp, const Eigen::Isometry3d &T_world_camera) = 0;
-	/* One accepted word of a frame. */
+	/* One accepted word of a frame, or a near miss the map verified (detection.near_miss). */
 	virtual void onDetection(const mapping::WordObservation &detection) = 0;
 	/* A landmark's new state; a batch of them ends with onMapComplete. */
 	virtual void onLandmark(const LandmarkState &landmark) = 0;
@@ -83,6 +83,9 @@ struct PipelineStats {
 	std::uint64_t words_no_depth = 0;
 	std::uint64_t words_depth_edge = 0;
 	std::uint64_t words_bad_quad = 0;
+	std::uint64_t near_misses = 0;            /* refused readings handed to the map to verify */
+	std::uint64_t near_misses_no_point = 0;   /* of those, without a 3D point (not verifiable) */
+	std::uint64_t near_misses_verified = 0;   /* of those, verified by a landmark of their word: published as detections */
 	std::uint64_t mapper_errors = 0;
 	std::uint64_t published_updates = 0;
 	bool flow_blocking = false;               /* the source waited for the spotter (replay) */

@@ -62,6 +62,12 @@ struct PipelineConfig {
 		c.decoder.short_word_score = 0.95f;
 		/* Four letters too: FOUR is what a bold serif EQUAL or a cut-off word most often reads as (precision 0.976 -> 1.00, 2 of 84 right words lost; docs/BENCHMARKS.md). */
 		c.decoder.short_word_letters = 4;
+		/*
+		 * Readings refused at 0.6 or more go to the map, which keeps one only inside the
+		 * gate of a landmark of its word (the first paper's section F; docs/RESULTS.md).
+		 */
+		c.decoder.near_miss_score = 0.6f;
+		c.max_near_misses = 8;
 		return c;
 	}();
 	geometry::WordPointConfig depth;

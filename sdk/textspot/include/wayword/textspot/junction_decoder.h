@@ -29,6 +29,17 @@ struct DecoderConfig {
 	int short_word_letters = 3;
 	float short_word_score = 0.80f;
 	/*
+	 * A reading refused for its score or margin alone, at or above near_miss_score and
+	 * passing every other test (evidence, other words, counter-examples, the letter
+	 * count), is marked a near miss (Decoded::near_miss): the spotter hands such
+	 * readings on for the map to verify against the landmarks it already holds (the
+	 * first paper's section F). 0: none marked. Words of at most short_word_letters
+	 * letters need near_miss_short_score: a short word's window sits on part of a
+	 * longer sign, or half off its own word, as easily as on it.
+	 */
+	float near_miss_score = 0.0f;
+	float near_miss_short_score = 0.85f;
+	/*
 	 * Junction pixels per letter a crop must have: nearly empty crops give sparse
 	 * descriptors whose cosine with some model is 1 by accident.
 	 */
@@ -165,6 +176,7 @@ struct Decoded {
 	bool other_word = false; /* refused: one of config.other_words read better */
 	bool too_many_letters = false; /* refused: its placement holds more letters than the word (config.count_letters) */
 	bool counter_example = false;  /* refused: a counter-example of the word fits as well (config.counter_examples) */
+	bool near_miss = false;        /* refused for its score or margin alone, at or above config.near_miss_score: `best` is the word */
 	/* Where the word was found along the crop (a searched decode), as fractions of its width; else 0 and 1. */
 	float from = 0.0f, to = 1.0f;
 };

@@ -64,6 +64,14 @@ struct SpotterConfig {
 	 * where a wall hides FOUR's F. 0: off.
 	 */
 	float occluder_gap = 0.3f;
+	/*
+	 * Near misses kept a frame at most (the best scored): readings the decoder refused
+	 * for their score alone (decoder.near_miss_score), past the same edge and
+	 * occlusion tests as accepted words and not on a place a word was accepted at.
+	 * The pipeline hands them to the mapper, which keeps one only as a reading of a
+	 * landmark of its word whose gate it passes. 0: none.
+	 */
+	int max_near_misses = 0;
 };
 
 /*
@@ -105,6 +113,8 @@ public:
 #endif
 
 	std::span<const Detection> detections() const { return {detections_.data(), count_}; }
+	/* The last frame's near misses (config.max_near_misses): not accepted, for the map to verify. */
+	std::span<const Detection> nearMisses() const { return {nearMisses_.data(), nearMissCount_}; }
 	const std::vector<std::string> &lexicon() const { return decoder_.lexicon(); }
 	JunctionDecoder &decoder() { return decoder_; }
 	const JunctionDecoder &decoder() const { return decoder_; }
@@ -129,6 +139,7 @@ public:
 	std::uint64_t cutByFrame() const { return cutByFrame_; }     /* words read but not accepted: within frame_margin of the edge */
 	std::uint64_t insideLonger() const { return insideLonger_; } /* words read but dropped: mostly inside a longer word read there */
 	std::uint64_t occluded() const { return occluded_; }         /* words read but not accepted: a nearer surface hides where a longer word would go on */
+	std::uint64_t nearMissesDropped() const { return nearMissesDropped_; } /* near misses beyond max_near_misses (the lowest scored) */
 
 private:
 	void decodeWindows(const cv::Mat &gray);
@@ -138,6 +149,9 @@ private:
 	void quadOf(const Decoded &d, const cv::Rect &box, const cv::Mat &crop, bool rectified, std::array<float, 8> &quad) const;
 	/* A nearer surface hides the end of the word's quad where a longer lexicon word holding it would go on (config.occluder_gap). */
 	bool hiddenWhereLongerGoesOn(int word, const std::array<float, 8> &quad);
+	/* A near miss into the frame's list: merged with one of its word there, or in place of a lower-scored one when full. */
+	void keepNearMiss(int word, float score, const std::array<float, 8> &quad);
+	void dropNearMissesOnDetections();
 
 	SpotterConfig config_;
 	JunctionDetector detector_;
@@ -157,6 +171,9 @@ private:
 	std::vector<Detection> detections_;
 	std::vector<std::uint8_t> insideScratch_; /* per detection, for dropWordsInsideLonger() (sized at start-up) */
 	std::size_t count_ = 0;
+	std::vector<Detection> nearMisses_; /* sized at start-up */
+	std::size_t nearMissCount_ = 0;
+	std::uint64_t nearMissesDropped_ = 0;
 	std::uint64_t dropped_ = 0;
 	std::uint64_t withoutLine_ = 0;
 	std::uint64_t cutByFrame_ = 0;

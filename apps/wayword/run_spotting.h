@@ -1,0 +1,50 @@
+#pragma once
+
+// How well a run read the signs, where the true words of each frame are known (a
+// simulated session, or a replay with words.txt): precision and recall of the
+// words the run published, split into what the spotter accepted and the near
+// misses the map verified (the first paper's section F: SLAM supporting text
+// spotting). Scored as bench_textspot scores the spotter alone: a published word is
+// right when a true word of its text in that frame overlaps its box by half.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "wayword/core/clock.h"
+#include "wayword/hal/replay_dataset.h"
+
+namespace wayword::app {
+
+/* A published word of the run (PipelineSink::onDetection). */
+struct SpottedWord {
+	Timestamp timestamp = 0;
+	std::string text;
+	std::array<float, 8> quad{};
+	bool near_miss = false; /* refused by the spotter, verified by the map */
+};
+
+/* Counts over the true lexicon words of the frames the run mapped. */
+struct RecallCounts {
+	int words = 0;      /* true words */
+	int by_spotter = 0; /* read by an accepted word */
+	int with_map = 0;   /* read by an accepted word or a verified near miss */
+};
+
+struct SpottingEvaluation {
+	RecallCounts all;     /* true words >= min_height px tall (the mean of the quad's side edges) */
+	RecallCounts legible; /* of those, >= 12 px a letter wide */
+	int accepted = 0, accepted_right = 0;         /* the spotter's accepted words, and those right */
+	int near_misses = 0, near_misses_right = 0;   /* the verified near misses, and those right */
+	int frames = 0;                                /* frames scored */
+};
+
+/*
+ * Scores `published` against `truth` over the frames at `frames` (the run's mapped
+ * frames, in time order). A word counts once however many published words read it;
+ * true words of other frames are left out.
+ */
+SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, const std::vector<hal::WordTruth> &truth,
+				    const std::vector<Timestamp> &frames, double minHeight = 24.0);
+
+} /* namespace wayword::app */
