@@ -151,7 +151,10 @@ int runCommand(const std::vector<std::string> &args)
 		"trajectory.txt, odometry_used.txt, detections.txt, landmarks.txt, stats.json,\n"
 		"associations.txt (the mapper's decision on each reading); where\n"
 		"ground truth exists also report.txt, trajectory.svg (from above, with the landmarks)\n"
-		"and error.svg (error over time with the smoother's 3-sigma bound).";
+		"and error.svg (error over time with the smoother's 3-sigma bound); where the true\n"
+		"words are known (words.txt, or the simulator), report.txt and stats.json also say\n"
+		"how many of them were read, by the spotter alone and with the near misses the map\n"
+		"verified (docs/PIPELINE.md).";
 	int exitCode = 0;
 	const std::optional<CommandLine> line = parseCommand({"run", kUsage, kDescription, kRunOptions}, args, exitCode);
 	if (!line)

@@ -34,7 +34,9 @@ for _ in $(seq 1 600); do
 done
 trap 'kill $companion $late 2>/dev/null || true' EXIT
 wait $run
-sleep 2
+# Time for the last maps in flight to arrive: under a loaded machine (tests run in
+# parallel) 2 s once lost the last of them.
+sleep 5
 kill -TERM $companion 2>/dev/null || true   # killed here, not by --duration: sanitizer builds run slowly
 wait $companion
 [[ -n $late ]] && { kill -TERM $late 2>/dev/null || true; wait $late; }

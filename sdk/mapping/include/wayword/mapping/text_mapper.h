@@ -59,8 +59,9 @@ struct MapperConfig {
 	 * 1: near misses (WordObservation::near_miss) the map verified inside a landmark's
 	 * gate are also measurements of it (and then none closes a loop); 0: they are only
 	 * reported, a word verified for the user. Measured, they made the default
-	 * session's map worse (ATE 0.013 -> 0.017 m; docs/RESULTS.md): the readings the
-	 * decoder is least sure of frame their word worst.
+	 * session's map a little worse (ATE 0.013 -> 0.014 m; docs/RESULTS.md), and the
+	 * loop rule then costs recall (0.710 -> 0.678): the readings the decoder is least
+	 * sure of frame their word worst.
 	 */
 	int near_miss_measurements = 0;
 
