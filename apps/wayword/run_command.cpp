@@ -539,9 +539,12 @@ int runCommand(const std::vector<std::string> &args)
 		    "median landmark error %.3f m, %d wrong loop closures\n",
 		    te.ate_slam, te.ate_vio, te.ate_vio > 0 ? te.ate_slam / te.ate_vio : 0.0, me.mapped_signs, me.signs, me.duplicates, me.spurious,
 		    me.median_error, me.wrong_loop_closures);
-	if (!trueWords.empty())
-		std::printf("run: words >= 24 px read %.3f by the spotter, %.3f with the map's near misses; precision %.3f\n", share(se.all.by_spotter, se.all.words),
-			    share(se.all.with_map, se.all.words), share(se.accepted_right + se.near_misses_right, se.accepted + se.near_misses));
+	if (!trueWords.empty() && se.all.words > 0)
+		std::printf("run: %d true words >= 24 px: read %.3f by the spotter, %.3f with the map's near misses; precision %.3f of %d words published\n",
+			    se.all.words, share(se.all.by_spotter, se.all.words), share(se.all.with_map, se.all.words),
+			    share(se.accepted_right + se.near_misses_right, se.accepted + se.near_misses), se.accepted + se.near_misses);
+	else if (!trueWords.empty())
+		std::printf("run: no true word >= 24 px in the frames mapped: no reading score\n");
 	std::printf("run: results, report.txt, trajectory.svg and error.svg in %s\n", out.c_str());
 	return 0;
 }
