@@ -30,6 +30,7 @@ void DdsSink::onDetection(const mapping::WordObservation &d)
 	message.quad = d.quad;
 	message.has_point = d.has_point;
 	message.point_camera = {d.point_camera.x(), d.point_camera.y(), d.point_camera.z()};
+	message.verified_by_map = d.near_miss;
 	(void)publisher_->publishDetection(message);
 }
 

@@ -116,6 +116,7 @@ TEST(MapPubsub, PosesAndDetections)
 	detection.score = 0.9f;
 	detection.has_point = true;
 	detection.point_camera = {0.1, 0.2, 2.0};
+	detection.verified_by_map = true;
 	bool seenPose = false, seenDetection = false;
 	const Timestamp deadline = MonotonicClock::now() + 10 * kNanosecondsPerSecond;
 	/* Best effort: keep writing until both came (discovery first). */
@@ -127,7 +128,7 @@ TEST(MapPubsub, PosesAndDetections)
 		if ((*subscriber)->lastPose())
 			seenPose = (*subscriber)->lastPose()->translation[2] == 3.0 && (*subscriber)->lastPose()->rotation[3] == 0.8;
 		for (const DetectionMessage &d : (*subscriber)->detections())
-			seenDetection = seenDetection || (std::string_view(d.text.data()) == "FOUR" && d.point_camera[2] == 2.0);
+			seenDetection = seenDetection || (std::string_view(d.text.data()) == "FOUR" && d.point_camera[2] == 2.0 && d.verified_by_map);
 	}
 	EXPECT_TRUE(seenPose);
 	EXPECT_TRUE(seenDetection);

@@ -115,6 +115,7 @@ Status MapPublisher::publishDetection(const DetectionMessage &d)
 	std::copy(d.quad.begin(), d.quad.end(), sample.quad);
 	sample.has_point = d.has_point;
 	sample.point_camera = {d.point_camera[0], d.point_camera[1], d.point_camera[2]};
+	sample.verified_by_map = d.verified_by_map;
 	const dds_return_t rc = dds_write(impl_->detectionWriter.get(), &sample);
 	if (rc < 0) {
 		++stats_.write_errors;

@@ -139,6 +139,7 @@ Expected<bool> MapSubscriber::poll(Duration timeout)
 		std::copy(in->quad, in->quad + 8, d.quad.begin());
 		d.has_point = in->has_point;
 		d.point_camera = {in->point_camera.x, in->point_camera.y, in->point_camera.z};
+		d.verified_by_map = in->verified_by_map;
 		detections_.push_back(d);
 		++stats_.detections;
 	}

@@ -40,7 +40,7 @@ struct PoseMessage {
 	std::array<double, 4> rotation{0, 0, 0, 1}; /* qx qy qz qw */
 };
 
-/* One accepted word of one frame. */
+/* One accepted word of one frame, or a near miss the map verified (verified_by_map). */
 struct DetectionMessage {
 	Timestamp timestamp = 0;
 	std::array<char, kMaxText + 1> text{};
@@ -48,6 +48,7 @@ struct DetectionMessage {
 	std::array<float, 8> quad{};
 	bool has_point = false;
 	std::array<double, 3> point_camera{};
+	bool verified_by_map = false; /* refused by the spotter for its score alone, kept because a landmark of its word is there */
 };
 
 /*
