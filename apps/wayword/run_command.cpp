@@ -1,6 +1,7 @@
 // wayword run: text-SLAM end to end on a replay or the simulated device, with the
 // result files of REPLAY_FORMAT.md, pictures and a report.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -154,7 +155,8 @@ int runCommand(const std::vector<std::string> &args)
 		"and error.svg (error over time with the smoother's 3-sigma bound); where the true\n"
 		"words are known (words.txt, or the simulator), report.txt and stats.json also say\n"
 		"how many of them were read, by the spotter alone and with the near misses the map\n"
-		"verified (docs/PIPELINE.md).";
+		"verified, and spotting.svg shows each view of each sign over time and how it was\n"
+		"read (docs/PIPELINE.md).";
 	int exitCode = 0;
 	const std::optional<CommandLine> line = parseCommand({"run", kUsage, kDescription, kRunOptions}, args, exitCode);
 	if (!line)
@@ -473,9 +475,31 @@ int runCommand(const std::vector<std::string> &args)
 	error.addLine(vioError, "#3b7dd8", 1.2, "VIO alone");
 	error.addLine(slamError, "#e4572e", 1.2, "text-SLAM");
 	Status wroteError = error.write(out + "/error.svg");
+	/* How each view of each sign was read, over the walk: where the map's prior reads what the spotter refused. */
+	Status wroteSpotting = Status::ok();
+	if (!se.views.empty()) {
+		SvgPlot reading("Each view of a sign (words >= 24 px) and how it was read", "t (s)", "sign (its word written at its first view)", false, 1200, 720);
+		const std::vector<std::string> &lexicon = (*source)->info().lexicon;
+		SvgPlot::Points unread, bySpotter, byMap;
+		std::vector<bool> labelled(lexicon.size(), false);
+		for (const ViewOutcome &v : se.views) {
+			const auto word = std::find(lexicon.begin(), lexicon.end(), v.text);
+			const double row = static_cast<double>(word - lexicon.begin());
+			const double t = toSeconds(v.timestamp - frames.front().timestamp);
+			(v.read == ViewOutcome::Read::kBySpotter ? bySpotter : v.read == ViewOutcome::Read::kByMap ? byMap : unread).emplace_back(t, row);
+			if (word != lexicon.end() && !labelled[static_cast<std::size_t>(row)]) {
+				labelled[static_cast<std::size_t>(row)] = true;
+				reading.addLabel(t, row, v.text, "#444444");
+			}
+		}
+		reading.addMarkers(unread, "#9a9a9a", 2.0, "not read", true);
+		reading.addMarkers(bySpotter, "#3b7dd8", 2.0, "read by the spotter");
+		reading.addMarkers(byMap, "#e4572e", 2.5, "verified by the map");
+		wroteSpotting = reading.write(out + "/spotting.svg");
+	}
 
 	std::FILE *report = std::fopen((out + "/report.txt").c_str(), "w");
-	if (!report || !wroteTop || !wroteError) {
+	if (!report || !wroteTop || !wroteError || !wroteSpotting) {
 		std::fprintf(stderr, "wayword run: cannot write into %s\n", out.c_str());
 		return 1;
 	}
@@ -545,7 +569,7 @@ int runCommand(const std::vector<std::string> &args)
 			    share(se.accepted_right + se.near_misses_right, se.accepted + se.near_misses), se.accepted + se.near_misses);
 	else if (!trueWords.empty())
 		std::printf("run: no true word >= 24 px in the frames mapped: no reading score\n");
-	std::printf("run: results, report.txt, trajectory.svg and error.svg in %s\n", out.c_str());
+	std::printf("run: results, report.txt, trajectory.svg and error.svg%s in %s\n", se.views.empty() ? "" : ", spotting.svg", out.c_str());
 	return 0;
 }
 

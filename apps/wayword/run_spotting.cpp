@@ -86,6 +86,7 @@ SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, c
 		for (auto it = from; it != to; ++it)
 			if ((*it)->text == text && overlap(boxOf((*it)->quad), box) >= 0.5)
 				((*it)->near_miss ? nearMiss : accepted) = true;
+		e.views.push_back({accepted ? ViewOutcome::Read::kBySpotter : nearMiss ? ViewOutcome::Read::kByMap : ViewOutcome::Read::kNot, t->timestamp, text});
 		const double letterWidth = (box.x1 - box.x0) / static_cast<double>(std::max<std::size_t>(1, text.size()));
 		for (RecallCounts *counts : {&e.all, letterWidth >= 12.0 ? &e.legible : nullptr}) {
 			if (!counts)

@@ -8,6 +8,7 @@
 // right when a true word of its text in that frame overlaps its box by half.
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -31,12 +32,20 @@ struct RecallCounts {
 	int with_map = 0;   /* read by an accepted word or a verified near miss */
 };
 
+/* One true word >= min_height of one frame, and how it was read. */
+struct ViewOutcome {
+	enum class Read : std::uint8_t { kNot, kBySpotter, kByMap } read = Read::kNot;
+	Timestamp timestamp = 0;
+	std::string text;
+};
+
 struct SpottingEvaluation {
 	RecallCounts all;     /* true words >= min_height px tall (the mean of the quad's side edges) */
 	RecallCounts legible; /* of those, >= 12 px a letter wide */
 	int accepted = 0, accepted_right = 0;         /* the spotter's accepted words, and those right */
 	int near_misses = 0, near_misses_right = 0;   /* the verified near misses, and those right */
 	int frames = 0;                                /* frames scored */
+	std::vector<ViewOutcome> views;                /* every true word counted in `all`, in time order */
 };
 
 /*

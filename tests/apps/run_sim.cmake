@@ -15,7 +15,7 @@ execute_process(COMMAND ${WAYWORD} run sim:duration=12 --out ${WORK} --quiet --p
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "wayword run failed (${rc}): ${out} ${err}")
 endif()
-foreach(f trajectory.txt odometry_used.txt detections.txt landmarks.txt associations.txt stats.json report.txt trajectory.svg error.svg)
+foreach(f trajectory.txt odometry_used.txt detections.txt landmarks.txt associations.txt stats.json report.txt trajectory.svg error.svg spotting.svg)
   if(NOT EXISTS ${WORK}/${f})
     message(FATAL_ERROR "wayword run wrote no ${f}: ${out}")
   endif()

@@ -54,6 +54,14 @@ TEST(RunSpotting, CountsRecallWithAndWithoutTheMapsNearMisses)
 	EXPECT_EQ(e.accepted_right, 2);
 	EXPECT_EQ(e.near_misses, 2);
 	EXPECT_EQ(e.near_misses_right, 1);
+	/* Each counted view, in time order, with how it was read. */
+	ASSERT_EQ(e.views.size(), 4u);
+	EXPECT_EQ(e.views[0].read, ViewOutcome::Read::kBySpotter);
+	EXPECT_EQ(e.views[1].read, ViewOutcome::Read::kByMap);
+	EXPECT_EQ(e.views[1].text, "SEVEN");
+	EXPECT_EQ(e.views[2].read, ViewOutcome::Read::kNot);
+	EXPECT_EQ(e.views[3].text, "NO SMOKING");
+	EXPECT_EQ(e.views[3].timestamp, 300);
 }
 
 TEST(RunSpotting, NothingToScoreIsZeroes)
