@@ -285,6 +285,12 @@ TEST(TextSpotter, HandsOnNearMissesForTheMapToVerify)
 	const cv::Rect accepted = cv::boundingRect(std::vector<cv::Point2f>{{r[0], r[1]}, {r[4], r[5]}});
 	EXPECT_GE(static_cast<double>((near & accepted).area()) / static_cast<double>((near | accepted).area()), 0.6);
 	EXPECT_LE(spotter.nearMisses().size(), 4u);
+	/* None kept a frame: none marked either. */
+	textspot::SpotterConfig none = strict;
+	none.max_near_misses = 0;
+	textspot::TextSpotter keepsNone(lexicon, none);
+	ASSERT_TRUE(keepsNone.spot(frames[0]));
+	EXPECT_TRUE(keepsNone.nearMisses().empty());
 	/* One near miss per word and place. */
 	EXPECT_EQ(std::count_if(spotter.nearMisses().begin(), spotter.nearMisses().end(), [](const textspot::Detection &d) { return d.word == 0; }), 1);
 

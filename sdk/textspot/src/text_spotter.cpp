@@ -17,6 +17,15 @@ cv::Rect boundsOf(const std::array<float, 8> &q)
 	return cv::Rect(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1 - x0) + 1, static_cast<int>(y1 - y0) + 1);
 }
 
+/* The decoder's configuration for a spotter: no near misses marked (their tests cost time) where none are kept. */
+DecoderConfig decoderConfigOf(const SpotterConfig &config)
+{
+	DecoderConfig decoder = config.decoder;
+	if (config.max_near_misses <= 0)
+		decoder.near_miss_score = 0.0f;
+	return decoder;
+}
+
 /* Accepted readings outrank near misses, which outrank the rest. */
 int readingRank(const Decoded &d) { return d.word >= 0 ? 2 : d.near_miss ? 1 : 0; }
 
@@ -88,7 +97,7 @@ bool parseProposalSource(const std::string &name, ProposalSource &source)
 TextSpotter::TextSpotter(const std::vector<std::string> &lexicon, const SpotterConfig &config)
 	: config_(config), detector_(config.junctions),
 	  proposer_(config.proposals, lexicon, config.junctions.max_width, config.junctions.max_height, config.junctions.levels),
-	  decoder_(lexicon, config.decoder)
+	  decoder_(lexicon, decoderConfigOf(config))
 {
 	detections_.resize(static_cast<std::size_t>(std::max(1, config.max_detections)));
 	nearMisses_.resize(static_cast<std::size_t>(std::max(0, config.max_near_misses)));
