@@ -66,10 +66,12 @@ struct SpotterConfig {
 	float occluder_gap = 0.3f;
 	/*
 	 * Near misses kept a frame at most (the best scored): readings the decoder refused
-	 * for their score alone (decoder.near_miss_score), past the same edge and
-	 * occlusion tests as accepted words and not on a place a word was accepted at.
-	 * The pipeline hands them to the mapper, which keeps one only as a reading of a
-	 * landmark of its word whose gate it passes. 0: none.
+	 * for their score alone (decoder.near_miss_score), past the occlusion test, at
+	 * least their own width from the frame's sides (a word the edge cuts reads as
+	 * itself on the letters left) and not on a place a word was accepted at. The
+	 * pipeline hands them to the mapper, which keeps one only as a reading of a
+	 * landmark of its word whose gate it passes (without depth: that lies along its
+	 * ray). 0: none, and the decoder marks none.
 	 */
 	int max_near_misses = 0;
 };
