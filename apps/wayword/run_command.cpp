@@ -323,7 +323,6 @@ int runCommand(const std::vector<std::string> &args)
 	for (const mapping::FrameRecord &f : frames)
 		mappedFrames.push_back(f.timestamp);
 	const SpottingEvaluation se = evaluateSpotting(writer.published(), trueWords, mappedFrames);
-	const auto share = [](int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; };
 
 	std::FILE *stats = std::fopen((out + "/stats.json").c_str(), "w");
 	if (!stats) {
@@ -395,10 +394,8 @@ int runCommand(const std::vector<std::string> &args)
 			     "\"legible_words\": %d, \"legible_recall_spotter\": %.4f, \"legible_recall_with_map\": %.4f, "
 			     "\"accepted\": %d, \"precision_accepted\": %.4f, \"near_misses_verified\": %d, \"precision_near_misses\": %.4f, "
 			     "\"precision_with_map\": %.4f},\n",
-			     se.frames, se.all.words, share(se.all.by_spotter, se.all.words), share(se.all.with_map, se.all.words), se.legible.words,
-			     share(se.legible.by_spotter, se.legible.words), share(se.legible.with_map, se.legible.words), se.accepted,
-			     share(se.accepted_right, se.accepted), se.near_misses, share(se.near_misses_right, se.near_misses),
-			     share(se.accepted_right + se.near_misses_right, se.accepted + se.near_misses));
+			     se.frames, se.all.words, se.all.recallBySpotter(), se.all.recallWithMap(), se.legible.words, se.legible.recallBySpotter(),
+			     se.legible.recallWithMap(), se.accepted, se.precisionAccepted(), se.near_misses, se.precisionNearMisses(), se.precision());
 	std::fprintf(stats, "  \"dds\": {\"status\": \"%s\"", ddsStatus.c_str());
 #ifdef WAYWORD_HAVE_PUBSUB
 	if (dds)
@@ -518,10 +515,9 @@ int runCommand(const std::vector<std::string> &args)
 			      "  true words >= 24 px   %d in %d frames: read %.3f by the spotter, %.3f with the map's near misses\n"
 			      "  of those, legible     %d (>= 12 px a letter): %.3f, %.3f\n"
 			      "  precision             accepted %.3f (%d of %d), near misses verified %.3f (%d of %d), together %.3f\n",
-			      se.all.words, se.frames, share(se.all.by_spotter, se.all.words), share(se.all.with_map, se.all.words), se.legible.words,
-			      share(se.legible.by_spotter, se.legible.words), share(se.legible.with_map, se.legible.words), share(se.accepted_right, se.accepted),
-			      se.accepted_right, se.accepted, share(se.near_misses_right, se.near_misses), se.near_misses_right, se.near_misses,
-			      share(se.accepted_right + se.near_misses_right, se.accepted + se.near_misses));
+			      se.all.words, se.frames, se.all.recallBySpotter(), se.all.recallWithMap(), se.legible.words, se.legible.recallBySpotter(),
+			      se.legible.recallWithMap(), se.precisionAccepted(), se.accepted_right, se.accepted, se.precisionNearMisses(), se.near_misses_right,
+			      se.near_misses, se.precision());
 		spottingLines = text;
 	}
 	std::fprintf(report,
@@ -565,8 +561,7 @@ int runCommand(const std::vector<std::string> &args)
 		    me.median_error, me.wrong_loop_closures);
 	if (!trueWords.empty() && se.all.words > 0)
 		std::printf("run: %d true words >= 24 px: read %.3f by the spotter, %.3f with the map's near misses; precision %.3f of %d words published\n",
-			    se.all.words, share(se.all.by_spotter, se.all.words), share(se.all.with_map, se.all.words),
-			    share(se.accepted_right + se.near_misses_right, se.accepted + se.near_misses), se.accepted + se.near_misses);
+			    se.all.words, se.all.recallBySpotter(), se.all.recallWithMap(), se.precision(), se.published());
 	else if (!trueWords.empty())
 		std::printf("run: no true word >= 24 px in the frames mapped: no reading score\n");
 	std::printf("run: results, report.txt, trajectory.svg and error.svg%s in %s\n", se.views.empty() ? "" : ", spotting.svg", out.c_str());

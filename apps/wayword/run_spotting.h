@@ -30,6 +30,11 @@ struct RecallCounts {
 	int words = 0;      /* true words */
 	int by_spotter = 0; /* read by an accepted word */
 	int with_map = 0;   /* read by an accepted word or a verified near miss */
+
+	double recallBySpotter() const { return share(by_spotter, words); }
+	double recallWithMap() const { return share(with_map, words); }
+	/* part / whole; 0 with nothing to divide. */
+	static double share(int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; }
 };
 
 /* One true word >= min_height of one frame, and how it was read. */
@@ -46,6 +51,11 @@ struct SpottingEvaluation {
 	int near_misses = 0, near_misses_right = 0;   /* the verified near misses, and those right */
 	int frames = 0;                                /* frames scored */
 	std::vector<ViewOutcome> views;                /* every true word counted in `all`, in time order */
+
+	double precisionAccepted() const { return RecallCounts::share(accepted_right, accepted); }
+	double precisionNearMisses() const { return RecallCounts::share(near_misses_right, near_misses); }
+	double precision() const { return RecallCounts::share(accepted_right + near_misses_right, accepted + near_misses); }
+	int published() const { return accepted + near_misses; }
 };
 
 /*

@@ -54,6 +54,10 @@ TEST(RunSpotting, CountsRecallWithAndWithoutTheMapsNearMisses)
 	EXPECT_EQ(e.accepted_right, 2);
 	EXPECT_EQ(e.near_misses, 2);
 	EXPECT_EQ(e.near_misses_right, 1);
+	EXPECT_DOUBLE_EQ(e.all.recallBySpotter(), 0.5);
+	EXPECT_DOUBLE_EQ(e.all.recallWithMap(), 0.75);
+	EXPECT_DOUBLE_EQ(e.precision(), 3.0 / 5.0);
+	EXPECT_EQ(e.published(), 5);
 	/* Each counted view, in time order, with how it was read. */
 	ASSERT_EQ(e.views.size(), 4u);
 	EXPECT_EQ(e.views[0].read, ViewOutcome::Read::kBySpotter);
@@ -69,4 +73,5 @@ TEST(RunSpotting, NothingToScoreIsZeroes)
 	const SpottingEvaluation e = evaluateSpotting({}, {}, {});
 	EXPECT_EQ(e.all.words, 0);
 	EXPECT_EQ(e.accepted + e.near_misses, 0);
+	EXPECT_EQ(e.precision(), 0.0) << "nothing published: no division by zero";
 }
