@@ -322,7 +322,9 @@ int runCommand(const std::vector<std::string> &args)
 	std::vector<Timestamp> mappedFrames;
 	for (const mapping::FrameRecord &f : frames)
 		mappedFrames.push_back(f.timestamp);
-	const SpottingEvaluation se = evaluateSpotting(writer.published(), trueWords, mappedFrames);
+	const hal::CameraIntrinsics rgbCamera = (*source)->info().calibration.rgb;
+	const IncidenceOf incidenceOf = truth.empty() || truth.landmarks.empty() ? IncidenceOf{} : IncidenceOf([&](const hal::WordTruth &w) { return trueIncidence(truth, rgbCamera, w); });
+	const SpottingEvaluation se = evaluateSpotting(writer.published(), trueWords, mappedFrames, 24.0, incidenceOf);
 
 	std::FILE *stats = std::fopen((out + "/stats.json").c_str(), "w");
 	if (!stats) {
@@ -393,9 +395,21 @@ int runCommand(const std::vector<std::string> &args)
 			     "  \"spotting\": {\"frames\": %d, \"words\": %d, \"recall_spotter\": %.4f, \"recall_with_map\": %.4f, "
 			     "\"legible_words\": %d, \"legible_recall_spotter\": %.4f, \"legible_recall_with_map\": %.4f, "
 			     "\"accepted\": %d, \"precision_accepted\": %.4f, \"near_misses_verified\": %d, \"precision_near_misses\": %.4f, "
-			     "\"precision_with_map\": %.4f},\n",
+			     "\"precision_with_map\": %.4f",
 			     se.frames, se.all.words, se.all.recallBySpotter(), se.all.recallWithMap(), se.legible.words, se.legible.recallBySpotter(),
 			     se.legible.recallWithMap(), se.accepted, se.precisionAccepted(), se.near_misses, se.precisionNearMisses(), se.precision());
+	if (!trueWords.empty() && !se.by_incidence.empty()) {
+		std::fprintf(stats, ", \"within_70_deg_words\": %d, \"within_70_deg_recall_spotter\": %.4f, \"within_70_deg_recall_with_map\": %.4f, \"recall_by_incidence\": [",
+			     se.within_70_deg.words, se.within_70_deg.recallBySpotter(), se.within_70_deg.recallWithMap());
+		for (std::size_t b = 0; b < se.by_incidence.size(); ++b) {
+			const IncidenceRecall &bin = se.by_incidence[b];
+			std::fprintf(stats, "%s{\"from_deg\": %.0f, \"to_deg\": %.0f, \"words\": %d, \"recall_spotter\": %.4f, \"recall_with_map\": %.4f}", b ? ", " : "",
+				     bin.from_deg, bin.to_deg, bin.counts.words, bin.counts.recallBySpotter(), bin.counts.recallWithMap());
+		}
+		std::fprintf(stats, "]");
+	}
+	if (!trueWords.empty())
+		std::fprintf(stats, "},\n");
 	std::fprintf(stats, "  \"dds\": {\"status\": \"%s\"", ddsStatus.c_str());
 #ifdef WAYWORD_HAVE_PUBSUB
 	if (dds)
@@ -494,9 +508,33 @@ int runCommand(const std::vector<std::string> &args)
 		reading.addMarkers(byMap, "#e4572e", 2.5, "verified by the map");
 		wroteSpotting = reading.write(out + "/spotting.svg");
 	}
+	/* Recall against the incidence the sign was seen at: where reading gives out as a wall turns away. */
+	Status wroteIncidence = Status::ok();
+	if (!se.by_incidence.empty()) {
+		SvgPlot curve("Words >= 24 px read, by the incidence their sign was seen at", "incidence (degrees off the sign's normal)",
+			      "share of views (5-degree bins)", false, 960, 480);
+		const std::vector<IncidenceRecall> bins = recallByIncidence(se.views, 5.0);
+		int fullest = 0;
+		for (const IncidenceRecall &b : bins)
+			fullest = std::max(fullest, b.counts.words);
+		SvgPlot::Points bySpotter, withMap, views;
+		for (const IncidenceRecall &b : bins) {
+			const double centre = 0.5 * (b.from_deg + b.to_deg);
+			views.emplace_back(centre, fullest > 0 ? static_cast<double>(b.counts.words) / fullest : 0.0);
+			if (b.counts.words < 10) /* too few to draw a share from */
+				continue;
+			bySpotter.emplace_back(centre, b.counts.recallBySpotter());
+			withMap.emplace_back(centre, b.counts.recallWithMap());
+		}
+		curve.addLine(views, "#9a9a9a", 1.0, "views (peak " + std::to_string(fullest) + " = 1)");
+		curve.addLine(bySpotter, "#3b7dd8", 1.6, "read by the spotter");
+		curve.addLine(withMap, "#e4572e", 1.6, "with the map");
+		curve.addMarkers(withMap, "#e4572e", 2.5, "");
+		wroteIncidence = curve.write(out + "/spotting_by_incidence.svg");
+	}
 
 	std::FILE *report = std::fopen((out + "/report.txt").c_str(), "w");
-	if (!report || !wroteTop || !wroteError || !wroteSpotting) {
+	if (!report || !wroteTop || !wroteError || !wroteSpotting || !wroteIncidence) {
 		std::fprintf(stderr, "wayword run: cannot write into %s\n", out.c_str());
 		return 1;
 	}
@@ -519,6 +557,18 @@ int runCommand(const std::vector<std::string> &args)
 			      se.legible.recallWithMap(), se.precisionAccepted(), se.accepted_right, se.accepted, se.precisionNearMisses(), se.near_misses_right,
 			      se.near_misses, se.precision());
 		spottingLines = text;
+		if (!se.by_incidence.empty()) {
+			std::snprintf(text, sizeof text, "  by the sign's incidence (the true pose; read by the spotter, with the map)\n");
+			spottingLines += text;
+			for (const IncidenceRecall &bin : se.by_incidence) {
+				std::snprintf(text, sizeof text, "    %2.0f-%2.0f degrees       %5d words, %.3f, %.3f\n", bin.from_deg, bin.to_deg, bin.counts.words,
+					      bin.counts.recallBySpotter(), bin.counts.recallWithMap());
+				spottingLines += text;
+			}
+			std::snprintf(text, sizeof text, "  within 70 degrees      %d words: %.3f, %.3f\n", se.within_70_deg.words, se.within_70_deg.recallBySpotter(),
+				      se.within_70_deg.recallWithMap());
+			spottingLines += text;
+		}
 	}
 	std::fprintf(report,
 		     "Wayword run report\n==================\nsource            %s\ndecoder           %s, proposals from %s\n"
@@ -564,7 +614,11 @@ int runCommand(const std::vector<std::string> &args)
 			    se.all.words, se.all.recallBySpotter(), se.all.recallWithMap(), se.precision(), se.published());
 	else if (!trueWords.empty())
 		std::printf("run: no true word >= 24 px in the frames mapped: no reading score\n");
-	std::printf("run: results, report.txt, trajectory.svg and error.svg%s in %s\n", se.views.empty() ? "" : ", spotting.svg", out.c_str());
+	if (se.within_70_deg.words > 0)
+		std::printf("run: %d of them seen within 70 degrees of head-on: read %.3f by the spotter, %.3f with the map\n", se.within_70_deg.words,
+			    se.within_70_deg.recallBySpotter(), se.within_70_deg.recallWithMap());
+	std::printf("run: results, report.txt, trajectory.svg and error.svg%s%s in %s\n", se.views.empty() ? "" : ", spotting.svg",
+		    se.by_incidence.empty() ? "" : ", spotting_by_incidence.svg", out.c_str());
 	return 0;
 }
 

@@ -36,6 +36,34 @@ bool truePose(const GroundTruth &truth, Timestamp t, Eigen::Isometry3d &out)
 	return true;
 }
 
+double trueIncidence(const GroundTruth &truth, const hal::CameraIntrinsics &rgb, const hal::WordTruth &word)
+{
+	Eigen::Isometry3d T_true;
+	if (!truePose(truth, word.timestamp, T_true))
+		return -1.0;
+	const auto spoken = [](std::string text) {
+		std::replace(text.begin(), text.end(), '_', ' ');
+		return text;
+	};
+	const std::string text = spoken(word.text);
+	const Eigen::Vector2d centre(0.25 * (word.quad[0] + word.quad[2] + word.quad[4] + word.quad[6]), 0.25 * (word.quad[1] + word.quad[3] + word.quad[5] + word.quad[7]));
+	const Eigen::Isometry3d T_camera_world = T_true.inverse();
+	double nearest = std::numeric_limits<double>::infinity(), incidence = -1.0;
+	for (const hal::LandmarkTruth &sign : truth.landmarks) {
+		const Eigen::Vector3d at(sign.position[0], sign.position[1], sign.position[2]), normal(sign.normal[0], sign.normal[1], sign.normal[2]);
+		const Eigen::Vector3d inCamera = T_camera_world * at;
+		if (spoken(sign.text) != text || inCamera.z() <= 0.0 || normal.norm() <= 0.0)
+			continue;
+		const Eigen::Vector2d projected(rgb.fx * inCamera.x() / inCamera.z() + rgb.cx, rgb.fy * inCamera.y() / inCamera.z() + rgb.cy);
+		if ((projected - centre).norm() >= nearest)
+			continue;
+		nearest = (projected - centre).norm();
+		const Eigen::Vector3d ray = (at - T_true.translation()).normalized();
+		incidence = std::acos(std::min(1.0, std::abs(ray.dot(normal.normalized())))) * 180.0 / M_PI;
+	}
+	return incidence;
+}
+
 TrajectoryEvaluation evaluateTrajectory(const mapping::TextMapper &mapper, const GroundTruth &truth)
 {
 	TrajectoryEvaluation e;

@@ -25,6 +25,15 @@ struct GroundTruth {
 /* The true T_world_camera at t (interpolated); false outside the recorded span. */
 bool truePose(const GroundTruth &truth, Timestamp t, Eigen::Isometry3d &out);
 
+/*
+ * The angle (degrees, 0: head-on) between the true ray from the camera to the sign a
+ * true word is on and that sign's normal; -1 where the frame has no true pose or no
+ * sign of the word's text is in front of the camera. Of several signs of its text,
+ * the one whose centre projects (pinhole `rgb`, distortion left out) nearest the
+ * centre of the word's box.
+ */
+double trueIncidence(const GroundTruth &truth, const hal::CameraIntrinsics &rgb, const hal::WordTruth &word);
+
 struct FrameError {
 	double t = 0.0;          /* s since the first frame */
 	double slam = 0.0;       /* m, position error of text-SLAM */

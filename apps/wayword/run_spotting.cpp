@@ -44,10 +44,14 @@ double sideHeight(const std::array<double, 8> &u)
 } /* namespace */
 
 SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, const std::vector<hal::WordTruth> &truth,
-				    const std::vector<Timestamp> &frames, double minHeight)
+				    const std::vector<Timestamp> &frames, double minHeight, const IncidenceOf &incidenceOf)
 {
 	SpottingEvaluation e;
 	e.frames = static_cast<int>(frames.size());
+	constexpr double kIncidenceEdges[] = {0.0, 45.0, 60.0, 70.0, 80.0, 90.0};
+	constexpr double kHeadOnDeg = 70.0;
+	for (std::size_t b = 0; incidenceOf && b + 1 < std::size(kIncidenceEdges); ++b)
+		e.by_incidence.push_back({kIncidenceEdges[b], kIncidenceEdges[b + 1], {}});
 	const auto mapped = [&](Timestamp t) { return std::binary_search(frames.begin(), frames.end(), t); };
 	/* Published words by time (they come in time order per frame; sorted to be sure). */
 	std::vector<const SpottedWord *> byTime;
@@ -86,9 +90,15 @@ SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, c
 		for (auto it = from; it != to; ++it)
 			if ((*it)->text == text && overlap(boxOf((*it)->quad), box) >= 0.5)
 				((*it)->near_miss ? nearMiss : accepted) = true;
-		e.views.push_back({accepted ? ViewOutcome::Read::kBySpotter : nearMiss ? ViewOutcome::Read::kByMap : ViewOutcome::Read::kNot, t->timestamp, text});
+		const double incidence = incidenceOf ? incidenceOf(*t) : -1.0;
+		e.views.push_back({accepted ? ViewOutcome::Read::kBySpotter : nearMiss ? ViewOutcome::Read::kByMap : ViewOutcome::Read::kNot, t->timestamp, text, incidence});
 		const double letterWidth = (box.x1 - box.x0) / static_cast<double>(std::max<std::size_t>(1, text.size()));
-		for (RecallCounts *counts : {&e.all, letterWidth >= 12.0 ? &e.legible : nullptr}) {
+		RecallCounts *band = nullptr;
+		for (IncidenceRecall &bin : e.by_incidence)
+			if (incidence >= bin.from_deg && (incidence < bin.to_deg || bin.to_deg >= 90.0))
+				band = &bin.counts;
+		RecallCounts *headOn = incidence >= 0.0 && incidence < kHeadOnDeg ? &e.within_70_deg : nullptr;
+		for (RecallCounts *counts : {&e.all, letterWidth >= 12.0 ? &e.legible : nullptr, band, headOn}) {
 			if (!counts)
 				continue;
 			++counts->words;
@@ -97,6 +107,25 @@ SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, c
 		}
 	}
 	return e;
+}
+
+std::vector<IncidenceRecall> recallByIncidence(const std::vector<ViewOutcome> &views, double width_deg)
+{
+	std::vector<IncidenceRecall> bins;
+	if (!(width_deg > 0.0))
+		return bins;
+	const int count = static_cast<int>(std::ceil(90.0 / width_deg - 1e-9));
+	for (int b = 0; b < count; ++b)
+		bins.push_back({b * width_deg, std::min(90.0, (b + 1) * width_deg), {}});
+	for (const ViewOutcome &v : views) {
+		if (v.incidence_deg < 0.0 || v.incidence_deg > 90.0)
+			continue;
+		RecallCounts &c = bins[static_cast<std::size_t>(std::min(count - 1, static_cast<int>(v.incidence_deg / width_deg)))].counts;
+		++c.words;
+		c.by_spotter += v.read == ViewOutcome::Read::kBySpotter ? 1 : 0;
+		c.with_map += v.read != ViewOutcome::Read::kNot ? 1 : 0;
+	}
+	return bins;
 }
 
 } /* namespace wayword::app */

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -42,11 +43,29 @@ struct ViewOutcome {
 	enum class Read : std::uint8_t { kNot, kBySpotter, kByMap } read = Read::kNot;
 	Timestamp timestamp = 0;
 	std::string text;
+	double incidence_deg = -1.0; /* the angle between the ray to its sign and the sign's normal; < 0: not known */
 };
+
+/* Recall over the true words whose sign was seen at an incidence in [from_deg, to_deg). */
+struct IncidenceRecall {
+	double from_deg = 0.0, to_deg = 0.0;
+	RecallCounts counts;
+};
+
+/* The incidence a true word's sign was seen at (degrees, 0: head-on), < 0 where not known (no true pose, or no sign of its text). */
+using IncidenceOf = std::function<double(const hal::WordTruth &)>;
 
 struct SpottingEvaluation {
 	RecallCounts all;     /* true words >= min_height px tall (the mean of the quad's side edges) */
 	RecallCounts legible; /* of those, >= 12 px a letter wide */
+	/*
+	 * By the incidence of the sign (0-45, 45-60, 60-70, 70-80, 80-90 degrees), where
+	 * an IncidenceOf was given: a word seen further than 70 degrees off its sign's
+	 * normal shows a third of its width or less, and how well those are read is a
+	 * matter of pixels a letter more than of the spotter. Empty without one.
+	 */
+	std::vector<IncidenceRecall> by_incidence;
+	RecallCounts within_70_deg; /* the words seen within 70 degrees of head-on */
 	int accepted = 0, accepted_right = 0;         /* the spotter's accepted words, and those right */
 	int near_misses = 0, near_misses_right = 0;   /* the verified near misses, and those right */
 	int frames = 0;                                /* frames scored */
@@ -61,9 +80,13 @@ struct SpottingEvaluation {
 /*
  * Scores `published` against `truth` over the frames at `frames` (the run's mapped
  * frames, in time order). A word counts once however many published words read it;
- * true words of other frames are left out.
+ * true words of other frames are left out. With `incidenceOf`, recall is also split
+ * by the incidence each true word's sign was seen at (by_incidence, within_70_deg).
  */
 SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, const std::vector<hal::WordTruth> &truth,
-				    const std::vector<Timestamp> &frames, double minHeight = 24.0);
+				    const std::vector<Timestamp> &frames, double minHeight = 24.0, const IncidenceOf &incidenceOf = {});
+
+/* The views of known incidence counted in bins of `width_deg` over 0-90 degrees (the last bin holds 90), for a curve of recall against incidence. */
+std::vector<IncidenceRecall> recallByIncidence(const std::vector<ViewOutcome> &views, double width_deg);
 
 } /* namespace wayword::app */

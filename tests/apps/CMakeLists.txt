@@ -159,6 +159,14 @@ wayword_add_gtest(run_spotting_test LABEL portable
   LIBRARIES wayword::hal wayword::core)
 target_include_directories(run_spotting_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/wayword)
 
+# The run's evaluation against ground truth (an app source, tested as a unit).
+if(TARGET wayword::pipeline)
+  wayword_add_gtest(run_evaluation_test LABEL apps
+    SOURCES run_evaluation_test.cpp ${PROJECT_SOURCE_DIR}/apps/wayword/run_evaluation.cpp
+    LIBRARIES wayword::pipeline wayword::mapping wayword::hal wayword::core)
+  target_include_directories(run_evaluation_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/wayword)
+endif()
+
 # wayword train on the tiny replay writes a model file the spotter then loads; a
 # missing model file is an error naming it.
 add_test(NAME wayword.train.tiny COMMAND wayword train ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models.txt --every 1)

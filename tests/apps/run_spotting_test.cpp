@@ -75,3 +75,77 @@ TEST(RunSpotting, NothingToScoreIsZeroes)
 	EXPECT_EQ(e.accepted + e.near_misses, 0);
 	EXPECT_EQ(e.precision(), 0.0) << "nothing published: no division by zero";
 }
+
+TEST(RunSpotting, SplitsRecallByTheIncidenceOfTheSign)
+{
+	const std::vector<Timestamp> frames = {100, 200};
+	const std::vector<hal::WordTruth> truth = {
+		trueWord(100, "FOUR", 100, 100, 260, 140), /* head-on: read */
+		trueWord(100, "AND", 400, 100, 520, 140),  /* 65 degrees: missed */
+		trueWord(200, "FOUR", 100, 100, 260, 140), /* 85 degrees: missed */
+		trueWord(200, "SEVEN", 600, 100, 800, 140), /* no sign known: in no band */
+		trueWord(200, "AND", 400, 100, 520, 140),  /* exactly 90: the last band holds it */
+	};
+	const std::vector<SpottedWord> published = {
+		spotted(100, "FOUR", 100, 100, 260, 140, false),
+		spotted(200, "AND", 400, 100, 520, 140, true),
+	};
+	const IncidenceOf incidence = [](const hal::WordTruth &w) {
+		if (w.text == "SEVEN")
+			return -1.0;
+		if (w.timestamp == 100)
+			return w.text == "FOUR" ? 10.0 : 65.0;
+		return w.text == "FOUR" ? 85.0 : 90.0;
+	};
+	const SpottingEvaluation e = evaluateSpotting(published, truth, frames, 24.0, incidence);
+	ASSERT_EQ(e.by_incidence.size(), 5u);
+	EXPECT_EQ(e.by_incidence[0].from_deg, 0.0);
+	EXPECT_EQ(e.by_incidence[4].to_deg, 90.0);
+	EXPECT_EQ(e.by_incidence[0].counts.words, 1);
+	EXPECT_EQ(e.by_incidence[0].counts.by_spotter, 1);
+	EXPECT_EQ(e.by_incidence[1].counts.words, 0);
+	EXPECT_EQ(e.by_incidence[2].counts.words, 1); /* 60-70 */
+	EXPECT_EQ(e.by_incidence[2].counts.with_map, 0);
+	EXPECT_EQ(e.by_incidence[3].counts.words, 0);
+	EXPECT_EQ(e.by_incidence[4].counts.words, 2); /* 85 and 90 */
+	EXPECT_EQ(e.by_incidence[4].counts.by_spotter, 0);
+	EXPECT_EQ(e.by_incidence[4].counts.with_map, 1);
+	EXPECT_EQ(e.all.words, 5) << "a word of no known sign still counts in all";
+	EXPECT_EQ(e.within_70_deg.words, 2);
+	EXPECT_DOUBLE_EQ(e.within_70_deg.recallBySpotter(), 0.5);
+	ASSERT_EQ(e.views.size(), 5u);
+	EXPECT_DOUBLE_EQ(e.views[1].incidence_deg, 65.0);
+	EXPECT_LT(e.views[3].incidence_deg, 0.0);
+}
+
+TEST(RunSpotting, NoIncidenceNoBands)
+{
+	const SpottingEvaluation e = evaluateSpotting({}, {trueWord(100, "FOUR", 100, 100, 260, 140)}, {100});
+	EXPECT_TRUE(e.by_incidence.empty());
+	EXPECT_EQ(e.within_70_deg.words, 0);
+	ASSERT_EQ(e.views.size(), 1u);
+	EXPECT_LT(e.views[0].incidence_deg, 0.0);
+}
+
+TEST(RunSpotting, RecallByIncidenceInEvenBins)
+{
+	std::vector<ViewOutcome> views;
+	const auto view = [&](double deg, ViewOutcome::Read read) { views.push_back({read, 0, "FOUR", deg}); };
+	view(2.0, ViewOutcome::Read::kBySpotter);
+	view(9.9, ViewOutcome::Read::kNot);
+	view(10.0, ViewOutcome::Read::kByMap);
+	view(90.0, ViewOutcome::Read::kNot); /* the last bin holds 90 */
+	view(-1.0, ViewOutcome::Read::kBySpotter); /* not known: in no bin */
+	const std::vector<IncidenceRecall> bins = recallByIncidence(views, 10.0);
+	ASSERT_EQ(bins.size(), 9u);
+	EXPECT_EQ(bins[0].counts.words, 2);
+	EXPECT_EQ(bins[0].counts.by_spotter, 1);
+	EXPECT_EQ(bins[1].counts.words, 1);
+	EXPECT_EQ(bins[1].counts.by_spotter, 0);
+	EXPECT_EQ(bins[1].counts.with_map, 1);
+	EXPECT_EQ(bins[8].counts.words, 1);
+	EXPECT_DOUBLE_EQ(bins[8].to_deg, 90.0);
+	EXPECT_TRUE(recallByIncidence(views, 0.0).empty());
+	EXPECT_EQ(recallByIncidence(views, 7.0).size(), 13u) << "the last bin is cut at 90";
+	EXPECT_DOUBLE_EQ(recallByIncidence(views, 7.0).back().to_deg, 90.0);
+}

@@ -150,7 +150,7 @@ int main(int argc, char **argv)
 	for (int i = 2; i + 1 < argc; i += 2)
 		oracle = oracle || (std::string(argv[i]) == "--oracle" && std::string(argv[i + 1]) == "1");
 	/* Per width-shown bin (tenths): true words >= 24 px; read right from the box; from the rectified quad. */
-	int oracleWords[11] = {}, oracleBox[11] = {}, oracleQuad[11] = {};
+	int oracleWords[11] = {}, oracleBox[11] = {}, oracleQuad[11] = {}, oracleSearched[11] = {};
 	for (int i = 2; i + 1 < argc; i += 2)
 		if (std::string(argv[i]) == "--models") {
 			const wayword::Status loaded = spotter.decoder().loadModels(argv[i + 1]);
@@ -187,6 +187,7 @@ int main(int argc, char **argv)
 #ifdef WAYWORD_BENCH_RECTIFY
 	int noWall[2][kRectifyMisses] = {}; /* words lost for want of a wall: why the furthest-got window found none */
 	int offSideReads[2] = {};	     /* unread words an assumed wall off their text's side reads */
+	int secondRead[2] = {};		     /* unread words read as another word, theirs second and at a near miss's score */
 #endif
 #ifdef WAYWORD_BENCH_RECTIFY
 	/* Windows rectified onto their wall from the depth frames, as the pipeline decodes them. */
@@ -366,7 +367,7 @@ int main(int argc, char **argv)
 			for (const Detection &d : spotter.detections())
 				read = read || (d.word == index && iou(boundsOf(d), t) >= 0.5f);
 			int outcome = kNoWindow, missed = -1;
-			bool offSideRead = false;
+			bool offSideRead = false, secondHere = false;
 			for (const Proposal &p : read ? std::span<const Proposal>{} : spotter.windows()) {
 				if (iou(p, t) < 0.5f)
 					continue;
@@ -374,6 +375,8 @@ int main(int argc, char **argv)
 				const cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
 				const Decoded d = spotter.decoder().decode(crop, rectified);
 				const auto outcomeOf = [&](const Decoded &got) { return got.best != index ? kWrongWord : got.word != index ? kBelowAccept : kMisplaced; };
+				const auto secondFits = [&](const Decoded &got) { return got.best != index && got.second == index && got.second_score >= (t.text.size() <= 4 ? 0.85f : 0.6f); };
+				secondHere = secondHere || secondFits(d);
 				int here = !rectified && wall ? kNotRectified : outcomeOf(d);
 				if (!rectified && wall)
 					missed = std::max(missed, static_cast<int>(wall->lastMiss()));
@@ -386,6 +389,7 @@ int main(int argc, char **argv)
 							continue;
 						const Decoded a = spotter.decoder().decode(assumed, true);
 						const int there = outcomeOf(a);
+						secondHere = secondHere || (wall->assumedWallOnSide(k, side) && secondFits(a));
 						if (std::getenv("BENCH_WHY_DIR")) {
 							char name[256];
 							std::snprintf(name, sizeof name, "%s/%s_%s_%d_w%.2f_h%.0f_wall%+.0f_%s_%.3f_%.3f.png", std::getenv("BENCH_WHY_DIR"), rgb[f].first.c_str(), t.text.c_str(), there,
@@ -409,6 +413,7 @@ int main(int argc, char **argv)
 				}
 			}
 			++losses[session.widthShown(t) < 0.5f][read ? kRead : outcome];
+			secondRead[session.widthShown(t) < 0.5f] += !read && outcome <= kWrongWord && secondHere;
 			offSideReads[session.widthShown(t) < 0.5f] += !read && outcome < kMisplaced && offSideRead;
 			if (!read && outcome == kNotRectified && missed >= 0)
 				++noWall[session.widthShown(t) < 0.5f][missed];
@@ -465,6 +470,13 @@ int main(int argc, char **argv)
 			cv::warpPerspective(gray, frontal, cv::getPerspectiveTransform(from, to), cv::Size(static_cast<int>(w + 2 * pad), static_cast<int>(h + 2 * pad)),
 					    cv::INTER_AREA);
 			oracleQuad[bin] += spotter.decoder().decode(frontal).word == index;
+			/* As the spotter reads a rectified window: searched, with a letter's room beside the word. */
+			const float side = 0.5f * h;
+			const cv::Point2f wide[4] = {{side, pad}, {side + w, pad}, {side + w, pad + h}, {side, pad + h}};
+			cv::Mat widened;
+			cv::warpPerspective(gray, widened, cv::getPerspectiveTransform(from, wide), cv::Size(static_cast<int>(w + 2 * side), static_cast<int>(h + 2 * pad)),
+					    cv::INTER_LINEAR);
+			oracleSearched[bin] += spotter.decoder().decode(widened, true).word == index;
 		}
 		if (!debug.empty()) {
 			cv::Mat out;
@@ -606,11 +618,12 @@ int main(int argc, char **argv)
 			    share(letterRead[1][b], letterWords[1][b]));
 	}
 	if (oracle) {
-		std::printf("| width shown | true words >= 24 px | read from their box | read from their rectified quad |\n|---|---|---|---|\n");
+		std::printf("| width shown | true words >= 24 px | read from their box | read from their rectified quad | searched in it, widened |\n|---|---|---|---|---|\n");
 		for (int b = 0; b <= 10; ++b)
 			if (oracleWords[b])
-				std::printf("| %.1f-%.1f | %d | %.2f | %.2f |\n", b / 10.0, (b + 1) / 10.0, oracleWords[b],
-					    static_cast<double>(oracleBox[b]) / oracleWords[b], static_cast<double>(oracleQuad[b]) / oracleWords[b]);
+				std::printf("| %.1f-%.1f | %d | %.2f | %.2f | %.2f |\n", b / 10.0, (b + 1) / 10.0, oracleWords[b],
+					    static_cast<double>(oracleBox[b]) / oracleWords[b], static_cast<double>(oracleQuad[b]) / oracleWords[b],
+					    static_cast<double>(oracleSearched[b]) / oracleWords[b]);
 	}
 	if (why) {
 		std::printf("| where true words >= 24 px went (best window outcome) | seen at >= half their width | at less |\n|---|---|---|\n");
@@ -622,6 +635,7 @@ int main(int argc, char **argv)
 			if (noWall[0][m] + noWall[1][m])
 				std::printf("| %s | %d | %d |\n", rectifyMissName(static_cast<RectifyMiss>(m)), noWall[0][m], noWall[1][m]);
 		std::printf("unread words an assumed wall off their text's side reads: %d seen at >= half their width, %d at less\n", offSideReads[0], offSideReads[1]);
+		std::printf("unread words read as another word, theirs second at a near miss's score: %d seen at >= half their width, %d at less\n", secondRead[0], secondRead[1]);
 #endif
 	}
 	std::printf("proposal recall at IoU >= 0.5, words >= 24 px: %d / %d = %.3f\n", found, truths,

@@ -884,6 +884,7 @@ Decoded JunctionDecoder::decodeSearching()
 	prepareAt(nativeWidth_);
 	float best = -1.0f, second = -1.0f;
 	int bestWord = -1, bestJunctions = 0, bestFrom = 0, bestTo = width_;
+	int secondWord = -1, secondFrom = 0, secondTo = width_;
 	placed_.clear();
 	for (std::size_t w = 0; w < lexicon_.size(); ++w) {
 		Placed p{static_cast<int>(w), 0, width_, 0.0f};
@@ -901,16 +902,20 @@ Decoded JunctionDecoder::decodeSearching()
 		if (score < 0.0f) /* no junction in the placed cells */
 			continue;
 		if (score > best) {
-			second = best;
+			second = best, secondWord = bestWord, secondFrom = bestFrom, secondTo = bestTo;
 			best = score;
 			bestWord = p.word;
 			bestFrom = p.from, bestTo = p.to;
 			bestJunctions = junctionsIn(p.from, p.to);
 		} else if (score > second) {
-			second = score;
+			second = score, secondWord = p.word, secondFrom = p.from, secondTo = p.to;
 		}
 	}
 	Decoded result = verdict(bestWord, best, second, bestJunctions);
+	result.second = secondWord;
+	result.second_score = std::max(second, 0.0f);
+	result.second_from = static_cast<float>(secondFrom) / static_cast<float>(width_);
+	result.second_to = static_cast<float>(secondTo) / static_cast<float>(width_);
 	/* Read only when a lexicon word is about to be accepted (or handed on as a near miss): the other words cost nothing otherwise. */
 	const auto pending = [&result] { return result.word >= 0 || result.near_miss; };
 	if (pending() && otherWordReadsBetter(best, true))
