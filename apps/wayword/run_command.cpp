@@ -156,7 +156,8 @@ int runCommand(const std::vector<std::string> &args)
 		"words are known (words.txt, or the simulator), report.txt and stats.json also say\n"
 		"how many of them were read, by the spotter alone and with the near misses the map\n"
 		"verified, and spotting.svg shows each view of each sign over time and how it was\n"
-		"read (docs/PIPELINE.md).";
+		"read; with the true poses and signs too, by the incidence each sign was seen at\n"
+		"(spotting_by_incidence.svg; docs/PIPELINE.md).";
 	int exitCode = 0;
 	const std::optional<CommandLine> line = parseCommand({"run", kUsage, kDescription, kRunOptions}, args, exitCode);
 	if (!line)

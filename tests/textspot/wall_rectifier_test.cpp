@@ -44,10 +44,10 @@ struct SlantedSign {
 	std::vector<std::uint16_t> depthPixels;
 	cv::Rect bounds; /* the sign's word in the image */
 
-	SlantedSign(const std::string &text, double angle, int plate = 1)
+	/* `right`: the direction the text runs along the wall, (cos angle, 0, sin angle); `centre`: where the sign's centre is, camera frame (m). */
+	SlantedSign(const std::string &text, double angle, int plate = 1, const Eigen::Vector3d &centre = {0.0, 0.0, 2.0})
 	{
 		const cv::Mat sign = render(text, plate); /* 1: bounds frame the letters, as word windows do */
-		const Eigen::Vector3d centre(0.0, 0.0, 2.0);
 		const Eigen::Vector3d right(std::cos(angle), 0.0, std::sin(angle)), down(0.0, 1.0, 0.0);
 		const double metresPerPixel = 0.5 / sign.cols;
 		/* Sign pixel -> wall point -> image pixel. */
@@ -161,6 +161,44 @@ TEST(WallRectifier, ReadsASlantedSignFromAPartialWindow)
 	for (int i = 0; i < 3; ++i)
 		(void)decoder.decode(again, true);
 	EXPECT_EQ(scope.allocations(), 0u) << "decode";
+}
+
+/*
+ * A sign on a corridor's right-hand wall, which runs nearly along the optical axis:
+ * the text runs towards the camera, (-0.05, 0, -1), seen about 70 degrees off its
+ * normal. The direction along the wall then has next to no x component, and which way
+ * is image-right must come from how a point moving along it projects: taken from the
+ * sign of that x component, the crop came out mirrored (its left end on the image's
+ * right). From depth and on an assumed wall, the crop runs as the image does, and reads.
+ */
+TEST(WallRectifier, KeepsTheTextLeftToRightOnAGrazingSideWall)
+{
+	const SlantedSign scene("FATHERS", std::atan2(-1.0, -0.05), 1, {0.6, 0.0, 1.5});
+	ASSERT_GT(scene.bounds.width, 40);
+	Proposal window;
+	window.x = static_cast<float>(scene.bounds.x), window.y = static_cast<float>(scene.bounds.y);
+	window.width = static_cast<float>(scene.bounds.width), window.height = static_cast<float>(scene.bounds.height);
+	JunctionDecoder decoder = frontalDecoder();
+	const auto runsLeftToRight = [](const WallRectifier &r, const cv::Mat &crop) {
+		float uLeft = 0, vLeft = 0, uRight = 0, vRight = 0;
+		r.toImage(0.0f, 0.5f * static_cast<float>(crop.rows), uLeft, vLeft);
+		r.toImage(static_cast<float>(crop.cols - 1), 0.5f * static_cast<float>(crop.rows), uRight, vRight);
+		return uLeft < uRight;
+	};
+	WallRectifier fromDepth(scene.rgb, scene.depth, Eigen::Isometry3d::Identity());
+	fromDepth.setDepth(scene.depthView());
+	cv::Mat crop;
+	ASSERT_TRUE(fromDepth.rectify(scene.image, window, crop));
+	EXPECT_TRUE(runsLeftToRight(fromDepth, crop)) << "from depth";
+	EXPECT_EQ(decoder.decode(crop, true).best, 7) << "from depth";
+
+	RectifierConfig config;
+	ASSERT_TRUE(parseAssumedWalls("-70", config.assumed_walls));
+	WallRectifier assumed(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
+	assumed.setDepth({nullptr, 0, 0, 1000.0});
+	ASSERT_TRUE(assumed.rectifyAssumed(scene.image, window, 0, crop));
+	EXPECT_TRUE(runsLeftToRight(assumed, crop)) << "on the assumed wall";
+	EXPECT_EQ(decoder.decode(crop, true).best, 7) << "on the assumed wall";
 }
 
 /*

@@ -229,8 +229,16 @@ bool WallRectifier::warpOnto(const cv::Mat &gray, const Proposal &window, const 
 	if (up.norm() < 0.3) /* a floor or ceiling seen from above or below: no upright text there */
 		return false;
 	up.normalize();
+	/*
+	 * Image-right where the crop is centred: a point moved along it from the centre
+	 * moves right in the image (du ~ right.x * z - x * right.z). Not the sign of
+	 * right.x(): along a wall seen at grazing incidence (a corridor's side wall, nearly
+	 * parallel to the optical axis) that is about zero and flips with noise, and a
+	 * crop taken the other way round is mirrored (MEN still read as MEN, its quad
+	 * reversed; most words not read).
+	 */
 	Eigen::Vector3d right = up.cross(n).normalized();
-	if (right.x() < 0.0)
+	if (right.x() * centre.z() - centre.x() * right.z() < 0.0)
 		right = -right;
 	/* The widened window's corners on the wall, in the wall's axes around the word's centre. */
 	const float gx = config_.grow * window.height, gy = config_.grow_vertical * window.height;
