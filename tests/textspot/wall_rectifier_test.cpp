@@ -43,12 +43,20 @@ struct SlantedSign {
 	cv::Mat image;
 	std::vector<std::uint16_t> depthPixels;
 	cv::Rect bounds; /* the sign's word in the image */
+	Eigen::Vector3d gravity{0.0, 1.0, 0.0}; /* down, camera frame */
 
-	/* `right`: the direction the text runs along the wall, (cos angle, 0, sin angle); `centre`: where the sign's centre is, camera frame (m). */
-	SlantedSign(const std::string &text, double angle, int plate = 1, const Eigen::Vector3d &centre = {0.0, 0.0, 2.0})
+	/*
+	 * `right`: the direction the text runs along the wall, (cos angle, 0, sin angle);
+	 * `centre`: where the sign's centre is, camera frame (m); `roll`: the camera rolled
+	 * about its optical axis by this much (radians), gravity's down then (sin roll, cos
+	 * roll, 0) in its frame, as the sign's own down is.
+	 */
+	SlantedSign(const std::string &text, double angle, int plate = 1, const Eigen::Vector3d &centre = {0.0, 0.0, 2.0}, double roll = 0.0)
 	{
 		const cv::Mat sign = render(text, plate); /* 1: bounds frame the letters, as word windows do */
-		const Eigen::Vector3d right(std::cos(angle), 0.0, std::sin(angle)), down(0.0, 1.0, 0.0);
+		const Eigen::AngleAxisd rolled(-roll, Eigen::Vector3d::UnitZ());
+		const Eigen::Vector3d right = rolled * Eigen::Vector3d(std::cos(angle), 0.0, std::sin(angle)), down = rolled * Eigen::Vector3d(0.0, 1.0, 0.0);
+		gravity = down;
 		const double metresPerPixel = 0.5 / sign.cols;
 		/* Sign pixel -> wall point -> image pixel. */
 		Eigen::Matrix3d M;
@@ -199,6 +207,45 @@ TEST(WallRectifier, KeepsTheTextLeftToRightOnAGrazingSideWall)
 	ASSERT_TRUE(assumed.rectifyAssumed(scene.image, window, 0, crop));
 	EXPECT_TRUE(runsLeftToRight(assumed, crop)) << "on the assumed wall";
 	EXPECT_EQ(decoder.decode(crop, true).best, 7) << "on the assumed wall";
+}
+
+/*
+ * A phone rolled 20 degrees before a sign seen head-on: the crop's vertical is
+ * gravity's (setDown), so the sign's letters stand upright in it, where the image's
+ * own up would leave them leaning 20 degrees (the text line's framing, off here, would
+ * only shear them level).
+ */
+TEST(WallRectifier, StandsTheCropUprightWithGravityWhenThePhoneIsRolled)
+{
+	const double roll = 20.0 * M_PI / 180.0;
+	const SlantedSign scene("FATHERS", 0.0, 1, {0.0, 0.0, 2.0}, roll);
+	EXPECT_NEAR(scene.gravity.x(), std::sin(roll), 1e-9);
+	Proposal window;
+	window.x = static_cast<float>(scene.bounds.x), window.y = static_cast<float>(scene.bounds.y);
+	window.width = static_cast<float>(scene.bounds.width), window.height = static_cast<float>(scene.bounds.height);
+	RectifierConfig config;
+	config.frame_text_line = false;
+	WallRectifier rectifier(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, config);
+	rectifier.setDepth(scene.depthView());
+	rectifier.setDown(scene.gravity);
+	cv::Mat crop;
+	ASSERT_TRUE(rectifier.rectify(scene.image, window, crop));
+	/* The crop's column from bottom to top, in the image: gravity's up there, (-sin roll, -cos roll). */
+	float ub = 0, vb = 0, ut = 0, vt = 0;
+	const float x = 0.5f * static_cast<float>(crop.cols);
+	rectifier.toImage(x, static_cast<float>(crop.rows - 1), ub, vb);
+	rectifier.toImage(x, 0.0f, ut, vt);
+	const double length = std::hypot(ut - ub, vt - vb);
+	ASSERT_GT(length, 1.0);
+	EXPECT_NEAR(static_cast<double>(ut - ub) / length, -std::sin(roll), 0.02);
+	EXPECT_NEAR(static_cast<double>(vt - vb) / length, -std::cos(roll), 0.02);
+	/* And framed on its text line, as the spotter crops it, it reads. */
+	WallRectifier framing(scene.rgb, scene.depth, Eigen::Isometry3d::Identity());
+	framing.setDepth(scene.depthView());
+	framing.setDown(scene.gravity);
+	ASSERT_TRUE(framing.rectify(scene.image, window, crop));
+	JunctionDecoder decoder = frontalDecoder();
+	EXPECT_EQ(decoder.decode(crop, true).best, 7);
 }
 
 /*

@@ -224,8 +224,13 @@ bool WallRectifier::assumedWallOnSide(int k, WallSide side)
 bool WallRectifier::warpOnto(const cv::Mat &gray, const Proposal &window, const Eigen::Vector3d &n, const Eigen::Vector3d &centre, cv::Mat &out)
 {
 	const double offset = n.dot(centre);
-	/* The wall's axes: vertical is the image's up laid onto the wall, horizontal points image-right. */
-	Eigen::Vector3d up = Eigen::Vector3d(0.0, -1.0, 0.0) - n * (-n.y());
+	/*
+	 * The wall's axes: vertical is gravity's up laid onto the wall (signs stand
+	 * upright whatever the phone's roll and pitch; the image's up where no gravity
+	 * was set), horizontal points image-right.
+	 */
+	const Eigen::Vector3d upright = down_.squaredNorm() > 1e-12 ? Eigen::Vector3d(-down_.normalized()) : Eigen::Vector3d(0.0, -1.0, 0.0);
+	Eigen::Vector3d up = upright - n * n.dot(upright);
 	if (up.norm() < 0.3) /* a floor or ceiling seen from above or below: no upright text there */
 		return false;
 	up.normalize();
