@@ -58,6 +58,11 @@ TEST(JunctionDecoder, ReadsWordsOfAFaceItLearned)
 		if (d.word >= 0) {
 			EXPECT_EQ(d.word, static_cast<int>(w)) << kLexicon[w] << " read as " << kLexicon[static_cast<std::size_t>(d.word)];
 		}
+		/* The runner-up is another word, and the margin is what the best holds over it. */
+		ASSERT_GE(d.second, 0) << kLexicon[w];
+		EXPECT_NE(d.second, d.best);
+		EXPECT_LE(d.second_score, d.score);
+		EXPECT_NEAR(d.margin, d.score - d.second_score, 1e-5f) << kLexicon[w];
 	}
 	EXPECT_GE(correct, 9);
 }
@@ -116,6 +121,10 @@ TEST(JunctionDecoder, SearchesFrontalCropsForWholeWords)
 		word.copyTo(crop(cv::Rect(word.rows * 3 / 2, 0, word.cols, word.rows)));
 		const Decoded d = decoder.decode(crop, true);
 		found += d.best == static_cast<int>(w);
+		if (d.best >= 0 && d.second >= 0) {
+			EXPECT_NE(d.second, d.best);
+			EXPECT_NEAR(d.margin, d.score - d.second_score, 1e-5f) << "searched, " << kLexicon[w];
+		}
 		if (kLexicon[w] == "FOUR") {
 			EXPECT_EQ(d.best, static_cast<int>(w)) << "FOUR read as " << (d.best >= 0 ? kLexicon[static_cast<std::size_t>(d.best)] : "-");
 			EXPECT_GT(d.from, 0.2f) << "placed where it is";

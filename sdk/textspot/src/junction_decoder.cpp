@@ -751,7 +751,7 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop, bool search)
 			distinctWidths_[static_cast<std::size_t>(widths++)] = wordWidth_[w];
 	}
 	float best = -1.0f, second = -1.0f;
-	int bestWord = -1, bestJunctions = 0;
+	int bestWord = -1, bestJunctions = 0, secondWord = -1;
 	for (int k = 0; k < widths; ++k) {
 		prepareAt(distinctWidths_[static_cast<std::size_t>(k)]);
 		for (std::size_t w = 0; w < lexicon_.size(); ++w) {
@@ -761,16 +761,18 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop, bool search)
 			describeInto(static_cast<int>(w), scratch_.data());
 			const float score = std::max(0.0f, scoreScratch(w));
 			if (score > best) {
-				second = best;
+				second = best, secondWord = bestWord;
 				best = score;
 				bestWord = static_cast<int>(w);
 				bestJunctions = junctionsIn(0, width_);
 			} else if (score > second) {
-				second = score;
+				second = score, secondWord = static_cast<int>(w);
 			}
 		}
 	}
 	result = verdict(bestWord, best, second, bestJunctions);
+	result.second = secondWord;
+	result.second_score = std::max(second, 0.0f);
 	if ((result.word >= 0 || result.near_miss) && otherWordReadsBetter(best, false))
 		refuse(result), result.other_word = true;
 	return result;
@@ -884,7 +886,7 @@ Decoded JunctionDecoder::decodeSearching()
 	prepareAt(nativeWidth_);
 	float best = -1.0f, second = -1.0f;
 	int bestWord = -1, bestJunctions = 0, bestFrom = 0, bestTo = width_;
-	int secondWord = -1, secondFrom = 0, secondTo = width_;
+	int secondWord = -1;
 	placed_.clear();
 	for (std::size_t w = 0; w < lexicon_.size(); ++w) {
 		Placed p{static_cast<int>(w), 0, width_, 0.0f};
@@ -902,20 +904,18 @@ Decoded JunctionDecoder::decodeSearching()
 		if (score < 0.0f) /* no junction in the placed cells */
 			continue;
 		if (score > best) {
-			second = best, secondWord = bestWord, secondFrom = bestFrom, secondTo = bestTo;
+			second = best, secondWord = bestWord;
 			best = score;
 			bestWord = p.word;
 			bestFrom = p.from, bestTo = p.to;
 			bestJunctions = junctionsIn(p.from, p.to);
 		} else if (score > second) {
-			second = score, secondWord = p.word, secondFrom = p.from, secondTo = p.to;
+			second = score, secondWord = p.word;
 		}
 	}
 	Decoded result = verdict(bestWord, best, second, bestJunctions);
 	result.second = secondWord;
 	result.second_score = std::max(second, 0.0f);
-	result.second_from = static_cast<float>(secondFrom) / static_cast<float>(width_);
-	result.second_to = static_cast<float>(secondTo) / static_cast<float>(width_);
 	/* Read only when a lexicon word is about to be accepted (or handed on as a near miss): the other words cost nothing otherwise. */
 	const auto pending = [&result] { return result.word >= 0 || result.near_miss; };
 	if (pending() && otherWordReadsBetter(best, true))

@@ -179,9 +179,8 @@ struct Decoded {
 	bool near_miss = false;        /* refused for its score or margin alone, at or above config.near_miss_score: `best` is the word */
 	/* Where the word was found along the crop (a searched decode), as fractions of its width; else 0 and 1. */
 	float from = 0.0f, to = 1.0f;
-	int second = -1;            /* the second-best word (-1: none scored) */
+	int second = -1;           /* the second-best word scored (-1: none) and its score: how near another reading came */
 	float second_score = 0.0f;
-	float second_from = 0.0f, second_to = 1.0f;
 };
 
 /*

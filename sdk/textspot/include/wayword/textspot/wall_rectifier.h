@@ -111,7 +111,8 @@ Status parseAssumedWalls(const std::string &list, std::vector<float> &turns);
  * first paper's scene priors suggest. The wall under the window comes from the
  * registered depth frame (geometry::WordPointEstimator's plane fit); the window's
  * corners are cast onto it, and the footprint's bounding rectangle in the wall's own
- * axes (vertical: the image's up, projected onto the wall) is resampled by one
+ * axes (vertical: gravity's up, setDown, projected onto the wall; horizontal: the
+ * way that runs right in the image) is resampled by one
  * homography. A sign seen at 60 degrees then reads like one seen head-on: no
  * foreshortening, no perspective taper. The frontal crop is then framed on the line
  * of text in it (TextLineFinder): a second homography from the image makes the line
