@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +16,12 @@
 
 namespace wayword::textspot {
 namespace {
+
+/* A file in the test's temporary directory, named by this process: runs side by side (two build trees, CI beside a developer) do not share it. */
+std::string tempPath(const char *name)
+{
+	return ::testing::TempDir() + "/wayword_" + std::to_string(::getpid()) + "_" + name;
+}
 
 const std::vector<std::string> kLexicon = {"FOUR", "SCORE", "AND", "SEVEN", "YEARS", "AGO", "OUR", "FATHERS", "THIS", "THE"};
 
@@ -673,7 +681,7 @@ TEST(JunctionDecoder, ACounterExampleRefusesWhatItIsNearestTo)
 	ASSERT_TRUE(off.learnCounterExample(onPlate(render("YEARN", cv::FONT_HERSHEY_DUPLEX, 4)), 0));
 	EXPECT_EQ(off.decode(yearn, true).word, 0);
 	/* Counter-examples round-trip through the models file ('!WORD'), and only of lexicon words. */
-	const std::string path = ::testing::TempDir() + "/counter.txt";
+	const std::string path = tempPath("counter.txt");
 	ASSERT_TRUE(decoder.saveModels(path, true));
 	JunctionDecoder loaded({"YEARS", "AGO"}, config);
 	ASSERT_TRUE(loaded.loadModels(path));
@@ -702,7 +710,7 @@ TEST(JunctionDecoder, SavesTheLearnedModelsAloneWhenAsked)
 	JunctionDecoder decoder(kLexicon);
 	const int rendered = decoder.modelCount(0);
 	ASSERT_TRUE(decoder.learn(render("FOUR", cv::FONT_HERSHEY_DUPLEX, 3), 0));
-	const std::string path = ::testing::TempDir() + "/learned_only.txt";
+	const std::string path = tempPath("learned_only.txt");
 	ASSERT_TRUE(decoder.saveModels(path, true));
 	JunctionDecoder loaded(kLexicon);
 	ASSERT_TRUE(loaded.loadModels(path));
@@ -720,7 +728,7 @@ TEST(JunctionDecoder, CountsTheModelsAFileHoldsPastTheCap)
 {
 	JunctionDecoder decoder(kLexicon);
 	const int rendered = decoder.modelCount(0);
-	const std::string path = ::testing::TempDir() + "/capped.txt";
+	const std::string path = tempPath("capped.txt");
 	ASSERT_TRUE(decoder.saveModels(path));
 	DecoderConfig config;
 	config.max_models_per_word = 3;
@@ -752,7 +760,7 @@ TEST(JunctionDecoder, ModelsRoundTripAndBadFilesNameTheLine)
 	wayword::textspot::JunctionDecoder decoder(lexicon);
 	const int rendered = decoder.modelCount(0);
 	ASSERT_GT(rendered, 0);
-	const std::string path = ::testing::TempDir() + "/models.txt";
+	const std::string path = wayword::textspot::tempPath("models.txt");
 	ASSERT_TRUE(decoder.saveModels(path));
 	wayword::textspot::JunctionDecoder loaded(lexicon);
 	loaded.clearModels();
@@ -777,7 +785,7 @@ TEST(JunctionDecoder, ModelsRoundTripAndBadFilesNameTheLine)
 		{"# wayword junction decoder models v1: WORD n v1 .. vn\n", "another decoder version"},
 	};
 	for (const Case &c : cases) {
-		const std::string bad = ::testing::TempDir() + "/bad_models.txt";
+		const std::string bad = wayword::textspot::tempPath("bad_models.txt");
 		std::ofstream(bad) << "# header\n" << c.text;
 		const wayword::Status status = loaded.loadModels(bad);
 		ASSERT_FALSE(status) << c.text;
