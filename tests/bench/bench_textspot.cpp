@@ -375,6 +375,7 @@ int main(int argc, char **argv)
 				const cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
 				const Decoded d = spotter.decoder().decode(crop, rectified);
 				const auto outcomeOf = [&](const Decoded &got) { return got.best != index ? kWrongWord : got.word != index ? kBelowAccept : kMisplaced; };
+				/* Its own word the runner-up, at the pipeline's near-miss floors (0.6; 0.85 for words of up to four letters). */
 				const auto secondFits = [&](const Decoded &got) { return got.best != index && got.second == index && got.second_score >= (t.text.size() <= 4 ? 0.85f : 0.6f); };
 				secondHere = secondHere || secondFits(d);
 				int here = !rectified && wall ? kNotRectified : outcomeOf(d);
