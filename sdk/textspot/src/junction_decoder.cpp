@@ -770,9 +770,7 @@ Decoded JunctionDecoder::decode(const cv::Mat &crop, bool search)
 			}
 		}
 	}
-	result = verdict(bestWord, best, second, bestJunctions);
-	result.second = secondWord;
-	result.second_score = std::max(second, 0.0f);
+	result = verdict(bestWord, best, secondWord, second, bestJunctions);
 	if ((result.word >= 0 || result.near_miss) && otherWordReadsBetter(best, false))
 		refuse(result), result.other_word = true;
 	return result;
@@ -806,12 +804,14 @@ bool JunctionDecoder::otherWordReadsBetter(float best, bool search)
 	return false;
 }
 
-Decoded JunctionDecoder::verdict(int bestWord, float best, float second, int junctions) const
+Decoded JunctionDecoder::verdict(int bestWord, float best, int secondWord, float second, int junctions) const
 {
 	Decoded result;
 	result.best = bestWord;
 	result.score = std::max(best, 0.0f);
-	result.margin = best - std::max(second, 0.0f);
+	result.second = secondWord;
+	result.second_score = std::max(second, 0.0f);
+	result.margin = best - result.second_score;
 	/* Short words carry few letter cells of evidence: textures pass as them far more often. */
 	const bool shortWord = bestWord >= 0 && static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()) <= config_.short_word_letters;
 	const float needed = shortWord ? std::max(config_.accept_score, config_.short_word_score) : config_.accept_score;
@@ -913,9 +913,7 @@ Decoded JunctionDecoder::decodeSearching()
 			second = score, secondWord = p.word;
 		}
 	}
-	Decoded result = verdict(bestWord, best, second, bestJunctions);
-	result.second = secondWord;
-	result.second_score = std::max(second, 0.0f);
+	Decoded result = verdict(bestWord, best, secondWord, second, bestJunctions);
 	/* Read only when a lexicon word is about to be accepted (or handed on as a near miss): the other words cost nothing otherwise. */
 	const auto pending = [&result] { return result.word >= 0 || result.near_miss; };
 	if (pending() && otherWordReadsBetter(best, true))

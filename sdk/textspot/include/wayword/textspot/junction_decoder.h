@@ -322,7 +322,7 @@ private:
 	/* One of config.other_words scores above `best` on this crop (searched along the prepared crop, or each at its own width). */
 	bool otherWordReadsBetter(float best, bool search);
 	/* Acceptance: score, margin, short-word threshold, enough junctions. */
-	Decoded verdict(int bestWord, float best, float second, int junctions) const;
+	Decoded verdict(int bestWord, float best, int secondWord, float second, int junctions) const;
 	/* Area/linear resampling to the normalised height (once per crop), then to a width. */
 	void resampleRows(const cv::Mat &src);
 	void resampleColumns(cv::Mat &dst);
