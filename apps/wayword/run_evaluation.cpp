@@ -1,5 +1,6 @@
 #include "run_evaluation.h"
 
+#include "wayword/hal/replay_text.h"
 #include "wayword/pipeline/pipeline.h"
 
 #include <algorithm>
@@ -41,18 +42,15 @@ double trueIncidence(const GroundTruth &truth, const hal::CameraIntrinsics &rgb,
 	Eigen::Isometry3d T_true;
 	if (!truePose(truth, word.timestamp, T_true))
 		return -1.0;
-	const auto spoken = [](std::string text) {
-		std::replace(text.begin(), text.end(), '_', ' ');
-		return text;
-	};
-	const std::string text = spoken(word.text);
+	/* words.txt and landmarks_gt.txt write a phrase's spaces as '_': compared as text. */
+	const std::string text = hal::replay_text::textOfToken(word.text);
 	const Eigen::Vector2d centre(0.25 * (word.quad[0] + word.quad[2] + word.quad[4] + word.quad[6]), 0.25 * (word.quad[1] + word.quad[3] + word.quad[5] + word.quad[7]));
 	const Eigen::Isometry3d T_camera_world = T_true.inverse();
 	double nearest = std::numeric_limits<double>::infinity(), incidence = -1.0;
 	for (const hal::LandmarkTruth &sign : truth.landmarks) {
 		const Eigen::Vector3d at(sign.position[0], sign.position[1], sign.position[2]), normal(sign.normal[0], sign.normal[1], sign.normal[2]);
 		const Eigen::Vector3d inCamera = T_camera_world * at;
-		if (spoken(sign.text) != text || inCamera.z() <= 0.0 || normal.norm() <= 0.0)
+		if (hal::replay_text::textOfToken(sign.text) != text || inCamera.z() <= 0.0 || normal.norm() <= 0.0)
 			continue;
 		const Eigen::Vector2d projected(rgb.fx * inCamera.x() / inCamera.z() + rgb.cx, rgb.fy * inCamera.y() / inCamera.z() + rgb.cy);
 		if ((projected - centre).norm() >= nearest)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wayword/hal/replay_text.h"
+
 namespace wayword::app {
 
 namespace {
@@ -27,13 +29,6 @@ double overlap(const Box &a, const Box &b)
 	if (inter.x1 <= inter.x0 || inter.y1 <= inter.y0)
 		return 0.0;
 	return inter.area() / (a.area() + b.area() - inter.area());
-}
-
-/* words.txt writes a phrase's spaces as '_'. */
-std::string spokenText(std::string text)
-{
-	std::replace(text.begin(), text.end(), '_', ' ');
-	return text;
 }
 
 double sideHeight(const std::array<double, 8> &u)
@@ -75,7 +70,7 @@ SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, c
 		const auto from = std::lower_bound(truths.begin(), truths.end(), w->timestamp, [](const hal::WordTruth *t, Timestamp x) { return t->timestamp < x; });
 		bool right = false;
 		for (auto it = from; it != truths.end() && (*it)->timestamp == w->timestamp && !right; ++it)
-			right = spokenText((*it)->text) == w->text && overlap(boxOf(w->quad), boxOf((*it)->quad)) >= 0.5;
+			right = hal::replay_text::textOfToken((*it)->text) == w->text && overlap(boxOf(w->quad), boxOf((*it)->quad)) >= 0.5;
 		(w->near_miss ? e.near_misses : e.accepted) += 1;
 		(w->near_miss ? e.near_misses_right : e.accepted_right) += right ? 1 : 0;
 	}
@@ -83,7 +78,7 @@ SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, c
 	for (const hal::WordTruth *t : truths) {
 		if (sideHeight(t->quad) < minHeight)
 			continue;
-		const std::string text = spokenText(t->text);
+		const std::string text = hal::replay_text::textOfToken(t->text);
 		const Box box = boxOf(t->quad);
 		bool accepted = false, nearMiss = false;
 		const auto [from, to] = inFrame(t->timestamp);

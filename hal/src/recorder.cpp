@@ -11,6 +11,7 @@ namespace wayword::hal {
 
 namespace fs = std::filesystem;
 using replay_text::formatDouble;
+using replay_text::tokenOfText;
 
 namespace {
 
@@ -45,15 +46,6 @@ private:
 	char buffer_[1024];
 	std::size_t length_ = 0;
 };
-
-/* A token field: REPLAY_FORMAT.md writes a space inside TEXT as '_'. */
-std::string token(std::string text)
-{
-	for (char &c : text)
-		if (c == ' ' || c == '\t')
-			c = '_';
-	return text;
-}
 
 Status writeWholeFile(const std::string &path, const std::string &header,
 		      const std::vector<std::string> &lines)
@@ -287,7 +279,7 @@ Status Recorder::writeWords(const std::vector<WordTruth> &words)
 	std::vector<std::string> lines;
 	lines.reserve(words.size());
 	for (const WordTruth &word : words) {
-		std::string line = formatTimestamp(word.timestamp) + " " + token(word.text);
+		std::string line = formatTimestamp(word.timestamp) + " " + tokenOfText(word.text);
 		for (double v : word.quad)
 			line += " " + formatDouble(v);
 		lines.push_back(std::move(line));
@@ -302,7 +294,7 @@ Status Recorder::writeLandmarksGt(const std::vector<LandmarkTruth> &landmarks)
 	std::vector<std::string> lines;
 	lines.reserve(landmarks.size());
 	for (const LandmarkTruth &landmark : landmarks) {
-		std::string line = token(landmark.text);
+		std::string line = tokenOfText(landmark.text);
 		for (double v : landmark.position)
 			line += " " + formatDouble(v);
 		for (double v : landmark.normal)

@@ -1,5 +1,6 @@
 #include "wayword/hal/replay_text.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -89,6 +90,22 @@ bool parseFiniteDouble(std::string_view text, double &out)
 		return false;
 	out = value;
 	return true;
+}
+
+std::string tokenOfText(std::string_view text)
+{
+	std::string token(text);
+	for (char &c : token)
+		if (c == ' ' || c == '\t')
+			c = '_';
+	return token;
+}
+
+std::string textOfToken(std::string_view token)
+{
+	std::string text(token);
+	std::replace(text.begin(), text.end(), '_', ' ');
+	return text;
 }
 
 std::string formatDouble(double value)

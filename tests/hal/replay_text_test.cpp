@@ -76,5 +76,13 @@ TEST(ReplayText, FieldsAndLines)
 	EXPECT_FALSE(cursor.next(line, number));
 }
 
+TEST(ReplayText, TextTokensWriteSpacesAsUnderscores)
+{
+	EXPECT_EQ(tokenOfText("ROOM 213"), "ROOM_213");
+	EXPECT_EQ(tokenOfText("NO\tSMOKING"), "NO_SMOKING");
+	EXPECT_EQ(textOfToken("ROOM_213"), "ROOM 213");
+	EXPECT_EQ(textOfToken(tokenOfText("EXIT")), "EXIT");
+}
+
 } /* namespace */
 } /* namespace wayword::hal::replay_text */

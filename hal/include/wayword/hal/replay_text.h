@@ -28,6 +28,11 @@ bool parseFiniteDouble(std::string_view text, double &out);
 /* The shortest text that parses back to exactly `value`. */
 std::string formatDouble(double value);
 
+/* A TEXT field is one token: a space (or tab) inside a word or phrase is written as '_' ("ROOM 213" -> "ROOM_213"). */
+std::string tokenOfText(std::string_view text);
+/* And read back: each '_' of a TEXT token is a space. */
+std::string textOfToken(std::string_view token);
+
 /* Splits at spaces and tabs; returns the field count (at most N are kept). */
 template<std::size_t N>
 std::size_t splitFields(std::string_view line, std::array<std::string_view, N> &fields)
