@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "wayword/hal/replay_text.h"
 
@@ -36,6 +37,25 @@ double sideHeight(const std::array<double, 8> &u)
 	return 0.5 * (std::hypot(u[6] - u[0], u[7] - u[1]) + std::hypot(u[4] - u[2], u[5] - u[3]));
 }
 
+/* Recall over the views of known incidence in each [edges[b], edges[b + 1]) (a last bin ending at 90 also holds 90). */
+std::vector<IncidenceRecall> countByIncidence(const std::vector<ViewOutcome> &views, std::span<const double> edges)
+{
+	std::vector<IncidenceRecall> bins;
+	for (std::size_t b = 0; b + 1 < edges.size(); ++b)
+		bins.push_back({edges[b], edges[b + 1], {}});
+	for (const ViewOutcome &v : views)
+		for (IncidenceRecall &bin : bins) {
+			const bool in = v.incidence_deg >= bin.from_deg && (v.incidence_deg < bin.to_deg || (bin.to_deg >= 90.0 && v.incidence_deg <= 90.0));
+			if (!in)
+				continue;
+			++bin.counts.words;
+			bin.counts.by_spotter += v.read == ViewOutcome::Read::kBySpotter ? 1 : 0;
+			bin.counts.with_map += v.read != ViewOutcome::Read::kNot ? 1 : 0;
+			break;
+		}
+	return bins;
+}
+
 } /* namespace */
 
 SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, const std::vector<hal::WordTruth> &truth,
@@ -43,10 +63,6 @@ SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, c
 {
 	SpottingEvaluation e;
 	e.frames = static_cast<int>(frames.size());
-	constexpr double kIncidenceEdges[] = {0.0, 45.0, 60.0, 70.0, 80.0, 90.0};
-	constexpr double kHeadOnDeg = 70.0;
-	for (std::size_t b = 0; incidenceOf && b + 1 < std::size(kIncidenceEdges); ++b)
-		e.by_incidence.push_back({kIncidenceEdges[b], kIncidenceEdges[b + 1], {}});
 	const auto mapped = [&](Timestamp t) { return std::binary_search(frames.begin(), frames.end(), t); };
 	/* Published words by time (they come in time order per frame; sorted to be sure). */
 	std::vector<const SpottedWord *> byTime;
@@ -88,12 +104,7 @@ SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, c
 		const double incidence = incidenceOf ? incidenceOf(*t) : -1.0;
 		e.views.push_back({accepted ? ViewOutcome::Read::kBySpotter : nearMiss ? ViewOutcome::Read::kByMap : ViewOutcome::Read::kNot, t->timestamp, text, incidence});
 		const double letterWidth = (box.x1 - box.x0) / static_cast<double>(std::max<std::size_t>(1, text.size()));
-		RecallCounts *band = nullptr;
-		for (IncidenceRecall &bin : e.by_incidence)
-			if (incidence >= bin.from_deg && (incidence < bin.to_deg || bin.to_deg >= 90.0))
-				band = &bin.counts;
-		RecallCounts *headOn = incidence >= 0.0 && incidence < kHeadOnDeg ? &e.within_70_deg : nullptr;
-		for (RecallCounts *counts : {&e.all, letterWidth >= 12.0 ? &e.legible : nullptr, band, headOn}) {
+		for (RecallCounts *counts : {&e.all, letterWidth >= 12.0 ? &e.legible : nullptr}) {
 			if (!counts)
 				continue;
 			++counts->words;
@@ -101,26 +112,26 @@ SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, c
 			counts->with_map += accepted || nearMiss ? 1 : 0;
 		}
 	}
+	/* The bands, and the views within 70 degrees of head-on, from the views' incidences. */
+	if (incidenceOf) {
+		constexpr double kBands[] = {0.0, 45.0, 60.0, 70.0, 80.0, 90.0};
+		constexpr double kHeadOn[] = {0.0, 70.0};
+		e.by_incidence = countByIncidence(e.views, kBands);
+		e.within_70_deg = countByIncidence(e.views, kHeadOn).front().counts;
+	}
 	return e;
 }
 
 std::vector<IncidenceRecall> recallByIncidence(const std::vector<ViewOutcome> &views, double width_deg)
 {
-	std::vector<IncidenceRecall> bins;
 	if (!(width_deg > 0.0))
-		return bins;
+		return {};
+	std::vector<double> edges;
 	const int count = static_cast<int>(std::ceil(90.0 / width_deg - 1e-9));
 	for (int b = 0; b < count; ++b)
-		bins.push_back({b * width_deg, std::min(90.0, (b + 1) * width_deg), {}});
-	for (const ViewOutcome &v : views) {
-		if (v.incidence_deg < 0.0 || v.incidence_deg > 90.0)
-			continue;
-		RecallCounts &c = bins[static_cast<std::size_t>(std::min(count - 1, static_cast<int>(v.incidence_deg / width_deg)))].counts;
-		++c.words;
-		c.by_spotter += v.read == ViewOutcome::Read::kBySpotter ? 1 : 0;
-		c.with_map += v.read != ViewOutcome::Read::kNot ? 1 : 0;
-	}
-	return bins;
+		edges.push_back(b * width_deg);
+	edges.push_back(90.0);
+	return countByIncidence(views, edges);
 }
 
 } /* namespace wayword::app */
