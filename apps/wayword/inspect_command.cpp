@@ -17,7 +17,7 @@ namespace wayword::app {
 
 namespace {
 
-const std::vector<OptionSpec> kOptions = {
+const std::vector<OptionSpec> kInspectOptions = {
 	{"no-decode", nullptr, "check the text files and that images exist, without decoding them"},
 	{"help", nullptr, "show this help"},
 };
@@ -92,7 +92,7 @@ int inspectCommand(const std::vector<std::string> &args)
 		"duration, image sizes and which optional files exist. Every image is decoded\n"
 		"unless --no-decode is given. Exit status: 0 valid, 1 invalid, 2 usage error.";
 	int exitCode = 0;
-	const std::optional<CommandLine> line = parseCommand({"inspect", kUsage, kDescription, kOptions}, args, exitCode);
+	const std::optional<CommandLine> line = parseCommand({"inspect", kUsage, kDescription, kInspectOptions}, args, exitCode);
 	if (!line)
 		return exitCode;
 	if (line->positional().size() != 1) {

@@ -24,7 +24,7 @@ namespace wayword::app {
 
 namespace {
 
-const std::vector<OptionSpec> kOptions = {
+const std::vector<OptionSpec> kSimOptions = {
 	{"out", "DIR", "replay directory to write (required unless --write-scene)"},
 	{"scene", "FILE", "scene file (YAML or JSON); default: the built-in office loop"},
 	{"laps", "N", "traverses of the loop (default 9, as in the paper)"},
@@ -70,7 +70,7 @@ int simCommand(const std::vector<std::string> &args)
 		"signs with the Gettysburg lexicon, door signs, distractors) and writes it as a\n"
 		"replay directory with ground truth (groundtruth.txt, words.txt, landmarks_gt.txt).";
 	int exitCode = 0;
-	const std::optional<CommandLine> line = parseCommand({"sim", kUsage, kDescription, kOptions}, args, exitCode);
+	const std::optional<CommandLine> line = parseCommand({"sim", kUsage, kDescription, kSimOptions}, args, exitCode);
 	if (!line)
 		return exitCode;
 	if (!line->positional().empty()) {

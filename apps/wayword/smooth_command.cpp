@@ -21,7 +21,7 @@ namespace wayword::app {
 
 namespace {
 
-const std::vector<OptionSpec> kOptions = {
+const std::vector<OptionSpec> kSmoothOptions = {
 	{"out", "FILE", "write the final estimate as g2o vertices (VERTEX_SE2/SE3:QUAT, VERTEX_XY/TRACKXYZ)"},
 	{"batch", nullptr, "solve once with all measurements (2D: Levenberg-Marquardt; 3D: Gauss-Newton)"},
 	{"incremental", nullptr, "feed the measurements pose by pose and update after each (default)"},
@@ -86,7 +86,7 @@ int smoothCommand(const std::vector<std::string> &args)
 		"Incremental mode feeds each pose with its measurements in file order, updates the\n"
 		"estimate after each, and prints the final chi2 and the per-step timing.";
 	int exitCode = 0;
-	const std::optional<CommandLine> line = parseCommand({"smooth", kUsage, kDescription, kOptions}, args, exitCode);
+	const std::optional<CommandLine> line = parseCommand({"smooth", kUsage, kDescription, kSmoothOptions}, args, exitCode);
 	if (!line)
 		return exitCode;
 	if (line->positional().size() != 1 || (line->has("batch") && line->has("incremental"))) {

@@ -10,3 +10,6 @@ target_link_libraries(wayword_pipeline
   PUBLIC wayword::core wayword::hal wayword::textspot wayword::geometry wayword::mapping
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)
 wayword_set_warnings(wayword_pipeline)
+# Pipeline::Impl holds queues of this file's internal types; included into a unity batch
+# the file is no longer the main file and GCC refuses that (-Wsubobject-linkage).
+set_source_files_properties(src/pipeline.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

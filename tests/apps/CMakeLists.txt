@@ -112,12 +112,13 @@ if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)
   add_test(NAME wayword.run.help COMMAND wayword run --help)
   set_tests_properties(wayword.run.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: wayword run")
   # Twelve seconds of the simulated walk through all four stages; every result file written.
+  # Without DDS the same checks on five seconds: what differs is only the publisher's status.
   add_test(NAME wayword.run.sim
     COMMAND ${CMAKE_COMMAND} -DWAYWORD=$<TARGET_FILE:wayword> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/run_sim
             -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sim.cmake)
   add_test(NAME wayword.run.dds_unavailable
     COMMAND ${CMAKE_COMMAND} -DWAYWORD=$<TARGET_FILE:wayword> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/run_no_dds
-            -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data -DDDS_BROKEN=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sim.cmake)
+            -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/../data -DDDS_BROKEN=ON -DDURATION=5 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sim.cmake)
   add_test(NAME wayword.sim.train_squeezed
     COMMAND ${CMAKE_COMMAND} -DWAYWORD=$<TARGET_FILE:wayword> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/train_sim -P ${CMAKE_CURRENT_SOURCE_DIR}/train_sim.cmake)
   set_tests_properties(wayword.sim.train_squeezed PROPERTIES LABELS "apps" TIMEOUT 120)

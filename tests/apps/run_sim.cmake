@@ -1,7 +1,10 @@
-# wayword run on twelve seconds of the simulated device: exit 0, every result file
+# wayword run on DURATION (default twelve) seconds of the simulated device: exit 0, every result file
 # of REPLAY_FORMAT.md plus the report and pictures, one pose line per RGB frame.
 # DDS on loopback only, in a domain of its own; with DDS_BROKEN a configuration
 # Cyclone cannot use: the run must still complete and say why it did not publish.
+if(NOT DEFINED DURATION)
+  set(DURATION 12)
+endif()
 file(REMOVE_RECURSE ${WORK})
 if(DDS_BROKEN)
   set(ENV{CYCLONEDDS_URI} "<CycloneDDS><Domain><General><Interfaces><NetworkInterface name=\"no-such-if0\"/></Interfaces></General></Domain></CycloneDDS>")
@@ -10,7 +13,7 @@ else()
 endif()
 string(RANDOM LENGTH 2 ALPHABET 0123456789 domain)
 set(ENV{ROS_DOMAIN_ID} "1${domain}")
-execute_process(COMMAND ${WAYWORD} run sim:duration=12 --out ${WORK} --quiet --prefix rt/wayword_run_sim
+execute_process(COMMAND ${WAYWORD} run sim:duration=${DURATION} --out ${WORK} --quiet --prefix rt/wayword_run_sim
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "wayword run failed (${rc}): ${out} ${err}")
@@ -26,8 +29,9 @@ string(JSON dropped GET ${stats} counts frames_dropped_spotter)
 string(JSON spotted GET ${stats} counts spotted_frames)
 file(STRINGS ${WORK}/trajectory.txt poses REGEX "^[0-9]")
 list(LENGTH poses n)
-if(frames LESS 60 OR NOT n EQUAL frames)
-  message(FATAL_ERROR "trajectory.txt has ${n} poses for ${frames} RGB frames (12 s at 5 Hz)")
+math(EXPR least_frames "${DURATION} * 5")
+if(frames LESS least_frames OR NOT n EQUAL frames)
+  message(FATAL_ERROR "trajectory.txt has ${n} poses for ${frames} RGB frames (${DURATION} s at 5 Hz)")
 endif()
 if(NOT dropped EQUAL 0 OR NOT spotted EQUAL frames)
   message(FATAL_ERROR "a replay as fast as possible must not drop frames: ${dropped} dropped, ${spotted} spotted")
@@ -59,7 +63,7 @@ foreach(b RANGE 3)
   endif()
 endforeach()
 if(binned EQUAL 0)
-  message(FATAL_ERROR "stats.json: no reading binned by incidence in 12 s of the walk")
+  message(FATAL_ERROR "stats.json: no reading binned by incidence in ${DURATION} s of the walk")
 endif()
 # The run's reading of the signs against the simulator's true words: the near misses
 # the map verified only add to what the spotter read.

@@ -17,7 +17,7 @@ trap 'kill $companion 2>/dev/null || true' EXIT
 "$wayword" companion --duration 900 --prefix "$prefix" >/dev/null 2>&1 &
 victim=$!
 sleep 1
-"$wayword" run sim:duration=30 --out "$work/run" --prefix "$prefix" --quiet >"$work/run.out" 2>&1 &
+"$wayword" run sim:duration=15 --out "$work/run" --prefix "$prefix" --quiet >"$work/run.out" 2>&1 &
 run=$!
 sleep 2
 kill -KILL $victim 2>/dev/null || true

@@ -42,7 +42,7 @@ TEST(Scene, LexiconSignsAreOneToTwoMetresApart)
 
 TEST(Scene, WriteThenLoadGivesTheSameScene)
 {
-	test::TempDir dir;
+	wayword::test::TempDir dir;
 	const Scene scene = defaultScene(3);
 	ASSERT_TRUE(writeScene(dir / "scene.yaml", scene).isOk());
 	Expected<Scene> loaded = loadScene(dir / "scene.yaml");
@@ -75,8 +75,8 @@ class SceneErrors : public ::testing::TestWithParam<BadScene> {};
 
 TEST_P(SceneErrors, NameTheKey)
 {
-	test::TempDir dir;
-	test::writeText(dir / "scene.yaml", std::string("%YAML:1.0\n---\n") + GetParam().yaml);
+	wayword::test::TempDir dir;
+	wayword::test::writeText(dir / "scene.yaml", std::string("%YAML:1.0\n---\n") + GetParam().yaml);
 	Expected<Scene> scene = loadScene(dir / "scene.yaml");
 	ASSERT_FALSE(scene) << "accepted: " << GetParam().yaml;
 	EXPECT_NE(scene.status().message().find(GetParam().expected), std::string::npos) << scene.status().message();

@@ -10,16 +10,11 @@
 namespace wayword::smoother {
 namespace {
 
-std::string shared(const std::string &relative)
-{
-	return test::sharedDataPath("slam/" + relative);
-}
-
 #define SKIP_WITHOUT(path) WAYWORD_SKIP_WITHOUT(path)
 
 TEST(Dataset, ReadsManhattan)
 {
-	const std::string path = shared("isam_kaess/manhattanOlson3500.txt");
+	const std::string path = test::slamDataPath("isam_kaess/manhattanOlson3500.txt");
 	SKIP_WITHOUT(path);
 	Expected<Dataset> d = readDataset(path);
 	ASSERT_TRUE(d) << d.status().toString();
@@ -32,7 +27,7 @@ TEST(Dataset, ReadsManhattan)
 
 TEST(Dataset, ReadsVictoriaParkWithLandmarks)
 {
-	const std::string path = shared("isam_kaess/victoriaPark.txt");
+	const std::string path = test::slamDataPath("isam_kaess/victoriaPark.txt");
 	SKIP_WITHOUT(path);
 	Expected<Dataset> d = readDataset(path);
 	ASSERT_TRUE(d) << d.status().toString();
@@ -51,7 +46,7 @@ TEST(Dataset, ReadsVictoriaParkWithLandmarks)
 
 TEST(Dataset, GtsamVictoriaCovarianceMatchesTheIsamSquareRootInformation)
 {
-	const std::string isam = shared("isam_kaess/victoriaPark.txt"), gtsam = shared("gtsam/victoria_park.txt");
+	const std::string isam = test::slamDataPath("isam_kaess/victoriaPark.txt"), gtsam = test::slamDataPath("gtsam/victoria_park.txt");
 	SKIP_WITHOUT(gtsam);
 	Expected<Dataset> a = readDataset(isam);
 	Expected<Dataset> b = readDataset(gtsam, NoiseConvention::kCovariance);
@@ -63,16 +58,16 @@ TEST(Dataset, GtsamVictoriaCovarianceMatchesTheIsamSquareRootInformation)
 
 TEST(Dataset, ReadsSphereAndG2o)
 {
-	const std::string sphere = shared("isam_kaess/sphere2500.txt");
+	const std::string sphere = test::slamDataPath("isam_kaess/sphere2500.txt");
 	SKIP_WITHOUT(sphere);
 	Expected<Dataset> s = readDataset(sphere);
 	ASSERT_TRUE(s) << s.status().toString();
 	EXPECT_TRUE(s->three_d);
 	EXPECT_EQ(s->measurements.size(), 4949u);
-	Expected<Dataset> g = readDataset(shared("gtsam/pose2example.txt"));
+	Expected<Dataset> g = readDataset(test::slamDataPath("gtsam/pose2example.txt"));
 	ASSERT_TRUE(g) << g.status().toString();
 	EXPECT_FALSE(g->initial_poses.empty());
-	Expected<Dataset> g3 = readDataset(shared("gtsam/pose3example.txt"));
+	Expected<Dataset> g3 = readDataset(test::slamDataPath("gtsam/pose3example.txt"));
 	ASSERT_TRUE(g3) << g3.status().toString();
 	EXPECT_TRUE(g3->three_d);
 }

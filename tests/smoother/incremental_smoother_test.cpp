@@ -16,11 +16,6 @@
 namespace wayword::smoother {
 namespace {
 
-std::string shared(const std::string &relative)
-{
-	return test::sharedDataPath("slam/" + relative);
-}
-
 #define SKIP_WITHOUT(path) WAYWORD_SKIP_WITHOUT(path)
 
 /* Feeds a dataset pose by pose, as `wayword smooth` does. */
@@ -75,7 +70,7 @@ TEST(IncrementalSmoother, MatchesTheBatchOptimumOnASmallLoop)
 
 TEST(IncrementalSmoother, ManhattanEndsWithinOnePercentOfTheBatchOptimum)
 {
-	const std::string path = shared("isam_kaess/manhattanOlson3500.txt");
+	const std::string path = test::slamDataPath("isam_kaess/manhattanOlson3500.txt");
 	SKIP_WITHOUT(path);
 	Expected<Dataset> dataset = readDataset(path);
 	ASSERT_TRUE(dataset);
@@ -90,7 +85,7 @@ TEST(IncrementalSmoother, ManhattanEndsWithinOnePercentOfTheBatchOptimum)
 
 TEST(IncrementalSmoother, Sphere400EndsWithinOnePercentOfGaussNewton)
 {
-	const std::string path = shared("isam_kaess/sphere400.txt");
+	const std::string path = test::slamDataPath("isam_kaess/sphere400.txt");
 	SKIP_WITHOUT(path);
 	Expected<Dataset> dataset = readDataset(path);
 	ASSERT_TRUE(dataset);
@@ -458,8 +453,8 @@ TEST(IncrementalSmoother, UpdatesAllocateNothingAfterConstruction)
 
 TEST(DatasetSolver, ReadsTheGtsamVictoriaParkCovariances)
 {
-	const std::string gtsamPath = shared("gtsam/victoria_park.txt");
-	const std::string isamPath = shared("isam_kaess/victoriaPark.txt");
+	const std::string gtsamPath = test::slamDataPath("gtsam/victoria_park.txt");
+	const std::string isamPath = test::slamDataPath("isam_kaess/victoriaPark.txt");
 	SKIP_WITHOUT(gtsamPath);
 	SKIP_WITHOUT(isamPath);
 	Expected<Dataset> gtsam = readDataset(gtsamPath, NoiseConvention::kCovariance);

@@ -13,6 +13,9 @@ inline std::string sharedDataPath(const std::string &relative)
 	return std::string(WAYWORD_SHARED_DATA_DIR) + "/" + relative;
 }
 
+/* A file of the SLAM datasets (../shared/data/slam). */
+inline std::string slamDataPath(const std::string &relative) { return sharedDataPath("slam/" + relative); }
+
 } /* namespace wayword::test */
 
 #define WAYWORD_SKIP_WITHOUT(path)                                                               \

@@ -3,18 +3,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "centred_camera.h"
 #include "wayword/textspot/occlusion.h"
 
 namespace wayword::textspot {
 namespace {
-
-/* A 720p RGB camera and a depth camera of the same field of view at a quarter of its resolution, at one place. */
-geometry::PinholeCamera camera(int width, int height, double f)
-{
-	geometry::PinholeCamera c;
-	c.width = width, c.height = height, c.fx = c.fy = f, c.cx = 0.5 * (width - 1), c.cy = 0.5 * (height - 1);
-	return c;
-}
 
 /* Depth columns before `edge` at `near` metres, from it on at `far` (0: no reading, beyond the camera's range). */
 std::vector<std::uint16_t> twoSurfaces(int edge, double near, double far)
@@ -29,8 +22,9 @@ std::vector<std::uint16_t> twoSurfaces(int edge, double near, double far)
 /* A word's quad (top-left, top-right, bottom-right, bottom-left) from u0 to u1, rows 300 to 330. */
 std::array<float, 8> word(float u0, float u1) { return {u0, 300.0f, u1, 300.0f, u1, 330.0f, u0, 330.0f}; }
 
+/* A 720p RGB camera and a depth camera of the same field of view at a quarter of its resolution, at one place. */
 struct Scene {
-	geometry::PinholeCamera rgb = camera(1280, 720, 1000.0), depth = camera(320, 180, 250.0);
+	geometry::PinholeCamera rgb = test::centredCamera(1280, 720, 1000.0), depth = test::centredCamera(320, 180, 250.0);
 	geometry::SurfacePriors priors{rgb, depth, Eigen::Isometry3d::Identity()};
 	void show(const std::vector<std::uint16_t> &pixels) { priors.update({pixels.data(), 320, 180, 1000.0}); }
 };

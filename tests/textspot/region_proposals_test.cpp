@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "allocation_counter.h"
+#include "centred_camera.h"
 #include "wayword/textspot/region_proposals.h"
 
 using namespace wayword;
@@ -54,13 +55,6 @@ float bestIou(const RegionProposer &proposer, const cv::Rect2f &truth)
 	return best;
 }
 
-geometry::PinholeCamera camera(int width, int height, double f)
-{
-	geometry::PinholeCamera c;
-	c.width = width, c.height = height, c.fx = c.fy = f, c.cx = (width - 1) / 2.0, c.cy = (height - 1) / 2.0;
-	return c;
-}
-
 } /* namespace */
 
 TEST(RegionProposals, FusesLettersIntoOneProposalPerWord)
@@ -101,7 +95,7 @@ TEST(RegionProposals, TakesTheCameraRollOut)
 TEST(RegionProposals, SearchesWallsOnlyAndLettersOfALettersSize)
 {
 	/* One fronto-parallel plane at 2 m: a wall when gravity is the image's down, a floor seen from above when it is the optical axis. */
-	const geometry::PinholeCamera rgb = camera(1280, 720, 1040), depth = camera(360, 180, 290);
+	const geometry::PinholeCamera rgb = test::centredCamera(1280, 720, 1040), depth = test::centredCamera(360, 180, 290);
 	geometry::SurfacePriors priors(rgb, depth, Eigen::Isometry3d::Identity());
 	std::vector<std::uint16_t> at2m(360 * 180, 2000), at35cm(360 * 180, 350);
 	cv::Mat page = wall();

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "allocation_counter.h"
+#include "centred_camera.h"
 #include "wayword/textspot/junction_decoder.h"
 #include "wayword/textspot/wall_rectifier.h"
 
@@ -27,19 +28,12 @@ cv::Mat render(const std::string &text, int margin = 6)
 	return canvas;
 }
 
-geometry::PinholeCamera camera(int width, int height, double f)
-{
-	geometry::PinholeCamera c;
-	c.width = width, c.height = height, c.fx = c.fy = f, c.cx = (width - 1) / 2.0, c.cy = (height - 1) / 2.0;
-	return c;
-}
-
 /*
  * A sign on a wall turned by `angle` about the vertical, seen by a 1280x720 camera,
  * with the registered depth frame of that wall (same optical centre, 320x180).
  */
 struct SlantedSign {
-	geometry::PinholeCamera rgb = camera(1280, 720, 1000.0), depth = camera(320, 180, 250.0);
+	geometry::PinholeCamera rgb = test::centredCamera(1280, 720, 1000.0), depth = test::centredCamera(320, 180, 250.0);
 	cv::Mat image;
 	std::vector<std::uint16_t> depthPixels;
 	cv::Rect bounds; /* the sign's word in the image */

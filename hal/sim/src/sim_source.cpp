@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <opencv2/imgproc.hpp>
 
@@ -9,7 +10,6 @@ namespace wayword::hal::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 /* Sensor time 0 is this far into the walk, so derivatives never read before its start. */
 constexpr double kLeadIn = 0.1;
 constexpr double kDepthOffset = 0.01; /* s: depth frames are not synchronised with colour */
@@ -103,7 +103,7 @@ Expected<std::unique_ptr<SimSource>> SimSource::open(SimOptions options)
 	source->depthTarget_ = RenderTarget::allocate(source->depthCamera_, false);
 	source->distorted_.create(sensors.rgb.height, sensors.rgb.width, CV_8UC3);
 	source->random_.seed(options.seed * 2862933555777941757ull + 3037000493ull);
-	std::uniform_real_distribution<double> phase(0.0, 2 * kPi);
+	std::uniform_real_distribution<double> phase(0.0, 2 * std::numbers::pi);
 	source->gainPhase1_ = phase(source->random_);
 	source->gainPhase2_ = phase(source->random_);
 
@@ -150,7 +150,7 @@ double SimSource::exposureGain(double t) const
 {
 	if (options_.ideal)
 		return 1.0;
-	return 1.0 + 0.12 * std::sin(2 * kPi * t / 23.0 + gainPhase1_) + 0.06 * std::sin(2 * kPi * t / 7.7 + gainPhase2_);
+	return 1.0 + 0.12 * std::sin(2 * std::numbers::pi * t / 23.0 + gainPhase1_) + 0.06 * std::sin(2 * std::numbers::pi * t / 7.7 + gainPhase2_);
 }
 
 Status SimSource::next(Sample &out)
@@ -323,7 +323,7 @@ Status SimSource::renderDepth(double t, Timestamp stamp, std::uint64_t sequence,
 	renderer_->render(T_world_depth, depthCamera_, depthTarget_);
 
 	const Eigen::Matrix3d R_depth_world = T_world_depth.rotation().transpose();
-	const double cosLimit = std::cos(spec.grazing_limit_deg * kPi / 180.0);
+	const double cosLimit = std::cos(spec.grazing_limit_deg * std::numbers::pi / 180.0);
 	std::uniform_real_distribution<double> unit(0.0, 1.0);
 	std::normal_distribution<double> gaussian(0.0, 1.0);
 	auto *pixels = reinterpret_cast<std::uint16_t *>(buffer.data());

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 namespace wayword::hal::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 double smoothstep(double x)
 {
@@ -80,7 +80,7 @@ Path buildPath(const Scene &scene, std::mt19937_64 &random)
 	}
 	centre.pop_back(); /* closed: the start is the first point */
 
-	std::uniform_real_distribution<double> phase(0.0, 2 * kPi);
+	std::uniform_real_distribution<double> phase(0.0, 2 * std::numbers::pi);
 	std::vector<Eigen::Vector2d> control;
 	const int laps = scene.motion.laps;
 	const double wander = scene.motion.lateral_wander;
@@ -92,7 +92,7 @@ Path buildPath(const Scene &scene, std::mt19937_64 &random)
 			const Eigen::Vector2d dir = (next - prev).normalized();
 			const Eigen::Vector2d left(-dir.y(), dir.x());
 			const double t = static_cast<double>(i) / static_cast<double>(centre.size());
-			const double offset = wander * (0.6 * std::sin(2 * kPi * 3 * t + p1) + 0.4 * std::sin(2 * kPi * 7 * t + p2));
+			const double offset = wander * (0.6 * std::sin(2 * std::numbers::pi * 3 * t + p1) + 0.4 * std::sin(2 * std::numbers::pi * 7 * t + p2));
 			control.push_back(centre[i] + left * offset);
 		}
 	}
@@ -205,21 +205,21 @@ Expected<WalkTrajectory> WalkTrajectory::build(const World &world, std::uint64_t
 	/* Heading from the path, aim towards signs, sweeps, bobbing. */
 	const std::size_t n = along.size();
 	std::vector<double> x(n), y(n), z(n), heading(n), aimYaw(n), aimPitch(n);
-	const double sweep = motion.head_sweep_deg * kPi / 180.0;
-	const double sweepPhase = 2 * kPi * unit(random);
+	const double sweep = motion.head_sweep_deg * std::numbers::pi / 180.0;
+	const double sweepPhase = 2 * std::numbers::pi * unit(random);
 	double previousHeading = 0.0;
 	for (std::size_t i = 0; i < n; ++i) {
 		Eigen::Vector2d tangent;
 		const Eigen::Vector2d p = path.at(along[i], tangent);
 		x[i] = p.x();
 		y[i] = p.y();
-		z[i] = motion.camera_height + 0.015 * std::sin(2 * kPi * along[i] / 0.7);
+		z[i] = motion.camera_height + 0.015 * std::sin(2 * std::numbers::pi * along[i] / 0.7);
 		double h = std::atan2(tangent.y(), tangent.x());
 		if (i > 0) {
-			while (h - previousHeading > kPi)
-				h -= 2 * kPi;
-			while (h - previousHeading < -kPi)
-				h += 2 * kPi;
+			while (h - previousHeading > std::numbers::pi)
+				h -= 2 * std::numbers::pi;
+			while (h - previousHeading < -std::numbers::pi)
+				h += 2 * std::numbers::pi;
 		}
 		heading[i] = previousHeading = h;
 
@@ -233,7 +233,7 @@ Expected<WalkTrajectory> WalkTrajectory::build(const World &world, std::uint64_t
 			if (box.normal.head<2>().dot(-to) <= 0.0)
 				continue;
 			double angle = std::atan2(to.y(), to.x()) - h;
-			angle = std::remainder(angle, 2 * kPi);
+			angle = std::remainder(angle, 2 * std::numbers::pi);
 			if (std::abs(angle) > 1.75)
 				continue;
 			const double weight = (1.0 - d / motion.aim_distance) * (1.0 - std::abs(angle) / 2.0);
@@ -256,9 +256,9 @@ Expected<WalkTrajectory> WalkTrajectory::build(const World &world, std::uint64_t
 		k.x = x[i];
 		k.y = y[i];
 		k.z = z[i];
-		k.yaw = heading[i] + aimYaw[i] + sweep * std::sin(2 * kPi * ti / 7.0 + sweepPhase);
-		k.pitch = aimPitch[i] + 0.04 * std::sin(2 * kPi * ti / 5.3 + 1.0);
-		k.roll = 0.03 * std::sin(2 * kPi * ti / 8.9 + 2.0);
+		k.yaw = heading[i] + aimYaw[i] + sweep * std::sin(2 * std::numbers::pi * ti / 7.0 + sweepPhase);
+		k.pitch = aimPitch[i] + 0.04 * std::sin(2 * std::numbers::pi * ti / 5.3 + 1.0);
+		k.roll = 0.03 * std::sin(2 * std::numbers::pi * ti / 8.9 + 2.0);
 		k.s = along[i];
 	}
 	/* The spline needs a knot on either side of every evaluated span. */
