@@ -305,7 +305,7 @@ cv::Mat word(const char *text, double scale)
 /* Every level is the [1 4 6 4 1] filter at every other pixel with borders replicated, exactly, at any width. */
 TEST(ImagePyramid, LevelsAreTheBinomialFilterExactly)
 {
-	for (const int width : {1, 2, 3, 4, 5, 6, 7, 64, 203}) {
+	for (const int width : {1, 2, 3, 4, 5, 6, 7, 15, 16, 17, 33, 64, 203, 256}) {
 		cv::Mat image(37, width, CV_8UC1);
 		cv::randu(image, 0, 256);
 		ImagePyramid pyramid(256, 64, 2);

@@ -1,6 +1,7 @@
 #include "wayword/textspot/image_pyramid.h"
 
 #include <algorithm>
+#include <cstring>
 
 namespace wayword::textspot {
 
@@ -15,29 +16,38 @@ ImagePyramid::ImagePyramid(int max_width, int max_height, int levels)
 		h = (h + 1) / 2;
 		storage_[static_cast<std::size_t>(l)].assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
 	}
-	rows_.assign(static_cast<std::size_t>(5) * static_cast<std::size_t>((max_width + 1) / 2), 0);
+	columns_.assign(static_cast<std::size_t>(std::max(1, max_width)) + 4, 0);
 }
 
 namespace {
 
-/* Horizontal [1 4 6 4 1] at every other column, borders replicated. */
-void filterRow(const std::uint8_t *src, int width, int *out, int outWidth)
+#if defined(__GNUC__)
+using Bytes16 = std::uint8_t __attribute__((vector_size(16)));
+using Words16 = std::uint16_t __attribute__((vector_size(32)));
+#endif
+
+/*
+ * The vertical [1 4 6 4 1] of five source rows at every column, into out[2 ..
+ * width + 1]; out[0..1] and out[width + 2 .. width + 3] repeat the first and last
+ * column (borders replicated). Sixteen bits suffice: at most 16 x 255.
+ */
+void filterColumns(const std::uint8_t *const rows[5], int width, std::uint16_t *out)
 {
-	auto at = [src, width](int x) { return static_cast<int>(src[std::clamp(x, 0, width - 1)]); };
-	auto clamped = [&](int x) {
-		const int c = 2 * x;
-		out[x] = at(c - 2) + 4 * at(c - 1) + 6 * at(c) + 4 * at(c + 1) + at(c + 2);
-	};
-	/* Columns whose five taps lie inside the row need no clamping: all but a border or two. */
-	const int first = std::min(outWidth, 1), last = std::max(first, std::min(outWidth, (width - 3) / 2 + 1));
-	for (int x = 0; x < first; ++x)
-		clamped(x);
-	for (int x = first; x < last; ++x) {
-		const std::uint8_t *p = src + 2 * x;
-		out[x] = p[-2] + 4 * p[-1] + 6 * p[0] + 4 * p[1] + p[2];
+	int x = 0;
+#if defined(__GNUC__)
+	for (; x + 16 <= width; x += 16) {
+		Bytes16 b[5];
+		for (int k = 0; k < 5; ++k)
+			std::memcpy(&b[k], rows[k] + x, sizeof(Bytes16));
+		const Words16 sum = __builtin_convertvector(b[0], Words16) + __builtin_convertvector(b[4], Words16) +
+				    4 * (__builtin_convertvector(b[1], Words16) + __builtin_convertvector(b[3], Words16)) + 6 * __builtin_convertvector(b[2], Words16);
+		std::memcpy(out + 2 + x, &sum, sizeof sum);
 	}
-	for (int x = last; x < outWidth; ++x)
-		clamped(x);
+#endif
+	for (; x < width; ++x)
+		out[2 + x] = static_cast<std::uint16_t>(rows[0][x] + rows[4][x] + 4 * (rows[1][x] + rows[3][x]) + 6 * rows[2][x]);
+	out[0] = out[1] = out[2];
+	out[width + 2] = out[width + 3] = out[width + 1];
 }
 
 } /* namespace */
@@ -47,26 +57,28 @@ bool ImagePyramid::build(const GrayView &image)
 	if (image.width > maxWidth_ || image.height > maxHeight_ || image.width < 1 || image.height < 1)
 		return false;
 	views_[0] = image;
+	/*
+	 * Vertical pass first, at every column of the two source rows' neighbourhood, then
+	 * the horizontal one at every other column: the vertical pass runs along memory
+	 * (sixteen columns at once) and the strided horizontal one is done once an output
+	 * row, not once a source row. The filter is separable with replicated borders, so
+	 * either order gives the same integers.
+	 */
 	for (int l = 1; l < levels_; ++l) {
 		const GrayView &src = views_[static_cast<std::size_t>(l - 1)];
 		const int w = (src.width + 1) / 2, h = (src.height + 1) / 2;
 		std::uint8_t *dst = storage_[static_cast<std::size_t>(l)].data();
-		/* A ring of five filtered source rows, indexed by source row modulo 5. */
-		int cached[5] = {-1, -1, -1, -1, -1};
-		auto row = [&](int y) -> const int * {
-			y = std::clamp(y, 0, src.height - 1);
-			int *slot = &rows_[static_cast<std::size_t>(y % 5) * static_cast<std::size_t>(w)];
-			if (cached[y % 5] != y) {
-				filterRow(src.data + y * src.stride, src.width, slot, w);
-				cached[y % 5] = y;
-			}
-			return slot;
-		};
+		std::uint16_t *v = columns_.data();
 		for (int y = 0; y < h; ++y) {
-			const int c = 2 * y;
-			const int *r0 = row(c - 2), *r1 = row(c - 1), *r2 = row(c), *r3 = row(c + 1), *r4 = row(c + 2);
-			for (int x = 0; x < w; ++x)
-				dst[y * w + x] = static_cast<std::uint8_t>((r0[x] + 4 * r1[x] + 6 * r2[x] + 4 * r3[x] + r4[x] + 128) >> 8);
+			const std::uint8_t *rows[5];
+			for (int k = 0; k < 5; ++k)
+				rows[k] = src.data + std::clamp(2 * y + k - 2, 0, src.height - 1) * src.stride;
+			filterColumns(rows, src.width, v);
+			std::uint8_t *out = dst + y * w;
+			for (int x = 0; x < w; ++x) {
+				const std::uint16_t *c = v + 2 * x; /* source column 2x - 2 */
+				out[x] = static_cast<std::uint8_t>((c[0] + c[4] + 4 * (c[1] + c[3]) + 6 * c[2] + 128) >> 8);
+			}
 		}
 		views_[static_cast<std::size_t>(l)] = GrayView{dst, w, h, w};
 	}

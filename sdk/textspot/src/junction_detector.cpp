@@ -15,14 +15,15 @@ namespace {
 constexpr std::array<int, 16> kCircleX = {0, 1, 2, 3, 3, 3, 2, 1, 0, -1, -2, -3, -3, -3, -2, -1};
 constexpr std::array<int, 16> kCircleY = {-3, -3, -2, -1, 0, 1, 2, 3, 3, 3, 2, 1, 0, -1, -2, -3};
 
-/* True when `mask` (16 bits) holds 9 consecutive ones, circularly. */
+/*
+ * True when `mask` (16 bits) holds 9 consecutive ones, circularly: runs of 2, 4 and 8
+ * by doubling, then the ninth (seven operations where eight shifts and ANDs were).
+ */
 bool hasArc9(std::uint32_t mask)
 {
-	std::uint32_t m = mask | (mask << 16);
-	std::uint32_t run = m;
-	for (int k = 1; k < 9; ++k)
-		run &= m >> k;
-	return run != 0;
+	const std::uint32_t m = mask | (mask << 16);
+	const std::uint32_t run2 = m & (m >> 1), run4 = run2 & (run2 >> 2), run8 = run4 & (run4 >> 4);
+	return (run8 & (m >> 8)) != 0;
 }
 
 #if defined(__GNUC__)

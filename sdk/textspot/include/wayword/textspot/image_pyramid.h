@@ -36,7 +36,7 @@ private:
 	int maxWidth_, maxHeight_, levels_;
 	std::vector<std::vector<std::uint8_t>> storage_;
 	std::vector<GrayView> views_;
-	std::vector<int> rows_; /* five filtered rows of the level being built */
+	std::vector<std::uint16_t> columns_; /* the vertical pass of one output row, two replicated columns either side */
 };
 
 } /* namespace wayword::textspot */
