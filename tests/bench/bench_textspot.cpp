@@ -59,7 +59,7 @@ float widthALetter(const Truth &t)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--shortlist N] [--max-models N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--shortlist N] [--max-models N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--framed-height PX] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -131,6 +131,7 @@ int main(int argc, char **argv)
 		else if (key == "--plane-visits") rectifierConfig.plane_max_visits = std::atoi(argv[i + 1]);
 		else if (key == "--grow") rectifierConfig.grow = static_cast<float>(std::atof(argv[i + 1]));
 		else if (key == "--text-fraction") rectifierConfig.text_fraction = static_cast<float>(std::atof(argv[i + 1]));
+		else if (key == "--framed-height") rectifierConfig.framed_height = std::atoi(argv[i + 1]);
 		else if (key == "--text-margin") rectifierConfig.text_margin = static_cast<float>(std::atof(argv[i + 1]));
 		else if (key == "--text-side") rectifierConfig.assumed_walls_on_text_side = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--assume-walls") {

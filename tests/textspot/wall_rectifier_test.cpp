@@ -258,10 +258,11 @@ TEST(WallRectifier, FramesTheTextLineOfALooseWindow)
 	cv::Mat frontal;
 	ASSERT_TRUE(rectifier.rectify(scene.image, window, frontal));
 	EXPECT_EQ(rectifier.framed(), 1u);
+	const RectifierConfig config;
+	EXPECT_EQ(frontal.rows, config.framed_height) << "framed at the decoder's height, the line found at the first crop's";
 	TextLineFinder lines(480, 64);
 	TextLine line;
 	ASSERT_TRUE(lines.find(frontal, line));
-	const RectifierConfig config;
 	EXPECT_NEAR(line.height, config.text_fraction * static_cast<float>(frontal.rows), 0.2f * static_cast<float>(frontal.rows));
 	EXPECT_NEAR(line.centre, 0.5f * static_cast<float>(frontal.rows - 1), 2.5f);
 	EXPECT_NEAR(line.slope, 0.0f, 0.03f);
@@ -282,9 +283,20 @@ TEST(WallRectifier, FramesTheTextLineOfALooseWindow)
 	WallRectifier plain(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, loose);
 	plain.setDepth(scene.depthView());
 	ASSERT_TRUE(plain.rectify(scene.image, window, frontal));
+	EXPECT_EQ(frontal.rows, loose.height);
 	ASSERT_TRUE(lines.find(frontal, line));
 	EXPECT_LT(line.height, 0.5f * static_cast<float>(frontal.rows));
 	EXPECT_EQ(plain.framed(), 0u);
+
+	/* framed_height 0: framed at the first crop's height, the line still text_fraction of it. */
+	RectifierConfig tall;
+	tall.framed_height = 0;
+	WallRectifier same(scene.rgb, scene.depth, Eigen::Isometry3d::Identity(), {}, tall);
+	same.setDepth(scene.depthView());
+	ASSERT_TRUE(same.rectify(scene.image, window, frontal));
+	EXPECT_EQ(frontal.rows, tall.height);
+	ASSERT_TRUE(lines.find(frontal, line));
+	EXPECT_NEAR(line.height, tall.text_fraction * static_cast<float>(frontal.rows), 0.2f * static_cast<float>(frontal.rows));
 }
 
 /*

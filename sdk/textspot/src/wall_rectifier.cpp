@@ -287,7 +287,8 @@ bool WallRectifier::warpOnto(const cv::Mat &gray, const Proposal &window, const 
 	/* The text line framed: its band brought to text_fraction of the height, level, in a second pass from the image. */
 	TextLine line;
 	if (config_.frame_text_line && lines_.find(out, line)) {
-		const double k = static_cast<double>(line.height) / (static_cast<double>(config_.text_fraction) * config_.height); /* old pixels per new */
+		const int height = config_.framed_height > 0 ? std::min(config_.framed_height, config_.height) : config_.height;
+		const double k = static_cast<double>(line.height) / (static_cast<double>(config_.text_fraction) * height); /* old pixels per new */
 		/* The columns kept: the line's ink and a margin either side, within the first crop. */
 		double from = 0.0, to = width - 1;
 		if (config_.text_margin >= 0.0f) {
@@ -298,9 +299,9 @@ bool WallRectifier::warpOnto(const cv::Mat &gray, const Proposal &window, const 
 		const int framed = std::clamp(static_cast<int>(std::lround((to - from + 1.0) / k)), 8, config_.max_width);
 		const double xc = 0.5 * (width - 1), s = static_cast<double>(line.slope);
 		/* New pixel -> pixel of the first crop: columns scaled from from, rows along the line. */
-		const cv::Matx33d A(k, 0.0, from, s * k, k, static_cast<double>(line.centre) + s * (from - xc) - 0.5 * (config_.height - 1) * k, 0.0, 0.0, 1.0);
+		const cv::Matx33d A(k, 0.0, from, s * k, k, static_cast<double>(line.centre) + s * (from - xc) - 0.5 * (height - 1) * k, 0.0, 0.0, 1.0);
 		map = map * A;
-		out = buffer_(cv::Rect(0, 0, framed, config_.height));
+		out = buffer_(cv::Rect(0, 0, framed, height));
 		sample(gray, map, out);
 		toImage_ = map;
 		++framed_;

@@ -19,7 +19,7 @@
 namespace wayword::textspot {
 
 struct RectifierConfig {
-	int height = 36;       /* px: the frontal crop's height (the decoder brings it to 30) */
+	int height = 36;       /* px: the first frontal crop's height, where the text line is found */
 	int max_width = 480;   /* px */
 	float max_aspect = 16; /* wider footprints (a window spilling far along a grazing wall) are not rectified */
 	/*
@@ -50,6 +50,15 @@ struct RectifierConfig {
 	 */
 	bool frame_text_line = true;
 	float text_fraction = 0.75f;
+	/*
+	 * px: the framed crop's height (0: `height`), the junction decoder's own 30 px. The
+	 * first crop stays `height` tall: its rows are where the line is found, and a rolled
+	 * phone's loose window holds its text in few of them. The framed crop is what the
+	 * decoder reads; sampled from the image at the decoder's height it is not resampled
+	 * a second time, which read 1.6 % more words on four walks at the same precision,
+	 * with 2.5 % fewer instructions (docs/RESULTS.md).
+	 */
+	int framed_height = 30;
 	/*
 	 * The framed crop keeps text_margin x the line's height beyond its first and last
 	 * ink (the decoder's search needs the columns beside a word: ink there means a
