@@ -356,7 +356,7 @@ int runCommand(const std::vector<std::string> &args)
 		{"spot_failures", s.spot_failures}, {"words_no_depth", s.words_no_depth}, {"words_depth_edge", s.words_depth_edge},
 		{"words_bad_quad", s.words_bad_quad}, {"mapper_errors", s.mapper_errors}, {"published_updates", s.published_updates},
 		{"proposals_dropped_detections", run.spotter().dropped()},
-		{"words_cut_by_frame", run.spotter().cutByFrame()}, {"words_inside_longer", run.spotter().insideLonger()},
+		{"words_cut_by_frame", run.spotter().cutByFrame()}, {"words_too_narrow", run.spotter().tooNarrow()}, {"words_inside_longer", run.spotter().insideLonger()},
 		{"words_occluded", run.spotter().occluded()}, {"near_misses", s.near_misses}, {"near_misses_no_point", s.near_misses_no_point},
 		{"near_misses_verified", s.near_misses_verified}, {"near_misses_along_ray", ms.near_misses_along_ray}, {"near_misses_stale", ms.near_misses_stale},
 		{"near_misses_dropped", run.spotter().nearMissesDropped()}, {"readings_refused_letter_count", run.spotter().decoder().refusedByLetterCount()},

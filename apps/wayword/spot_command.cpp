@@ -306,7 +306,8 @@ int spotCommand(const std::vector<std::string> &args)
 	std::fprintf(stats, "{\n  \"proposals\": \"%s\",\n  \"frames\": %ld,\n  \"detections\": %ld,\n  \"proposals_per_frame\": %.2f,\n  \"dropped_detections\": %llu,\n",
 		     source.c_str(), frames, accepted, frames ? static_cast<double>(proposals) / static_cast<double>(frames) : 0.0,
 		     static_cast<unsigned long long>(spotter.dropped()));
-	std::fprintf(stats, "  \"words_cut_by_frame\": %llu,\n  \"words_inside_longer\": %llu,\n", static_cast<unsigned long long>(spotter.cutByFrame()),
+	std::fprintf(stats, "  \"words_cut_by_frame\": %llu,\n  \"words_too_narrow\": %llu,\n  \"words_inside_longer\": %llu,\n",
+		     static_cast<unsigned long long>(spotter.cutByFrame()), static_cast<unsigned long long>(spotter.tooNarrow()),
 		     static_cast<unsigned long long>(spotter.insideLonger()));
 	std::fprintf(stats, "  \"words_occluded\": %llu,\n  \"readings_refused_letter_count\": %llu,\n", static_cast<unsigned long long>(spotter.occluded()),
 		     static_cast<unsigned long long>(spotter.decoder().refusedByLetterCount()));

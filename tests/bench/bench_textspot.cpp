@@ -59,7 +59,7 @@ float widthALetter(const Truth &t)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--shortlist N] [--max-models N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--framed-height PX] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--min-letter-px PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--shortlist N] [--max-models N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--framed-height PX] [--write-crops DIR]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -104,6 +104,7 @@ int main(int argc, char **argv)
 			}
 		}
 		else if (key == "--frame-margin") config.frame_margin = std::atoi(argv[i + 1]);
+		else if (key == "--min-letter-px") config.min_letter_px = static_cast<float>(std::atof(argv[i + 1]));
 		else if (key == "--inside-longer") config.drop_inside_longer = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--boundary-ink") config.decoder.search_boundary_ink = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--count-letters") config.decoder.count_letters = std::atoi(argv[i + 1]) != 0;
@@ -542,9 +543,9 @@ int main(int argc, char **argv)
 			    static_cast<double>(r.sided()) / n, static_cast<double>(r.offSide()) / n);
 	}
 #endif
-	std::printf("words read but not accepted: %llu within the frame margin, %llu inside a longer word read there, %llu where a nearer surface hides a longer word's end\n",
-		    static_cast<unsigned long long>(spotter.cutByFrame()), static_cast<unsigned long long>(spotter.insideLonger()),
-		    static_cast<unsigned long long>(spotter.occluded()));
+	std::printf("words read but not accepted: %llu within the frame margin, %llu under the minimum width a letter, %llu inside a longer word read there, %llu where a nearer surface hides a longer word's end\n",
+		    static_cast<unsigned long long>(spotter.cutByFrame()), static_cast<unsigned long long>(spotter.tooNarrow()),
+		    static_cast<unsigned long long>(spotter.insideLonger()), static_cast<unsigned long long>(spotter.occluded()));
 	std::printf("readings refused in the decoder: %llu holding more letters than their word, %llu nearer a counter-example than their word's models\n",
 		    static_cast<unsigned long long>(spotter.decoder().refusedByLetterCount()),
 		    static_cast<unsigned long long>(spotter.decoder().refusedByCounterExample()));

@@ -169,6 +169,32 @@ TEST(TextSpotter, ProposalSourcesByName)
 	EXPECT_EQ(source, textspot::ProposalSource::kJunctions) << "untouched on failure";
 }
 
+/* A word narrower in the image than min_letter_px a letter is not accepted, and counted; 0 turns the rule off. */
+TEST(TextSpotter, RefusesWordsTooNarrowToPlace)
+{
+	cv::RNG rng(5);
+	cv::Mat frame(720, 1280, CV_8UC1);
+	rng.fill(frame, cv::RNG::NORMAL, 190, 4);
+	cv::putText(frame, "SEVEN", cv::Point(300, 300), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
+	int base = 0;
+	const float width = static_cast<float>(cv::getTextSize("SEVEN", cv::FONT_HERSHEY_DUPLEX, 2.4, 5, &base).width);
+	auto spotAt = [&](float minLetterPx, std::uint64_t &narrow) {
+		textspot::SpotterConfig config;
+		config.min_letter_px = minLetterPx;
+		textspot::TextSpotter spotter({"SEVEN", "YEARS", "AGO"}, config);
+		EXPECT_TRUE(spotter.spot(frame));
+		narrow = spotter.tooNarrow();
+		return spotter.detections().size();
+	};
+	std::uint64_t narrow = 0;
+	ASSERT_EQ(spotAt(0.0f, narrow), 1u) << "SEVEN read with the rule off";
+	EXPECT_EQ(narrow, 0u);
+	EXPECT_EQ(spotAt(0.1f * width, narrow), 1u) << "the default's kind of floor: far under its letters' width";
+	EXPECT_EQ(narrow, 0u);
+	EXPECT_EQ(spotAt(0.5f * width, narrow), 0u) << "a floor of half the word's width a letter refuses it";
+	EXPECT_GE(narrow, 1u) << "counted (once a window that read it)";
+}
+
 /* A word ending within frame_margin of the frame's edge may run on beyond it: not accepted, counted. */
 TEST(TextSpotter, RefusesWordsAtTheFramesEdge)
 {

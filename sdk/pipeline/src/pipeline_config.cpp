@@ -54,6 +54,7 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"spotter", "walls_on_text_side", &c.walls_on_text_side, 0, 1, "1: turned assumed walls are tried only on the side the text's taper shows (its far end smaller)"},
 		{"spotter", "other_words", &c.other_words, 0, 0, "comma-separated: the site's other sign words; a lexicon word is refused where one of them reads within accept_margin of it"},
 		{"spotter", "frame_margin", &t.frame_margin, 0, 1000, "px: words whose quad comes this near the frame's edge are not accepted (0: off)"},
+		{"spotter", "min_letter_px", &t.min_letter_px, 0, 100, "px: words whose quad is narrower in the image than this a letter are not accepted (0: off)"},
 		{"spotter", "boundary_ink", &t.decoder.search_boundary_ink, 0, 1, "junction decoder: share of ink columns just beside a placement that refuses it (0: off)"},
 		{"spotter", "occluder_gap", &t.occluder_gap, 0, 100, "m: a word a longer lexicon word holds is not accepted where a surface this much nearer begins where the longer word would go on (0: off)"},
 		{"spotter", "count_letters", &c.count_letters, 0, 1, "junction decoder: 1 refuses a word whose placement holds more letters than it has, or cuts one (a longer word)"},

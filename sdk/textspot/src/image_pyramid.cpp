@@ -58,11 +58,11 @@ bool ImagePyramid::build(const GrayView &image)
 		return false;
 	views_[0] = image;
 	/*
-	 * Vertical pass first, at every column of the two source rows' neighbourhood, then
-	 * the horizontal one at every other column: the vertical pass runs along memory
-	 * (sixteen columns at once) and the strided horizontal one is done once an output
-	 * row, not once a source row. The filter is separable with replicated borders, so
-	 * either order gives the same integers.
+	 * Each output row: the vertical pass over the five source rows around it, at every
+	 * column, then the horizontal pass at every other column. The vertical pass runs
+	 * along memory (sixteen columns at once); the strided horizontal one is done once
+	 * an output row rather than once a source row, half as often. The filter is
+	 * separable with replicated borders, so either order gives the same integers.
 	 */
 	for (int l = 1; l < levels_; ++l) {
 		const GrayView &src = views_[static_cast<std::size_t>(l - 1)];

@@ -17,7 +17,7 @@ constexpr std::array<int, 16> kCircleY = {-3, -3, -2, -1, 0, 1, 2, 3, 3, 3, 2, 1
 
 /*
  * True when `mask` (16 bits) holds 9 consecutive ones, circularly: runs of 2, 4 and 8
- * by doubling, then the ninth (seven operations where eight shifts and ANDs were).
+ * by doubling, then the ninth (seven operations for the sixteen of eight shifts and ANDs).
  */
 bool hasArc9(std::uint32_t mask)
 {

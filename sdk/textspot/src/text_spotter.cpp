@@ -293,6 +293,11 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 			cutByFrame_ += nearMiss ? 0 : 1;
 			continue;
 		}
+		/* Too few pixels a letter to place the word: not accepted, nor handed to the map (which would verify it at the same place). */
+		if (!nearMiss && static_cast<float>(found.width) < config_.min_letter_px * static_cast<float>(lexicon()[static_cast<std::size_t>(d.word)].size())) {
+			++tooNarrow_;
+			continue;
+		}
 		if (nearMiss) {
 			keepNearMiss(d.best, d.score, quad);
 			continue;

@@ -55,6 +55,15 @@ struct SpotterConfig {
 	 * a longer one), and the landmark's centre would be off. 0: off.
 	 */
 	int frame_margin = 8;
+	/*
+	 * px: a word whose quad is narrower in the image than this a letter is not accepted
+	 * (counted; nor handed to the map as a near miss). Its letters are a few pixels wide, a sign
+	 * seen past 80 degrees: models learned on many walks read some of them, but the
+	 * quad then covers part of the word. With eight walks' models on the default
+	 * session, 4 px lifted precision 0.974 -> 0.980 at the same recall; the main job's
+	 * one-walk models read none so narrow (docs/RESULTS.md). 0: off.
+	 */
+	float min_letter_px = 4.0f;
 	/* A word mostly (70 %) inside a longer word's quad in the same frame is dropped: one place holds one word. */
 	bool drop_inside_longer = true;
 	/*
@@ -139,6 +148,7 @@ public:
 	std::uint64_t dropped() const { return dropped_; } /* accepted words over max_detections */
 	std::uint64_t windowsWithoutLine() const { return withoutLine_; } /* rectified windows not decoded: no text line */
 	std::uint64_t cutByFrame() const { return cutByFrame_; }     /* words read but not accepted: within frame_margin of the edge */
+	std::uint64_t tooNarrow() const { return tooNarrow_; }       /* words read but not accepted: under min_letter_px a letter wide */
 	std::uint64_t insideLonger() const { return insideLonger_; } /* words read but dropped: mostly inside a longer word read there */
 	std::uint64_t occluded() const { return occluded_; }         /* words read but not accepted: a nearer surface hides where a longer word would go on */
 	std::uint64_t nearMissesDropped() const { return nearMissesDropped_; } /* near misses beyond max_near_misses (the lowest scored) */
@@ -179,6 +189,7 @@ private:
 	std::uint64_t dropped_ = 0;
 	std::uint64_t withoutLine_ = 0;
 	std::uint64_t cutByFrame_ = 0;
+	std::uint64_t tooNarrow_ = 0;
 	std::uint64_t insideLonger_ = 0;
 	std::uint64_t occluded_ = 0;
 	StageTimer junctionTimer_{"junctions", 4096}, proposalTimer_{"proposals", 4096}, decodeTimer_{"decode", 4096};
