@@ -56,12 +56,13 @@ struct SpotterConfig {
 	 */
 	int frame_margin = 8;
 	/*
-	 * px: a word whose quad is narrower in the image than this a letter is not accepted
-	 * (counted; nor handed to the map as a near miss). Its letters are a few pixels wide, a sign
-	 * seen past 80 degrees: models learned on many walks read some of them, but the
-	 * quad then covers part of the word. With eight walks' models on the default
-	 * session, 4 px lifted precision 0.974 -> 0.980 at the same recall; the main job's
-	 * one-walk models read none so narrow (docs/RESULTS.md). 0: off.
+	 * px: a word whose quad is narrower in the image than this a letter is not
+	 * accepted, nor handed to the map as a near miss (counted). Its letters are a few
+	 * pixels wide, a sign seen past 80 degrees: models learned on many walks read
+	 * some of them, but the quad then covers part of the word. With eight walks'
+	 * models on the default session 4 px lifted precision 0.974 -> 0.980 at the same
+	 * recall; the main job's one-walk models read none so narrow (docs/RESULTS.md).
+	 * 0: off.
 	 */
 	float min_letter_px = 4.0f;
 	/* A word mostly (70 %) inside a longer word's quad in the same frame is dropped: one place holds one word. */
