@@ -189,7 +189,7 @@ TEST(TextSpotter, RefusesWordsTooNarrowToPlace)
 	std::uint64_t narrow = 0;
 	ASSERT_EQ(spotAt(0.0f, narrow), 1u) << "SEVEN read with the rule off";
 	EXPECT_EQ(narrow, 0u);
-	EXPECT_EQ(spotAt(0.1f * width, narrow), 1u) << "the default's kind of floor: far under its letters' width";
+	EXPECT_EQ(spotAt(0.1f * width, narrow), 1u) << "a floor of a tenth of the word's width a letter (half its width for five letters) keeps it";
 	EXPECT_EQ(narrow, 0u);
 	EXPECT_EQ(spotAt(0.5f * width, narrow), 0u) << "a floor of half the word's width a letter refuses it";
 	EXPECT_GE(narrow, 1u) << "counted (once a window that read it)";
