@@ -1,5 +1,5 @@
-# wayword run on DURATION (default twelve) seconds of the simulated device: exit 0, every result file
-# of REPLAY_FORMAT.md plus the report and pictures, one pose line per RGB frame.
+# wayword run on DURATION (default 12) seconds of the simulated device: exit 0, every
+# result file of REPLAY_FORMAT.md plus the report and pictures, one pose line per RGB frame.
 # DDS on loopback only, in a domain of its own; with DDS_BROKEN a configuration
 # Cyclone cannot use: the run must still complete and say why it did not publish.
 if(NOT DEFINED DURATION)
