@@ -14,6 +14,19 @@
 
 using namespace wayword;
 
+namespace {
+
+/* A light wall (noise of 4 around 190, drawn from `rng`) with SEVEN in capitals 2.4 high, its baseline starting at `at`. */
+cv::Mat wallWithSeven(cv::RNG &rng, cv::Point at)
+{
+	cv::Mat frame(720, 1280, CV_8UC1);
+	rng.fill(frame, cv::RNG::NORMAL, 190, 4);
+	cv::putText(frame, "SEVEN", at, cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
+	return frame;
+}
+
+} /* namespace */
+
 #ifdef WAYWORD_HAVE_RECTIFIER
 namespace {
 
@@ -173,9 +186,7 @@ TEST(TextSpotter, ProposalSourcesByName)
 TEST(TextSpotter, RefusesWordsTooNarrowToPlace)
 {
 	cv::RNG rng(5);
-	cv::Mat frame(720, 1280, CV_8UC1);
-	rng.fill(frame, cv::RNG::NORMAL, 190, 4);
-	cv::putText(frame, "SEVEN", cv::Point(300, 300), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
+	cv::Mat frame = wallWithSeven(rng, cv::Point(300, 300));
 	int base = 0;
 	const float width = static_cast<float>(cv::getTextSize("SEVEN", cv::FONT_HERSHEY_DUPLEX, 2.4, 5, &base).width);
 	auto spotAt = [&](float minLetterPx, std::uint64_t &narrow) {
@@ -199,9 +210,7 @@ TEST(TextSpotter, RefusesWordsTooNarrowToPlace)
 TEST(TextSpotter, RefusesWordsAtTheFramesEdge)
 {
 	cv::RNG rng(5);
-	cv::Mat frame(720, 1280, CV_8UC1);
-	rng.fill(frame, cv::RNG::NORMAL, 190, 4);
-	cv::putText(frame, "SEVEN", cv::Point(300, 300), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
+	cv::Mat frame = wallWithSeven(rng, cv::Point(300, 300));
 	int base = 0;
 	const cv::Size size = cv::getTextSize("YEARS", cv::FONT_HERSHEY_DUPLEX, 2.4, 5, &base);
 	cv::putText(frame, "YEARS", cv::Point(frame.cols - 3 - size.width, 520), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
@@ -278,11 +287,8 @@ TEST(TextSpotter, HandsOnNearMissesForTheMapToVerify)
 	cv::RNG rng(5);
 	std::vector<cv::Mat> frames;
 	for (int i = 0; i < 3; ++i) {
-		cv::Mat frame(720, 1280, CV_8UC1);
-		rng.fill(frame, cv::RNG::NORMAL, 190, 4);
 		/* In the middle: a near miss keeps its own width from the frame's sides. */
-		cv::putText(frame, "SEVEN", cv::Point(480 + 7 * i, 300), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
-		frames.push_back(frame);
+		frames.push_back(wallWithSeven(rng, cv::Point(480 + 7 * i, 300)));
 	}
 	const std::vector<std::string> lexicon = {"SEVEN", "YEARS", "AGO"};
 	textspot::SpotterConfig plain;
@@ -334,9 +340,7 @@ TEST(TextSpotter, HandsOnNearMissesForTheMapToVerify)
 		}
 
 	/* Within its own width of the frame's side: the edge may cut it, so it is no near miss. */
-	cv::Mat atEdge(720, 1280, CV_8UC1);
-	rng.fill(atEdge, cv::RNG::NORMAL, 190, 4);
-	cv::putText(atEdge, "SEVEN", cv::Point(60, 300), cv::FONT_HERSHEY_DUPLEX, 2.4, cv::Scalar(30), 5, cv::LINE_AA);
+	const cv::Mat atEdge = wallWithSeven(rng, cv::Point(60, 300));
 	ASSERT_TRUE(reference.spot(atEdge));
 	ASSERT_FALSE(reference.detections().empty()) << "the premise: SEVEN reads there when accepted";
 	ASSERT_TRUE(spotter.spot(atEdge));
