@@ -51,8 +51,9 @@ struct RectifierConfig {
 	bool frame_text_line = true;
 	float text_fraction = 0.75f;
 	/*
-	 * px: the framed crop's height (0: `height`), the junction decoder's own 30 px. The
-	 * first crop stays `height` tall: its rows are where the line is found, and a rolled
+	 * px: the framed crop's height, the junction decoder's own 30 px (0: `height`; at
+	 * most `height`, the crop buffer's). The first crop stays `height` tall: its rows
+	 * are where the line is found, and a rolled
 	 * phone's loose window holds its text in few of them. The framed crop is what the
 	 * decoder reads; sampled from the image at the decoder's height it is not resampled
 	 * a second time, which read 1.6 % more words on four walks at the same precision,
