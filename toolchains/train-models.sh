@@ -69,8 +69,6 @@ squeeze=()
 echo "+ $wayword train ${sessions[*]} ${squeeze[*]} --out $out"
 "$wayword" train "${sessions[@]}" "${squeeze[@]}" --out "$out"
 echo "models: $out (load them with --models $out or spotter.models)"
-# A word's models past spotter.max_models_per_word (256, the rendered ones included) are not kept.
-most=$(awk 'NR > 1 && $1 !~ /^!/ { ++n[$1] } END { m = 0; for (w in n) if (n[w] > m) m = n[w]; print m }' "$out")
-if (( most > 192 )); then
-  echo "note: up to $most learned models a word: to keep them all, raise spotter.max_models_per_word (--max-models for spot and decode), e.g. to $(( (most + 255) / 256 * 256 + 256 ))"
-fi
+# The trainer keeps 128 models a word (its --max-models), those that stand in best for all
+# it learned: several walks' views repeat one another, and with the 24 rendered ones they
+# stay under the spotter's cap of 256 (spotter.max_models_per_word).

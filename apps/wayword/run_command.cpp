@@ -230,7 +230,7 @@ int runCommand(const std::vector<std::string> &args)
 	}
 	pipeline::Pipeline &run = **created;
 	if (const std::uint64_t notKept = run.spotter().decoder().modelsDroppedAtLoad(); notKept > 0)
-		std::fprintf(stderr, "wayword run: %s: %llu models not kept: their word held spotter.max_models_per_word (%d) already\n", config.models.c_str(),
+		std::fprintf(stderr, "wayword run: %s: %llu models not kept: their word had more than spotter.max_models_per_word (%d) and keeps those that stand in best for the rest\n", config.models.c_str(),
 			     static_cast<unsigned long long>(notKept), config.spotter.decoder.max_models_per_word);
 	const std::string out = *line->value("out");
 	std::filesystem::create_directories(out);

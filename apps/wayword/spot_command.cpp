@@ -36,7 +36,7 @@ const std::vector<OptionSpec> kSpotOptions = {
 	{"learn", "LIST", "add decoder models from labelled crops: lines 'CROP WORD', paths relative to LIST"},
 	{"decoder", "NAME", "junction (default) or tesseract (the paper's comparison; where libtesseract is)"},
 	{"models", "FILE", "add junction-decoder models from a file `wayword train` wrote"},
-	{"max-models", "N", "junction-decoder models (and counter-examples) kept a word, 1-65536 (default 256); those past it in --models are counted and not kept"},
+	{"max-models", "N", "junction-decoder models (and counter-examples) kept a word, 1-65536 (default 256); a word with more in --models keeps those that stand in best for the rest, the others counted"},
 	{"no-rectify", nullptr, "replay mode: decode windows as they are, not rectified onto their wall (depth)"},
 	{"proposals", "SOURCE", "junctions (default: junction windows, Algorithm 1), regions (extremal regions on the walls the depth shows, Algorithm 2) or both"},
 	{"assume-walls", "LIST", "replay mode: degrees, e.g. 0 or 0,77,-77: walls assumed where the depth shows none under a window, turned ones only on the side the text's taper shows (default: 0,77,-77, head-on and past the depth camera's grazing limit; none: no wall)"},
@@ -49,7 +49,7 @@ const std::vector<OptionSpec> kDecodeOptions = {
 	{"decoder", "NAME", "junction (default) or tesseract (the paper's comparison; where libtesseract is)"},
 	{"learn", "LIST", "add models from labelled crops: lines 'CROP WORD', paths relative to LIST"},
 	{"models", "FILE", "add junction-decoder models (and counter-examples) from a file `wayword train` wrote"},
-	{"max-models", "N", "models (and counter-examples) kept a word, 1-65536 (default 256); those past it in --models are counted and not kept"},
+	{"max-models", "N", "models (and counter-examples) kept a word, 1-65536 (default 256); a word with more in --models keeps those that stand in best for the rest, the others counted"},
 	{"help", nullptr, "show this help"},
 };
 
@@ -75,7 +75,7 @@ bool loadModelsFile(textspot::JunctionDecoder &decoder, const std::string &path,
 		return false;
 	}
 	if (const std::uint64_t notKept = decoder.modelsDroppedAtLoad(); notKept > 0)
-		std::fprintf(stderr, "wayword %s: %s: %llu models not kept: their word held %d already (max_models_per_word)\n", command, path.c_str(),
+		std::fprintf(stderr, "wayword %s: %s: %llu models not kept: their word had more than %d (max_models_per_word) and keeps those that stand in best for the rest\n", command, path.c_str(),
 			     static_cast<unsigned long long>(notKept), kept);
 	return true;
 }

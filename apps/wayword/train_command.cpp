@@ -35,6 +35,7 @@ const std::vector<OptionSpec> kTrainOptions = {
 	{"every", "K", "train on every K-th frame (default 2)"},
 	{"frames", "N", "at most N frames of each session (default: all)"},
 	{"per-word", "N", "models (and counter-examples) learned per lexicon word from each session at most (default 48)"},
+	{"max-models", "N", "models (and counter-examples) kept per lexicon word in the end, those that stand in best for all learned (default 128; 0: all)"},
 	{"no-rendered", nullptr, "leave out the models rendered from TrueType faces"},
 	{"squeeze", "F,...", "also learn each rectified crop squeezed to each share F of its width and stretched back, as a grazing view reads after rectification (default 0.25; none: off)"},
 	{"squeeze-letters", "N", "squeeze the crops of words of at least N letters only (default 4: squeezed, shorter words pass for textures)"},
@@ -291,7 +292,8 @@ Status mineCounterExamples(const hal::ReplayDataset &dataset, const std::vector<
 
 int trainCommand(const std::vector<std::string> &args)
 {
-	static const char *kUsage = "SESSION_DIR... --out MODELS [--every K] [--frames N] [--per-word N] [--squeeze F,...] [--no-counter-examples] [--labels RUN_DIR,...]";
+	static const char *kUsage =
+		"SESSION_DIR... --out MODELS [--every K] [--frames N] [--per-word N] [--max-models N] [--squeeze F,...] [--no-counter-examples] [--labels RUN_DIR,...]";
 	static const char *kDescription =
 		"Learns junction-decoder models from a session with ground truth (words.txt), e.g. a\n"
 		"simulated walk: every word window the spotter proposes over a true word (overlap at\n"
@@ -307,7 +309,9 @@ int trainCommand(const std::vector<std::string> &args)
 		"counter-example of the word read.\n"
 		"Several sessions (walks with the same lexicon) are learned from in turn, and all\n"
 		"their models read each in the second pass. Train on other sessions than the ones\n"
-		"you evaluate on.\n"
+		"you evaluate on. Before that pass, a word with more than --max-models models keeps\n"
+		"those that stand in best for the rest (several walks' views repeat one another;\n"
+		"decoding costs grow with the models kept).\n"
 		"\n"
 		"A site without ground truth: run the pipeline on its walk first (`wayword run\n"
 		"SESSION --out RUN`), then `wayword train SESSION --labels RUN`: the readings the\n"
@@ -319,9 +323,9 @@ int trainCommand(const std::vector<std::string> &args)
 	if (!line)
 		return exitCode;
 	const Expected<double> every = line->number("every", 2), limit = line->number("frames", 1e12), perWord = line->number("per-word", 48),
-			       minReadings = line->number("min-readings", 3);
-	if (line->positional().empty() || !line->value("out") || !every || !limit || !perWord || !minReadings || *every < 1 || *limit < 1 ||
-	    *perWord < 1 || *minReadings < 1) {
+			       minReadings = line->number("min-readings", 3), maxModels = line->number("max-models", 128);
+	if (line->positional().empty() || !line->value("out") || !every || !limit || !perWord || !minReadings || !maxModels || *every < 1 || *limit < 1 ||
+	    *perWord < 1 || *minReadings < 1 || *maxModels < 0 || *maxModels > 65536) {
 		std::fprintf(stderr, "wayword train: expected SESSION_DIR... --out MODELS and positive numbers (see --help)\n");
 		return 2;
 	}
@@ -407,6 +411,8 @@ int trainCommand(const std::vector<std::string> &args)
 			return 1;
 		}
 	}
+	/* The second pass mines with the models that will be written. */
+	std::size_t condensed = *maxModels > 0 ? trained.condenseModels(static_cast<int>(*maxModels)) : 0;
 #ifdef WAYWORD_HAVE_PIPELINE
 	const bool mine = !line->has("no-counter-examples") && walk.rectify;
 	for (std::size_t k = 0; k < sessions.size() && mine; ++k) {
@@ -418,6 +424,8 @@ int trainCommand(const std::vector<std::string> &args)
 		}
 	}
 #endif
+	if (*maxModels > 0) /* and the counter-examples it mined */
+		condensed += trained.condenseModels(static_cast<int>(*maxModels));
 	Status saved = trained.saveModels(*line->value("out"), true); /* the rendered ones every decoder renders itself */
 	if (!saved) {
 		std::fprintf(stderr, "\nwayword train: %s\n", saved.toString().c_str());
@@ -426,8 +434,8 @@ int trainCommand(const std::vector<std::string> &args)
 	std::fprintf(stderr, "\n");
 	const long none = std::count(learned.models.begin(), learned.models.end(), 0);
 	std::printf("train: %ld frames, %d models learned (%ld of them from squeezed crops; %ld lexicon words without any; %ld windows refused: the word placed "
-		    "over part of the true word), %ld counter-examples, written to %s\n",
-		    learned.frames, learned.total(), learned.squeezed, none, learned.refused, learned.counter_examples, line->value("out")->c_str());
+		    "over part of the true word; %zu not kept: the others of their word stand in for them, --max-models), %ld counter-examples, written to %s\n",
+		    learned.frames, learned.total(), learned.squeezed, none, learned.refused, condensed, learned.counter_examples, line->value("out")->c_str());
 	return 0;
 }
 

@@ -179,7 +179,7 @@ set_tests_properties(wayword.spot.models_missing PROPERTIES PASS_REGULAR_EXPRESS
 add_test(NAME wayword.spot.models_not_kept COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_capped
          --models ${CMAKE_CURRENT_SOURCE_DIR}/../data/and_models.txt --max-models 1)
 set_tests_properties(wayword.spot.models_not_kept PROPERTIES FIXTURES_SETUP spot_capped LABELS "apps"
-  PASS_REGULAR_EXPRESSION "and_models.txt: 2 models not kept: their word held 1 already")
+  PASS_REGULAR_EXPRESSION "and_models.txt: 2 models not kept: their word had more than 1 ")
 add_test(NAME wayword.spot.stats_models_not_kept COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/spot_capped/stats.json)
 set_tests_properties(wayword.spot.stats_models_not_kept PROPERTIES FIXTURES_REQUIRED spot_capped LABELS "apps"
   PASS_REGULAR_EXPRESSION "\"models_not_kept\": 2,")

@@ -161,7 +161,7 @@ int main(int argc, char **argv)
 				return 1;
 			}
 			if (spotter.decoder().modelsDroppedAtLoad() > 0)
-				std::fprintf(stderr, "bench_textspot: %s: %llu models not kept (their word held --max-models %d already)\n", argv[i + 1],
+				std::fprintf(stderr, "bench_textspot: %s: %llu models not kept (their word had more than --max-models %d)\n", argv[i + 1],
 					     static_cast<unsigned long long>(spotter.decoder().modelsDroppedAtLoad()), config.decoder.max_models_per_word);
 		}
 	for (int i = 2; i + 1 < argc; i += 2)

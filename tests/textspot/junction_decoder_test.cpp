@@ -724,6 +724,34 @@ TEST(JunctionDecoder, SavesTheLearnedModelsAloneWhenAsked)
 	std::remove(path.c_str());
 }
 
+TEST(JunctionDecoder, CondensingKeepsTheRenderedModelsAndTheLearnedThatStandInForTheRest)
+{
+	JunctionDecoder decoder(kLexicon);
+	const int rendered = decoder.modelCount(0);
+	/* FOUR learned in two faces, four sizes each; SCORE once. */
+	for (const int font : {cv::FONT_HERSHEY_DUPLEX, cv::FONT_HERSHEY_TRIPLEX})
+		for (const int thickness : {2, 3, 4, 5})
+			ASSERT_TRUE(decoder.learn(render("FOUR", font, thickness), 0));
+	ASSERT_TRUE(decoder.learn(render("SCORE", cv::FONT_HERSHEY_DUPLEX, 3), 1));
+	EXPECT_EQ(decoder.condenseModels(2), 6u);
+	EXPECT_EQ(decoder.modelCount(0), rendered + 2);
+	EXPECT_EQ(decoder.modelCount(1), decoder.modelCount(2) + 1);
+	/* The rendered ones are kept as they were: saved without them, two models of FOUR are left. */
+	const std::string path = tempPath("condensed.txt");
+	ASSERT_TRUE(decoder.saveModels(path, true));
+	std::ifstream in(path);
+	int four = 0, lines = 0;
+	for (std::string line; std::getline(in, line);)
+		if (!line.empty() && line[0] != '#')
+			++lines, four += line.rfind("FOUR ", 0) == 0;
+	EXPECT_EQ(four, 2);
+	EXPECT_EQ(lines, 3);
+	/* A face either of the two kept stand in for still reads. */
+	for (const int font : {cv::FONT_HERSHEY_DUPLEX, cv::FONT_HERSHEY_TRIPLEX})
+		EXPECT_EQ(decoder.decode(render("FOUR", font, 3)).best, 0) << font;
+	std::remove(path.c_str());
+}
+
 TEST(JunctionDecoder, CountsTheModelsAFileHoldsPastTheCap)
 {
 	JunctionDecoder decoder(kLexicon);

@@ -132,3 +132,93 @@ TEST(ModelBank, ScoringAllocatesNothing)
 	EXPECT_EQ(scope.allocations(), 0u);
 	EXPECT_GT(sum, 0.0f);
 }
+
+namespace {
+
+/* `centre` moved a little towards a random descriptor, unit length: one more view of the same plate. */
+std::vector<float> nearby(std::mt19937 &random, const std::vector<float> &centre, float noise)
+{
+	std::vector<float> v = wayword::test::sparseUnitDescriptor(random, centre.size());
+	double norm = 0.0;
+	for (std::size_t i = 0; i < v.size(); ++i) {
+		v[i] = centre[i] + noise * v[i];
+		norm += static_cast<double>(v[i]) * static_cast<double>(v[i]);
+	}
+	for (float &x : v)
+		x = static_cast<float>(static_cast<double>(x) / std::sqrt(norm));
+	return v;
+}
+
+} /* namespace */
+
+TEST(ModelBank, CondensingKeepsAModelOfEachGroupNotTheFirstOnes)
+{
+	std::mt19937 random(5);
+	const std::size_t dims = 4 * 54;
+	/* Five groups of twelve views each, added group by group: the first five models are all of the first group. */
+	std::vector<std::vector<float>> centres, models;
+	ModelBank bank(dims);
+	for (int g = 0; g < 5; ++g) {
+		centres.push_back(wayword::test::sparseUnitDescriptor(random, dims));
+		for (int k = 0; k < 12; ++k) {
+			models.push_back(nearby(random, centres.back(), 0.15f));
+			bank.add(models.back());
+		}
+	}
+	ModelBank firstFive(dims);
+	for (int m = 0; m < 5; ++m)
+		firstFive.add(models[static_cast<std::size_t>(m)]);
+	firstFive.pack();
+	EXPECT_EQ(bank.condense(5), 55u);
+	ASSERT_EQ(bank.size(), 5u);
+	EXPECT_FALSE(bank.stale());
+	/* Every group has a model left that stands in for its views; the file's first five stand in for one group only. */
+	int coveredByFirst = 0;
+	for (const auto &centre : centres) {
+		EXPECT_GT(bank.best(centre.data()), 0.95f);
+		coveredByFirst += firstFive.best(centre.data()) > 0.95f;
+	}
+	EXPECT_EQ(coveredByFirst, 1);
+	/* The models kept are models that were added, in the order they were added. */
+	std::vector<float> kept(dims);
+	std::size_t after = 0;
+	for (std::size_t m = 0; m < bank.size(); ++m) {
+		bank.model(m, kept);
+		const auto found = std::find(models.begin(), models.end(), kept);
+		ASSERT_NE(found, models.end()) << "model " << m;
+		const std::size_t at = static_cast<std::size_t>(found - models.begin());
+		EXPECT_GE(at, after);
+		after = at + 1;
+	}
+}
+
+TEST(ModelBank, CondensingKeepsThePinnedModelsAndLeavesASmallBankAlone)
+{
+	std::mt19937 random(9);
+	const std::size_t dims = 3 * 54;
+	ModelBank bank(dims);
+	std::vector<std::vector<float>> models;
+	const std::vector<float> centre = wayword::test::sparseUnitDescriptor(random, dims);
+	for (int m = 0; m < 20; ++m) {
+		models.push_back(nearby(random, centre, 0.1f));
+		bank.add(models.back());
+	}
+	/* Not over the cap (models waiting since add() included): nothing goes. */
+	EXPECT_EQ(bank.condense(20), 0u);
+	ASSERT_EQ(bank.size(), 20u);
+	/* Three pinned and two chosen: the pinned ones stay first, as they were. */
+	EXPECT_EQ(bank.condense(5, 3), 15u);
+	ASSERT_EQ(bank.size(), 5u);
+	std::vector<float> back(dims);
+	for (std::size_t m = 0; m < 3; ++m) {
+		bank.model(m, back);
+		EXPECT_EQ(back, models[m]);
+	}
+	/* More pinned than kept: the pinned ones all stay. */
+	EXPECT_EQ(bank.condense(1, 4), 1u);
+	EXPECT_EQ(bank.size(), 4u);
+	/* Kept none: the bank is empty and scores zero. */
+	EXPECT_EQ(bank.condense(0), 4u);
+	EXPECT_TRUE(bank.empty());
+	EXPECT_EQ(bank.best(centre.data()), 0.0f);
+}

@@ -42,7 +42,7 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"stages", "flow_control", &c.flow_control, 0, 0, "auto, block (replays wait for the spotter) or drop (oldest frame, counted)"},
 		{"spotter", "decoder", &c.decoder, 0, 0, "junction or tesseract"},
 		{"spotter", "models", &c.models, 0, 0, "junction-decoder models and counter-examples written by `wayword train` (empty: rendered faces only)"},
-		{"spotter", "max_models_per_word", &t.decoder.max_models_per_word, 1, 65536, "junction decoder: models (and counter-examples) kept a word; those past it in spotter.models are counted and not kept"},
+		{"spotter", "max_models_per_word", &t.decoder.max_models_per_word, 1, 65536, "junction decoder: models (and counter-examples) kept a word; a word with more in spotter.models keeps those that stand in best for the rest, and the others are counted"},
 		{"spotter", "proposals", &c.proposals, 0, 0, "junctions (windows, Algorithm 1), regions (extremal regions on walls, Algorithm 2) or both"},
 		{"spotter", "regions_level", &t.regions.level, 0, 3, "regions: pyramid level they are extracted at (1: half the frame's size)"},
 		{"spotter", "regions_min_letter_height", &t.regions.min_letter_height, 0.001, 10, "regions: m, the shortest letter on a sign"},

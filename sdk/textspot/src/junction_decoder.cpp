@@ -568,14 +568,31 @@ Status JunctionDecoder::loadModels(const std::string &path)
 			return makeError(StatusCode::kParseError, path, ":", number, ": a counter-example of '", text, "', which is not a lexicon word");
 		normalise(d);
 		ModelBank &into = counter ? counterExamples_[word] : models_[word];
-		if (static_cast<int>(into.size()) < config_.max_models_per_word)
+		if (into.size() < kHeldAtLoad * static_cast<std::size_t>(config_.max_models_per_word))
 			into.add(d);
 		else
 			++modelsDroppedAtLoad_;
 	}
-	for (std::size_t w = 0; w < words_.size(); ++w)
+	/* Over the cap, a word keeps the models that stand in best for all it was given, not the file's first ones. */
+	const std::size_t cap = static_cast<std::size_t>(std::max(0, config_.max_models_per_word));
+	for (std::size_t w = 0; w < words_.size(); ++w) {
+		modelsDroppedAtLoad_ += models_[w].condense(cap, renderedModels_[w]);
+		modelsDroppedAtLoad_ += counterExamples_[w].condense(cap);
 		updateMean(static_cast<int>(w));
+	}
 	return Status::ok();
+}
+
+std::size_t JunctionDecoder::condenseModels(int learned)
+{
+	const std::size_t keep = static_cast<std::size_t>(std::max(0, learned));
+	std::size_t dropped = 0;
+	for (std::size_t w = 0; w < words_.size(); ++w) {
+		dropped += models_[w].condense(renderedModels_[w] + keep, renderedModels_[w]);
+		dropped += counterExamples_[w].condense(keep);
+		updateMean(static_cast<int>(w));
+	}
+	return dropped;
 }
 
 void JunctionDecoder::updateMean(int word)

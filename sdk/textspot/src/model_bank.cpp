@@ -83,6 +83,62 @@ void ModelBank::pack()
 	nonZero_.resize(dims_);
 }
 
+std::size_t ModelBank::condense(std::size_t keep, std::size_t pinned)
+{
+	if (stale())
+		pack();
+	const std::size_t n = packed_;
+	if (n <= keep)
+		return 0;
+	pinned = std::min(pinned, n);
+	keep = std::max(keep, pinned);
+	/* The models row by row, then each pair's dot product (negative ones count as none: no model stands in for its opposite). */
+	std::vector<float> rows(n * dims_);
+	for (std::size_t m = 0; m < n; ++m)
+		model(m, std::span<float>(rows.data() + m * dims_, dims_));
+	std::vector<float> similar(n * n);
+	for (std::size_t a = 0; a < n; ++a)
+		for (std::size_t b = a; b < n; ++b) {
+			const float *x = rows.data() + a * dims_, *y = rows.data() + b * dims_;
+			float dot = 0.0f;
+			for (std::size_t i = 0; i < dims_; ++i)
+				dot += x[i] * y[i];
+			similar[a * n + b] = similar[b * n + a] = std::max(0.0f, dot);
+		}
+	/* cover[i]: model i's dot product with the nearest model kept so far. */
+	std::vector<float> cover(n, 0.0f);
+	std::vector<char> kept(n, 0);
+	const auto take = [&](std::size_t m) {
+		kept[m] = 1;
+		for (std::size_t i = 0; i < n; ++i)
+			cover[i] = std::max(cover[i], similar[i * n + m]);
+	};
+	for (std::size_t m = 0; m < pinned; ++m)
+		take(m);
+	for (std::size_t k = pinned; k < keep; ++k) {
+		std::size_t chosen = n;
+		double most = -1.0;
+		for (std::size_t m = 0; m < n; ++m) {
+			if (kept[m])
+				continue;
+			double gain = 0.0;
+			for (std::size_t i = 0; i < n; ++i)
+				gain += static_cast<double>(std::max(0.0f, similar[i * n + m] - cover[i]));
+			if (gain > most) /* ties go to the earlier model */
+				most = gain, chosen = m;
+		}
+		take(chosen);
+	}
+	/* Rebuilt from the rows kept, in blocks of the size they need now. */
+	std::vector<float>().swap(blocks_);
+	packed_ = 0;
+	for (std::size_t m = 0; m < n; ++m)
+		if (kept[m])
+			waiting_.insert(waiting_.end(), rows.begin() + static_cast<std::ptrdiff_t>(m * dims_), rows.begin() + static_cast<std::ptrdiff_t>((m + 1) * dims_));
+	pack();
+	return n - keep;
+}
+
 float ModelBank::best(const float *query)
 {
 	assert(!stale());

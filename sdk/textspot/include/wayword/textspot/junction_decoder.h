@@ -231,12 +231,24 @@ public:
 	 * counter-examples as '!WORD n v1 .. vn'),
 	 * and reads such a file back, adding its models to those there are. Reading
 	 * checks each line: a word not in the lexicon, a length that does not fit the
-	 * word, a non-finite value is an error naming the file and line.
+	 * word, a non-finite value is an error naming the file and line. A word whose
+	 * models (or counter-examples) then number more than config.max_models_per_word
+	 * keeps those that stand in best for all (ModelBank::condense, the rendered ones
+	 * always among them); the others are counted (modelsDroppedAtLoad). Past four
+	 * times the cap a word's lines are not held at all, so that a huge file cannot
+	 * stall the start: those are counted too.
 	 */
 	Status saveModels(const std::string &path, bool learnedOnly = false) const;
 	Status loadModels(const std::string &path);
 	/* Drops every model (e.g. the rendered ones, before loading learned ones). */
 	void clearModels();
+	/*
+	 * Keeps at most `learned` learned models (besides the rendered ones) and `learned`
+	 * counter-examples a word: those that stand in best for the rest
+	 * (ModelBank::condense). Returns how many went. Several walks' views repeat one
+	 * another; a trainer condenses them so that decoding costs what fewer walks' do.
+	 */
+	std::size_t condenseModels(int learned);
 	/*
 	 * Reads a grey crop of one word. With `search` the crop is a frontal view (a
 	 * rectified window, widened) that holds the word somewhere: each lexicon word is
@@ -254,7 +266,7 @@ public:
 	bool continuesAfter(int word) const { return continuesRight_[static_cast<std::size_t>(word)]; }
 	int modelCount(int word) const { return static_cast<int>(models_[static_cast<std::size_t>(word)].size()); }
 	int counterExampleCount(int word) const { return static_cast<int>(counterExamples_[static_cast<std::size_t>(word)].size()); }
-	/* Models (and counter-examples) of the files loaded that were not kept: their word held max_models_per_word already. */
+	/* Models (and counter-examples) of the files loaded that were not kept: their word had more than max_models_per_word (loadModels). */
 	std::uint64_t modelsDroppedAtLoad() const { return modelsDroppedAtLoad_; }
 	/* Searched readings refused because a counter-example of the word fit as well (config.counter_examples). */
 	std::uint64_t refusedByCounterExample() const { return refusedByCounterExample_; }
@@ -331,6 +343,7 @@ private:
 	static constexpr int kMaxCropHeight = 1080; /* taller crops are refused */
 	static constexpr int kMaxCropWidth = 4096;  /* and wider ones */
 	static constexpr int kMinPlacement = 8;     /* columns: the narrowest placement of a searched word */
+	static constexpr std::size_t kHeldAtLoad = 4; /* times max_models_per_word: a word's models held while a file loads, before condensing */
 	void learnRendered(int word);
 
 	std::vector<std::string> lexicon_;

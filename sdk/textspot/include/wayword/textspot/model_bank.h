@@ -45,6 +45,17 @@ public:
 	/* Moves the models added since the last pack() into the blocks for best(). */
 	void pack();
 	/*
+	 * Keeps `keep` models, the first `pinned` of them and those that best stand in for
+	 * all the others, and packs them; returns how many went. "Best" is the greedy
+	 * facility-location choice: each next model kept is the one that most raises the
+	 * sum, over every model before, of its dot product with the nearest model kept. A
+	 * word's views from several walks repeat one another (the same plate, a frame
+	 * apart), so half of them are kept at no loss in reading, and best() costs half.
+	 * Kept models keep their order. Allocates (an n x n table of dot products) and
+	 * takes n x n x dims() + keep x n x n operations: a learning and start-up path.
+	 */
+	std::size_t condense(std::size_t keep, std::size_t pinned = 0);
+	/*
 	 * The largest dot product of `query` (dims() values) with a model, or 0 where none
 	 * is positive (an empty bank; junction counts are never negative). The bank must be
 	 * packed (not stale()).
