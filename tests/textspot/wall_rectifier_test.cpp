@@ -301,9 +301,9 @@ TEST(WallRectifier, FramesTheTextLineOfALooseWindow)
 
 /*
  * Each crop pixel is the image bilinearly sampled where toImage() puts the pixel's
- * centre, edges replicated: the sampler steps linearly between exact projections
- * and skips the clamping where a span lies inside the image, which must change no
- * pixel by more than a level. A window in the middle, and one at the image's left
+ * centre, edges replicated: the sampler projects four positions at a time in single
+ * precision and skips the clamping where all four lie inside the image, which must
+ * change no pixel by more than a level. A window in the middle, and one at the image's left
  * edge whose widened footprint reaches outside it.
  */
 TEST(WallRectifier, SamplesThroughTheHomographyPixelByPixel)

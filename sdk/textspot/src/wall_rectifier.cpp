@@ -1,9 +1,12 @@
 #include "wayword/textspot/wall_rectifier.h"
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 
 
 namespace wayword::textspot {
@@ -310,78 +313,85 @@ bool WallRectifier::warpOnto(const cv::Mat &gray, const Proposal &window, const 
 	return true;
 }
 
+namespace {
+
+/* Four lanes in one vector register (GCC and Clang vectors: SSE2 on x86-64, NEON on aarch64). */
+typedef float Floats4 __attribute__((vector_size(16)));
+typedef std::int32_t Ints4 __attribute__((vector_size(16)));
+static_assert(std::endian::native == std::endian::little, "sample() reads two pixels as one little-endian word");
+
+/* The four pixels around a position, top-left and top-right above bottom-left and bottom-right, at fractions fu, fv, rounded. */
+template <typename T>
+T bilinear(T a0, T a1, T b0, T b1, T fu, T fv)
+{
+	const T top = a0 + fu * (a1 - a0), bottom = b0 + fu * (b1 - b0);
+	return top + fv * (bottom - top) + 0.5f;
+}
+
+} /* namespace */
+
 void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat &out) const
 {
 	/*
 	 * Bilinear sampling through the homography, edges replicated; cv::warpPerspective
-	 * allocates per call. The projective division is done exactly where spans of a
-	 * row meet (a span's end is the next one's start) and the image position stepped
-	 * linearly between, which saves most divisions (the sampling's cost on a phone
-	 * core). Along a row
-	 * u(x) = (a + b x) / W(x), W = w0 + d x, so u'' = -2 d u' / W and u' = (b w0 - d a) / W^2:
-	 * a span of h steps is off the true position by at most |d| |b w0 - d a| h^2 / (4 |W|^3)
-	 * (and so for v), which sets each row's span to keep it under kTolerance. A
-	 * crop shrinking a grazing wall gets spans of a few pixels, a frontal one the
-	 * longest. The weights are single precision.
+	 * allocates per call. Every position is projected exactly, four output pixels at a
+	 * time: one vector division gives four, and the four blends run in vector lanes;
+	 * only the sixteen pixel reads are one by one. Where a lane's position lies within
+	 * one pixel of the image's edge (or past it), the four are read clamped one by one.
+	 * The projection is single precision from each row's start in double: a position
+	 * is off by about 1e-4 px at the image's far side.
 	 */
-	constexpr int kMaxSpan = 32;
-	constexpr double kTolerance = 1.0 / 64.0; /* px */
 	const float lastX = static_cast<float>(gray.cols - 1), lastY = static_cast<float>(gray.rows - 1);
 	const int lastU = gray.cols - 1, lastV = gray.rows - 1;
 	const std::uint8_t *pixels = gray.data;
 	const std::size_t step = gray.step;
-	const double d = map(2, 0);
-	/* The four pixels around a position, top-left and top-right above bottom-left and bottom-right, at fractions fu, fv. */
-	const auto blend = [](std::uint8_t a0, std::uint8_t a1, std::uint8_t b0, std::uint8_t b1, float fu, float fv) {
-		const float top = static_cast<float>(a0) + fu * static_cast<float>(a1 - a0);
-		const float bottom = static_cast<float>(b0) + fu * static_cast<float>(b1 - b0);
-		return static_cast<std::uint8_t>(top + fv * (bottom - top) + 0.5f);
+	const std::int32_t step32 = static_cast<std::int32_t>(step);
+	const float du = static_cast<float>(map(0, 0)), dv = static_cast<float>(map(1, 0)), dw = static_cast<float>(map(2, 0));
+	const Floats4 lanes = {0.0f, 1.0f, 2.0f, 3.0f};
+	/* One pixel by its position, clamped into the image (a position that is not a number reads the corner). */
+	const auto clamped = [&](float u, float v) {
+		const float cu = std::min(u > 0.0f ? u : 0.0f, lastX), cv = std::min(v > 0.0f ? v : 0.0f, lastY);
+		const int u0 = static_cast<int>(cu), v0 = static_cast<int>(cv);
+		const int u1 = std::min(u0 + 1, lastU), v1 = std::min(v0 + 1, lastV);
+		const std::uint8_t *a = pixels + static_cast<std::size_t>(v0) * step, *b = pixels + static_cast<std::size_t>(v1) * step;
+		return static_cast<std::uint8_t>(bilinear<float>(a[u0], a[u1], b[u0], b[u1], cu - static_cast<float>(u0), cv - static_cast<float>(v0)));
 	};
 	for (int y = 0; y < out.rows; ++y) {
 		std::uint8_t *row = out.ptr<std::uint8_t>(y);
-		const double nu0 = map(0, 1) * y + map(0, 2), nv0 = map(1, 1) * y + map(1, 2), w0 = map(2, 1) * y + map(2, 2);
-		const auto at = [&](int x, float &u, float &v) {
-			const double inverse = 1.0 / (w0 + d * x);
-			u = static_cast<float>((nu0 + map(0, 0) * x) * inverse);
-			v = static_cast<float>((nv0 + map(1, 0) * x) * inverse);
-		};
-		const double wEdge = std::min(std::abs(w0), std::abs(w0 + d * out.cols)); /* the last span's end lies one past the row */
-		const double bend = std::abs(d) * (std::abs(map(0, 0) * w0 - d * nu0) + std::abs(map(1, 0) * w0 - d * nv0));
-		int span = kMaxSpan;
-		if (bend > 0.0)
-			span = static_cast<int>(std::clamp(std::sqrt(4.0 * kTolerance * wEdge * wEdge * wEdge / bend), 1.0, static_cast<double>(kMaxSpan)));
-		/* Each span runs from its first pixel to the next span's first (exact at both, reused): one division a span. */
-		float uNext = 0.0f, vNext = 0.0f;
-		at(0, uNext, vNext);
-		for (int x0 = 0; x0 < out.cols; x0 += span) {
-			const int n = std::min(span, out.cols - x0);
-			float u = uNext, v = vNext;
-			at(x0 + n, uNext, vNext);
-			const float du = (uNext - u) / static_cast<float>(n), dv = (vNext - v) / static_cast<float>(n);
-			const float uEnd = u + du * static_cast<float>(n - 1), vEnd = v + dv * static_cast<float>(n - 1);
-			/*
-			 * The span's positions lie on the segment between its ends: with both ends
-			 * a pixel inside the image (the usual case), none needs clamping. The
-			 * margin of a hundredth of a pixel covers the stepping's rounding.
-			 */
-			const float lo = 0.01f, hiU = lastX - 1.01f, hiV = lastY - 1.01f;
-			if (std::min(u, uEnd) >= lo && std::max(u, uEnd) <= hiU && std::min(v, vEnd) >= lo && std::max(v, vEnd) <= hiV) {
-				for (int x = x0; x < x0 + n; ++x, u += du, v += dv) {
-					const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
-					const float fu = u - static_cast<float>(u0), fv = v - static_cast<float>(v0);
-					const std::uint8_t *a = pixels + static_cast<std::size_t>(v0) * step + u0, *b = a + step;
-					row[x] = blend(a[0], a[1], b[0], b[1], fu, fv);
-				}
+		const float nu0 = static_cast<float>(map(0, 1) * y + map(0, 2)), nv0 = static_cast<float>(map(1, 1) * y + map(1, 2)),
+			    w0 = static_cast<float>(map(2, 1) * y + map(2, 2));
+		int x = 0;
+		for (; x + 4 <= out.cols; x += 4) {
+			const Floats4 at = lanes + static_cast<float>(x);
+			const Floats4 inverse = 1.0f / (w0 + dw * at);
+			const Floats4 u = (nu0 + du * at) * inverse, v = (nv0 + dv * at) * inverse;
+			/* Inside by a pixel in every lane: no clamping, and the next column and row are there too. */
+			const Ints4 inside = (u >= 0.0f) & (u < lastX) & (v >= 0.0f) & (v < lastY);
+			if (!(inside[0] & inside[1] & inside[2] & inside[3])) {
+				for (int k = 0; k < 4; ++k)
+					row[x + k] = clamped(u[k], v[k]);
 				continue;
 			}
-			for (int x = x0; x < x0 + n; ++x, u += du, v += dv) {
-				const float cu = std::clamp(u, 0.0f, lastX), cv = std::clamp(v, 0.0f, lastY);
-				const int u0 = static_cast<int>(cu), v0 = static_cast<int>(cv);
-				const int u1 = std::min(u0 + 1, lastU), v1 = std::min(v0 + 1, lastV);
-				const float fu = cu - static_cast<float>(u0), fv = cv - static_cast<float>(v0);
-				const std::uint8_t *a = pixels + static_cast<std::size_t>(v0) * step, *b = pixels + static_cast<std::size_t>(v1) * step;
-				row[x] = blend(a[u0], a[u1], b[u0], b[u1], fu, fv);
+			const Ints4 u0 = __builtin_convertvector(u, Ints4), v0 = __builtin_convertvector(v, Ints4);
+			const Floats4 fu = u - __builtin_convertvector(u0, Floats4), fv = v - __builtin_convertvector(v0, Floats4);
+			const Ints4 offset = v0 * step32 + u0;
+			/* Each pixel pair read as one 16-bit word (little-endian: the left pixel in its low byte), split in the lanes. */
+			Ints4 above, below;
+			for (int k = 0; k < 4; ++k) {
+				std::uint16_t a, b;
+				std::memcpy(&a, pixels + offset[k], sizeof a);
+				std::memcpy(&b, pixels + offset[k] + step, sizeof b);
+				above[k] = a, below[k] = b;
 			}
+			const auto left = [](Ints4 pair) { return __builtin_convertvector(pair & 0xff, Floats4); };
+			const auto right = [](Ints4 pair) { return __builtin_convertvector(pair >> 8, Floats4); };
+			const Ints4 value = __builtin_convertvector(bilinear(left(above), right(above), left(below), right(below), fu, fv), Ints4);
+			for (int k = 0; k < 4; ++k)
+				row[x + k] = static_cast<std::uint8_t>(value[k]);
+		}
+		for (; x < out.cols; ++x) {
+			const float fx = static_cast<float>(x), inverse = 1.0f / (w0 + dw * fx);
+			row[x] = clamped((nu0 + du * fx) * inverse, (nv0 + dv * fx) * inverse);
 		}
 	}
 }
