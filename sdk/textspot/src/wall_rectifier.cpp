@@ -318,6 +318,7 @@ namespace {
 /* Four lanes in one vector register (GCC and Clang vectors: SSE2 on x86-64, NEON on aarch64). */
 typedef float Floats4 __attribute__((vector_size(16)));
 typedef std::int32_t Ints4 __attribute__((vector_size(16)));
+typedef std::uint8_t Bytes4 __attribute__((vector_size(4)));
 static_assert(std::endian::native == std::endian::little, "sample() reads two pixels as one little-endian word");
 
 /* The four pixels around a position, top-left and top-right above bottom-left and bottom-right, at fractions fu, fv, rounded. */
@@ -376,18 +377,19 @@ void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat 
 			const Floats4 fu = u - __builtin_convertvector(u0, Floats4), fv = v - __builtin_convertvector(v0, Floats4);
 			const Ints4 offset = v0 * step32 + u0;
 			/* Each pixel pair read as one 16-bit word (little-endian: the left pixel in its low byte), split in the lanes. */
-			Ints4 above, below;
-			for (int k = 0; k < 4; ++k) {
-				std::uint16_t a, b;
-				std::memcpy(&a, pixels + offset[k], sizeof a);
-				std::memcpy(&b, pixels + offset[k] + step, sizeof b);
-				above[k] = a, below[k] = b;
-			}
-			const auto left = [](Ints4 pair) { return __builtin_convertvector(pair & 0xff, Floats4); };
-			const auto right = [](Ints4 pair) { return __builtin_convertvector(pair >> 8, Floats4); };
+			const auto twoAt = [pixels](std::int32_t place) {
+				std::uint16_t two;
+				std::memcpy(&two, pixels + place, sizeof two);
+				return static_cast<std::int32_t>(two);
+			};
+			/* Built from the scalars at once, not lane by lane through memory (which stalls on the store forwarding). */
+			const Ints4 above = {twoAt(offset[0]), twoAt(offset[1]), twoAt(offset[2]), twoAt(offset[3])};
+			const Ints4 below = {twoAt(offset[0] + step32), twoAt(offset[1] + step32), twoAt(offset[2] + step32), twoAt(offset[3] + step32)};
+			const auto left = [](Ints4 pairs) { return __builtin_convertvector(pairs & 0xff, Floats4); };
+			const auto right = [](Ints4 pairs) { return __builtin_convertvector(pairs >> 8, Floats4); };
 			const Ints4 value = __builtin_convertvector(bilinear(left(above), right(above), left(below), right(below), fu, fv), Ints4);
-			for (int k = 0; k < 4; ++k)
-				row[x + k] = static_cast<std::uint8_t>(value[k]);
+			const Bytes4 bytes = __builtin_convertvector(value, Bytes4);
+			std::memcpy(row + x, &bytes, sizeof bytes);
 		}
 		for (; x < out.cols; ++x) {
 			const float fx = static_cast<float>(x), inverse = 1.0f / (w0 + dw * fx);
