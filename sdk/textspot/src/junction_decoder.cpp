@@ -323,8 +323,19 @@ float JunctionDecoder::placementScore(int word, int from, int to, const float *m
 		float cell[kCellFeatures];
 		letterCell(x0, x1, cell);
 		const float *m = model + static_cast<std::size_t>(letter * kCellFeatures);
-		float norm = 0.0f, product = 0.0f;
-		for (int i = 0; i < kCellFeatures; ++i) {
+		/* In four lanes: one running sum each would chain all 54 multiply-adds one after another. */
+		typedef float Lanes __attribute__((vector_size(16)));
+		Lanes norms{}, products4{};
+		int i = 0;
+		for (; i + 4 <= kCellFeatures; i += 4) {
+			Lanes c, w;
+			std::memcpy(&c, cell + i, sizeof c);
+			std::memcpy(&w, m + i, sizeof w);
+			norms += c * c;
+			products4 += c * w;
+		}
+		float norm = (norms[0] + norms[1]) + (norms[2] + norms[3]), product = (products4[0] + products4[1]) + (products4[2] + products4[3]);
+		for (; i < kCellFeatures; ++i) {
 			norm += cell[i] * cell[i];
 			product += cell[i] * m[i];
 		}
