@@ -3,8 +3,10 @@
 # seeds 7, 8, ...: the 25 lexicon signs in other buildings' fonts, sizes and plates),
 # for runs that read more than the main job's one-walk models do. On five walks, eight
 # walks' models read 0.725 of all words and 0.911 of the legible ones against 0.650 and
-# 0.868 from one, at 0.5 ms more a frame (docs/BENCHMARKS.md; sixteen walks': 0.751 and
-# 0.929, at 2.1 ms more). Rendered walks are reused; each new one takes half a minute.
+# 0.868 from one, at 0.6 ms more a frame: the trainer keeps the 128 models a word that
+# stand in best for all it learned (docs/BENCHMARKS.md; sixteen walks', condensed alike,
+# read a little more at lower precision). Rendered walks are reused; each new one takes
+# half a minute.
 #
 #   toolchains/train-models.sh [--walks N] [--out FILE]
 #     --walks N   training walks, 1-16 (default 8)
@@ -14,7 +16,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
 walks=8 out=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
