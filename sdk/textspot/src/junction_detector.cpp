@@ -26,10 +26,48 @@ bool hasArc9(std::uint32_t mask)
 	return (run8 & (m >> 8)) != 0;
 }
 
+/* The scalar FAST-9 test of the pixel at p (circle: the 16 offsets around it). */
+bool scalarCorner(const std::uint8_t *p, const std::array<int, 16> &circle, int t)
+{
+	const int hi = *p + t, lo = *p - t;
+	/* An arc of 9 covers at least two of the four compass pixels. */
+	const int n = p[circle[0]], e = p[circle[4]], s = p[circle[8]], w = p[circle[12]];
+	const int brighter = (n > hi) + (e > hi) + (s > hi) + (w > hi);
+	const int darker = (n < lo) + (e < lo) + (s < lo) + (w < lo);
+	if (brighter < 2 && darker < 2)
+		return false;
+	std::uint32_t bright = 0, dark = 0;
+	for (std::size_t i = 0; i < 16; ++i) {
+		const int v = p[circle[i]];
+		bright |= static_cast<std::uint32_t>(v > hi) << i;
+		dark |= static_cast<std::uint32_t>(v < lo) << i;
+	}
+	return hasArc9(bright) || hasArc9(dark);
+}
+
 #if defined(__GNUC__)
 using Pixels16 = simd::Bytes16;
 using simd::load16;
 using simd::splat;
+
+/* Lanes of 0x00 or 0xff as sixteen bits, lane i as bit i. */
+std::uint32_t laneBits(const Pixels16 &lanes)
+{
+	std::uint64_t half[2];
+	std::memcpy(half, &lanes, sizeof half);
+	if ((half[0] | half[1]) == 0)
+		return 0;
+#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+	/* Each lane's top bit gathered into one byte a half. */
+	auto gather = [](std::uint64_t v) { return static_cast<std::uint32_t>(((v & 0x8080808080808080ull) * 0x0002040810204081ull) >> 56); };
+	return gather(half[0]) | gather(half[1]) << 8;
+#else
+	std::uint32_t bits = 0;
+	for (int i = 0; i < 16; ++i)
+		bits |= static_cast<std::uint32_t>(lanes[i] != 0) << i;
+	return bits;
+#endif
+}
 
 /*
  * The compass test of FAST for pixels x .. x + 15 of a row: bit i set when two or more
@@ -53,20 +91,35 @@ std::uint32_t compassCandidates(const std::uint8_t *p, const std::array<int, 16>
 	/* Two or more of four: the lane is 0xfe, 0xfd or 0xfc, i.e. in 0xfc..0xfe. */
 	const Pixels16 low = splat(0xfc), high = splat(0xfe);
 	const Pixels16 any = static_cast<Pixels16>((brighter >= low) & (brighter <= high)) | static_cast<Pixels16>((darker >= low) & (darker <= high));
-	std::uint64_t half[2];
-	std::memcpy(half, &any, sizeof half);
-	if ((half[0] | half[1]) == 0)
-		return 0;
-#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-	/* Lanes are 0x00 or 0xff: their top bits gathered into one byte each (lane i -> bit i). */
-	auto gather = [](std::uint64_t v) { return static_cast<std::uint32_t>(((v & 0x8080808080808080ull) * 0x0002040810204081ull) >> 56); };
-	return gather(half[0]) | gather(half[1]) << 8;
-#else
-	std::uint32_t bits = 0;
-	for (int i = 0; i < 16; ++i)
-		bits |= static_cast<std::uint32_t>(any[i] != 0) << i;
-	return bits;
-#endif
+	return laneBits(any);
+}
+
+/*
+ * FAST-9 itself for pixels x .. x + 15 of a row: bit i set when nine contiguous pixels
+ * of pixel x + i's circle are all brighter than it by more than t, or all darker.
+ * Each lane keeps the length of its current run along the circle walked once and
+ * eight steps on (a run may wrap), and the longest: 48 comparisons for sixteen pixels,
+ * where the scalar test reads the circle once for each pixel.
+ */
+std::uint32_t fastCorners16(const std::uint8_t *p, const std::array<int, 16> &circle, int t)
+{
+	const Pixels16 centre = load16(p), threshold = splat(static_cast<std::uint8_t>(t));
+	Pixels16 hi = centre + threshold;
+	hi |= static_cast<Pixels16>(hi < centre);
+	Pixels16 lo = centre - threshold;
+	lo &= ~static_cast<Pixels16>(lo > centre);
+	Pixels16 brightRun{}, darkRun{}, brightLongest{}, darkLongest{};
+	for (int k = 0; k < 16 + 8; ++k) {
+		const Pixels16 v = load16(p + circle[static_cast<std::size_t>(k & 15)]);
+		const Pixels16 bright = static_cast<Pixels16>(v > hi), dark = static_cast<Pixels16>(v < lo);
+		/* A lane's run grows by one (minus 0xff) where its pixel is in, and restarts where not. */
+		brightRun = (brightRun - bright) & bright;
+		darkRun = (darkRun - dark) & dark;
+		brightLongest = brightLongest > brightRun ? brightLongest : brightRun;
+		darkLongest = darkLongest > darkRun ? darkLongest : darkRun;
+	}
+	const Pixels16 nine = splat(9);
+	return laneBits(static_cast<Pixels16>(brightLongest >= nine) | static_cast<Pixels16>(darkLongest >= nine));
 }
 #endif
 
@@ -88,35 +141,26 @@ int JunctionDetector::fastCorners(const GrayView &image, int margin)
 	const int capacity = static_cast<int>(keypoints_.size());
 	int count = 0;
 	margin = std::max(margin, 3);
-	/* The vector compass test needs t within a byte; larger thresholds take the scalar path. */
+	/* The vector tests need t within a byte; larger thresholds take the scalar path. */
 	const bool vector = config_.vector_fast && t >= 0 && t <= 255;
 	const int end = image.width - margin;
 	for (int y = margin; y < image.height - margin; ++y) {
 		const std::uint8_t *row = image.data + y * image.stride;
-		/* Blocks of sixteen pixels; in each, only those the compass test keeps (all of a partial block at the row's end). */
+		/* Blocks of sixteen pixels: the compass test, then FAST-9, in vector lanes (a partial block at the row's end, pixel by pixel). */
 		for (int block = margin; block < end; block += 16) {
 			std::uint32_t candidates = block + 16 <= end ? 0xffffu : (1u << (end - block)) - 1u;
+			bool tested = false; /* candidates are corners already (the vector path) */
 #if defined(__GNUC__)
-			if (vector && block + 16 <= end)
+			if (vector && block + 16 <= end) {
 				candidates = compassCandidates(row + block, circle_, t);
+				if (candidates != 0)
+					candidates &= fastCorners16(row + block, circle_, t);
+				tested = true;
+			}
 #endif
 			for (; candidates != 0; candidates &= candidates - 1) {
 				const int x = block + std::countr_zero(candidates);
-				const std::uint8_t *p = row + x;
-				const int hi = *p + t, lo = *p - t;
-				/* An arc of 9 covers at least two of the four compass pixels. */
-				const int n = p[circle_[0]], e = p[circle_[4]], s = p[circle_[8]], w = p[circle_[12]];
-				const int brighter = (n > hi) + (e > hi) + (s > hi) + (w > hi);
-				const int darker = (n < lo) + (e < lo) + (s < lo) + (w < lo);
-				if (brighter < 2 && darker < 2)
-					continue;
-				std::uint32_t bright = 0, dark = 0;
-				for (int i = 0; i < 16; ++i) {
-					const int v = p[circle_[static_cast<std::size_t>(i)]];
-					bright |= static_cast<std::uint32_t>(v > hi) << i;
-					dark |= static_cast<std::uint32_t>(v < lo) << i;
-				}
-				if (!hasArc9(bright) && !hasArc9(dark))
+				if (!tested && !scalarCorner(row + x, circle_, t))
 					continue;
 				if (count == capacity) {
 					++stats_.dropped_keypoints;
