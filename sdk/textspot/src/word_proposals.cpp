@@ -198,9 +198,9 @@ void WordProposer::propose(std::span<const Junction> junctions, int width, int h
 								reach = rise[reach];
 							if (reach > maxX)
 								break;
-							/* To the last window short of it (the loop steps once more); no division: a window's worth at a time. */
-							while (x0 + stride + wc < reach)
-								x0 += stride;
+							/* To the last window short of it (the loop steps once more): the strides that leave x0 + stride + wc short of reach. */
+							if (const int gap = reach - stride - wc - x0; gap > 0)
+								x0 += (gap + stride - 1) / stride * stride;
 							continue;
 						}
 						++stats_.passed_count;
