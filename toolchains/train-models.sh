@@ -3,7 +3,7 @@
 # seeds 7, 8, ...: the 25 lexicon signs in other buildings' fonts, sizes and plates),
 # for runs that read more than the main job's one-walk models do. On five walks, eight
 # walks' models read 0.725 of all words and 0.911 of the legible ones against 0.650 and
-# 0.868 from one, at 0.6 ms more a frame: the trainer keeps the 128 models a word that
+# 0.868 from one, at 0.8 ms more a frame: the trainer keeps the 128 models a word that
 # stand in best for all it learned (docs/BENCHMARKS.md; sixteen walks', condensed alike,
 # read a little more at lower precision). Rendered walks are reused; each new one takes
 # half a minute.
