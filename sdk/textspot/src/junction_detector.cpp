@@ -69,6 +69,16 @@ std::uint32_t laneBits(const Pixels16 &lanes)
 #endif
 }
 
+/* For pixels p .. p + 15: a sample brighter than hi, or darker than lo, is so by more than t (the bounds saturated at 255 and 0, where none can be). */
+void fastBounds(const std::uint8_t *p, int t, Pixels16 &hi, Pixels16 &lo)
+{
+	const Pixels16 centre = load16(p), threshold = splat(static_cast<std::uint8_t>(t));
+	hi = centre + threshold;
+	hi |= static_cast<Pixels16>(hi < centre); /* wrapped past 255: nothing is brighter */
+	lo = centre - threshold;
+	lo &= ~static_cast<Pixels16>(lo > centre); /* wrapped below 0: nothing is darker */
+}
+
 /*
  * The compass test of FAST for pixels x .. x + 15 of a row: bit i set when two or more
  * of the four compass pixels of pixel x + i are brighter than it by more than t, or two
@@ -76,11 +86,8 @@ std::uint32_t laneBits(const Pixels16 &lanes)
  */
 std::uint32_t compassCandidates(const std::uint8_t *p, const std::array<int, 16> &circle, int t)
 {
-	const Pixels16 centre = load16(p), threshold = splat(static_cast<std::uint8_t>(t));
-	Pixels16 hi = centre + threshold;
-	hi |= static_cast<Pixels16>(hi < centre); /* saturated at 255: nothing is brighter */
-	Pixels16 lo = centre - threshold;
-	lo &= ~static_cast<Pixels16>(lo > centre); /* saturated at 0: nothing is darker */
+	Pixels16 hi, lo;
+	fastBounds(p, t, hi, lo);
 	/* Comparisons give 0 or 0xff per lane; their sum counts down from 0 by one per pixel (mod 256). */
 	Pixels16 brighter = Pixels16{}, darker = Pixels16{};
 	for (const int k : {0, 4, 8, 12}) {
@@ -103,11 +110,8 @@ std::uint32_t compassCandidates(const std::uint8_t *p, const std::array<int, 16>
  */
 std::uint32_t fastCorners16(const std::uint8_t *p, const std::array<int, 16> &circle, int t)
 {
-	const Pixels16 centre = load16(p), threshold = splat(static_cast<std::uint8_t>(t));
-	Pixels16 hi = centre + threshold;
-	hi |= static_cast<Pixels16>(hi < centre);
-	Pixels16 lo = centre - threshold;
-	lo &= ~static_cast<Pixels16>(lo > centre);
+	Pixels16 hi, lo;
+	fastBounds(p, t, hi, lo);
 	Pixels16 brightRun{}, darkRun{}, brightLongest{}, darkLongest{};
 	for (int k = 0; k < 16 + 8; ++k) {
 		const Pixels16 v = load16(p + circle[static_cast<std::size_t>(k & 15)]);

@@ -48,9 +48,10 @@ public:
 	 * Keeps `keep` models, the first `pinned` of them and those that best stand in for
 	 * all the others, and packs them; returns how many went. "Best" is the greedy
 	 * facility-location choice: each next model kept is the one that most raises the
-	 * sum, over every model before, of its dot product with the nearest model kept. A
-	 * word's views from several walks repeat one another (the same plate, a frame
-	 * apart), so half of them are kept at no loss in reading, and best() costs half.
+	 * sum, over all the models the bank held, of each one's dot product with its
+	 * nearest kept model. A word's views from several walks repeat one another (the
+	 * same plate, a frame apart): eight walks' 5598 models condensed to 3092 read as
+	 * many words, and best() costs about half.
 	 * Kept models keep their order. Allocates (an n x n table of dot products) and
 	 * takes n x n x dims() + keep x n x n operations: a learning and start-up path.
 	 */
