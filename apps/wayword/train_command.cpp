@@ -324,9 +324,13 @@ int trainCommand(const std::vector<std::string> &args)
 		return exitCode;
 	const Expected<double> every = line->number("every", 2), limit = line->number("frames", 1e12), perWord = line->number("per-word", 48),
 			       minReadings = line->number("min-readings", 3), maxModels = line->number("max-models", 128);
-	if (line->positional().empty() || !line->value("out") || !every || !limit || !perWord || !minReadings || !maxModels || *every < 1 || *limit < 1 ||
-	    *perWord < 1 || *minReadings < 1 || *maxModels < 0 || *maxModels > 65536) {
+	if (line->positional().empty() || !line->value("out") || !every || !limit || !perWord || !minReadings || *every < 1 || *limit < 1 ||
+	    *perWord < 1 || *minReadings < 1) {
 		std::fprintf(stderr, "wayword train: expected SESSION_DIR... --out MODELS and positive numbers (see --help)\n");
+		return 2;
+	}
+	if (!maxModels || *maxModels < 0 || *maxModels > 65536 || *maxModels != static_cast<double>(static_cast<int>(*maxModels))) {
+		std::fprintf(stderr, "wayword train: --max-models takes a whole number from 0 (keep all) to 65536\n");
 		return 2;
 	}
 	/* --squeeze and --squeeze-letters, checked before any session is read. */

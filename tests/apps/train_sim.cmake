@@ -1,6 +1,8 @@
 # wayword train on eight seconds of a simulated walk: windows over true words become
 # models, and crops of words of four letters or more are learned squeezed as well
-# (grazing views); with --squeeze none there are none of those, and fewer models.
+# (grazing views); with --squeeze none there are none of those, and fewer models. With
+# --max-models 2 each word keeps two learned models (and two counter-examples), the
+# others counted.
 # Named wayword.sim.*: like the other simulator tests, too slow under TSan, which skips them.
 file(REMOVE_RECURSE ${WORK})
 execute_process(COMMAND ${WAYWORD} sim --out ${WORK}/walk --seed 2 --duration 8 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -22,4 +24,32 @@ endforeach()
 if(squeezed_squeezed EQUAL 0 OR NOT plain_squeezed EQUAL 0 OR NOT squeezed_models GREATER plain_models)
   message(FATAL_ERROR "squeezed crops: ${squeezed_squeezed} of ${squeezed_models} models by default, ${plain_squeezed} of ${plain_models} with --squeeze none")
 endif()
-message(STATUS "train: ${squeezed_models} models (${squeezed_squeezed} squeezed), ${plain_models} with --squeeze none")
+execute_process(COMMAND ${WAYWORD} train ${WORK}/walk --out ${WORK}/condensed.txt --every 1 --max-models 2 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "; ([0-9]+) not kept: the others of their word stand in for them")
+  message(FATAL_ERROR "wayword train --max-models 2 failed (${rc}): ${out} ${err}")
+endif()
+set(not_kept ${CMAKE_MATCH_1})
+file(STRINGS ${WORK}/condensed.txt lines REGEX "^[!A-Z]")
+set(words)
+foreach(line IN LISTS lines)
+  string(REGEX MATCH "^[^ ]+" word "${line}")
+  list(APPEND words ${word})
+endforeach()
+list(LENGTH words kept)
+list(REMOVE_DUPLICATES words)
+foreach(word IN LISTS words)
+  set(count 0)
+  foreach(line IN LISTS lines)
+    if(line MATCHES "^${word} ")
+      math(EXPR count "${count} + 1")
+    endif()
+  endforeach()
+  if(count GREATER 2)
+    message(FATAL_ERROR "--max-models 2: ${word} has ${count} lines in ${WORK}/condensed.txt")
+  endif()
+endforeach()
+math(EXPR all "${kept} + ${not_kept}")
+if(not_kept EQUAL 0 OR all LESS squeezed_models)
+  message(FATAL_ERROR "--max-models 2: ${kept} kept and ${not_kept} not kept of ${squeezed_models} learned")
+endif()
+message(STATUS "train: ${squeezed_models} models (${squeezed_squeezed} squeezed), ${plain_models} with --squeeze none; ${kept} kept with --max-models 2")
