@@ -226,15 +226,18 @@ TEST(JunctionEncoder, PackedInkGivesTheSameCodes)
 	}();
 	const cv::Mat &blobs = images.blobs;
 	JunctionParams decoderLike = {16, 3, 5, 128, 4, true};
-	JunctionParams tight = decoderLike, loose = decoderLike, beyond = decoderLike, eight = decoderLike, plainDefault;
+	JunctionParams tight = decoderLike, loose = decoderLike, beyond = decoderLike, eight = decoderLike, longRuns = decoderLike, wholeRing = decoderLike, plainDefault;
 	tight.threshold = 1;
 	loose.threshold = 255;
 	beyond.threshold = 300;
 	eight.directions = 8;
 	eight.max_segment_directions = 2;
 	eight.reject_straight = false;
+	/* Areas by runs of eight (a power of two: one window) and by runs longer than the ring (all of it). */
+	longRuns.max_segment_directions = 7;
+	wholeRing.max_segment_directions = 20;
 	long compared = 0, junctions = 0;
-	for (JunctionParams params : {decoderLike, plainDefault, tight, loose, beyond, eight}) {
+	for (JunctionParams params : {decoderLike, plainDefault, tight, loose, beyond, eight, longRuns, wholeRing}) {
 		JunctionParams plain = params;
 		plain.lookup_tables = false;
 		for (const bool tables : {true, false}) {

@@ -277,14 +277,24 @@ bool JunctionEncoder::encodeInk(const InkBits &ink, JunctionCode *out, std::size
 				fullAny |= all;
 				fullEvery &= all;
 			}
-			/* outerRejects() for 64 rings at once: empty, full, or a run of more than max_segment_directions 1s. */
+			/*
+			 * outerRejects() for 64 rings at once: empty, full, or a run of more than
+			 * max_segment_directions 1s. The runs of `length` directions from each d,
+			 * around the ring (a longer window wraps onto itself: the AND of all), by
+			 * doubling over the ring written twice, then two windows of the largest
+			 * power of two that overlap to cover `length`.
+			 */
+			const int length = std::min(std::max(params_.max_segment_directions, 0) + 1, n);
+			std::array<std::uint64_t, 64> window{};
+			std::copy_n(outer.begin(), n, window.begin());
+			std::copy_n(outer.begin(), n, window.begin() + n);
+			int covered = 1; /* window[d]: the AND of directions d .. d + covered - 1 */
+			for (; 2 * covered <= length; covered *= 2)
+				for (int d = 0; d + 2 * covered <= 2 * n; ++d)
+					window[static_cast<std::size_t>(d)] &= window[static_cast<std::size_t>(d + covered)];
 			std::uint64_t area = 0;
-			for (int d = 0; d < n; ++d) {
-				std::uint64_t run = outer[static_cast<std::size_t>(d)];
-				for (int k = 1; k <= params_.max_segment_directions && run != 0; ++k)
-					run &= outer[static_cast<std::size_t>((d + k) % n)];
-				area |= run;
-			}
+			for (int d = 0; d < n; ++d)
+				area |= window[static_cast<std::size_t>(d)] & window[static_cast<std::size_t>(d + length - covered)];
 			/* And no final pattern that classify() refuses outright (none, or all directions). */
 			for (std::uint64_t survivors = nuclei & any & ~every & ~area & fullAny & ~fullEvery; survivors != 0; survivors &= survivors - 1) {
 				const int i = std::countr_zero(survivors);
