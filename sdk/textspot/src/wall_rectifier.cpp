@@ -337,10 +337,10 @@ void WallRectifier::sample(const cv::Mat &gray, const cv::Matx33d &map, cv::Mat 
 	 * Bilinear sampling through the homography, edges replicated; cv::warpPerspective
 	 * allocates per call. Every position is projected exactly, four output pixels at a
 	 * time: one vector division gives four, and the four blends run in vector lanes;
-	 * only the sixteen pixel reads are one by one. Where a lane's position lies within
-	 * one pixel of the image's edge (or past it), the four are read clamped one by one.
-	 * The projection is single precision from each row's start in double: a position
-	 * is off by about 1e-4 px at the image's far side.
+	 * only the eight reads of pixel pairs are one by one. Where a lane's position lies
+	 * within one pixel of the image's right or bottom edge (or outside it), the four are
+	 * read clamped one by one. The projection is single precision from each row's start
+	 * in double: a position is off by the order of 1e-4 px at the image's far side.
 	 */
 	const float lastX = static_cast<float>(gray.cols - 1), lastY = static_cast<float>(gray.rows - 1);
 	const int lastU = gray.cols - 1, lastV = gray.rows - 1;
