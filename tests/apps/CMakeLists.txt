@@ -190,9 +190,9 @@ add_test(NAME wayword.train.bad_squeeze COMMAND wayword train ${tiny} --out ${CM
 set_tests_properties(wayword.train.bad_squeeze PROPERTIES PASS_REGULAR_EXPRESSION "--squeeze: '1.5' is not a share of the width between 0 and 1" LABELS "apps")
 add_test(NAME wayword.train.bad_squeeze_letters COMMAND wayword train ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_bad.txt --squeeze-letters 2.5)
 set_tests_properties(wayword.train.bad_squeeze_letters PROPERTIES PASS_REGULAR_EXPRESSION "--squeeze-letters takes a whole number of letters" LABELS "apps")
-# Several sessions are learned from in turn (here the tiny replay twice: twice the frames).
 add_test(NAME wayword.train.bad_max_models COMMAND wayword train ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_bad.txt --max-models -3)
 set_tests_properties(wayword.train.bad_max_models PROPERTIES PASS_REGULAR_EXPRESSION "--max-models takes a whole number from 0 \\(keep all\\) to 65536" LABELS "apps")
+# Several sessions are learned from in turn (here the tiny replay twice: twice the frames).
 add_test(NAME wayword.train.two_sessions COMMAND wayword train ${tiny} ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_twice.txt --every 1)
 set_tests_properties(wayword.train.two_sessions PROPERTIES PASS_REGULAR_EXPRESSION "train: 20 frames, [0-9]+ models learned" LABELS "apps")
 # Labels from a run's map instead of words.txt (tests/data/tiny_run: FOUR read in the first
