@@ -752,6 +752,17 @@ TEST(JunctionDecoder, CondensingKeepsTheRenderedModelsAndTheLearnedThatStandInFo
 	std::remove(path.c_str());
 }
 
+TEST(JunctionDecoder, HoldsABoundedNumberOfModelsAWordWhileAFileLoads)
+{
+	/* Four times the cap, no more than 2048 past it, and only the cap from 2048 on: condensing's n x n table stays small. */
+	EXPECT_EQ(JunctionDecoder::heldAtLoad(3), 12u);
+	EXPECT_EQ(JunctionDecoder::heldAtLoad(256), 1024u);
+	EXPECT_EQ(JunctionDecoder::heldAtLoad(1000), 3048u);
+	EXPECT_EQ(JunctionDecoder::heldAtLoad(2048), 2048u);
+	EXPECT_EQ(JunctionDecoder::heldAtLoad(65536), 65536u);
+	EXPECT_EQ(JunctionDecoder::heldAtLoad(0), 0u);
+}
+
 TEST(JunctionDecoder, CountsTheModelsAFileHoldsPastTheCap)
 {
 	JunctionDecoder decoder(kLexicon);

@@ -579,7 +579,7 @@ Status JunctionDecoder::loadModels(const std::string &path)
 			return makeError(StatusCode::kParseError, path, ":", number, ": a counter-example of '", text, "', which is not a lexicon word");
 		normalise(d);
 		ModelBank &into = counter ? counterExamples_[word] : models_[word];
-		if (into.size() < kHeldAtLoad * static_cast<std::size_t>(config_.max_models_per_word))
+		if (into.size() < heldAtLoad(config_.max_models_per_word))
 			into.add(d);
 		else
 			++modelsDroppedAtLoad_;
@@ -592,6 +592,12 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		updateMean(static_cast<int>(w));
 	}
 	return Status::ok();
+}
+
+std::size_t JunctionDecoder::heldAtLoad(int cap)
+{
+	const std::size_t c = static_cast<std::size_t>(std::max(0, cap));
+	return c >= 2048 ? c : std::min(4 * c, c + 2048);
 }
 
 std::size_t JunctionDecoder::condenseModels(int learned)

@@ -235,8 +235,8 @@ public:
 	 * models (or counter-examples) then number more than config.max_models_per_word
 	 * keeps those that stand in best for all (ModelBank::condense, the rendered ones
 	 * always among them); the others are counted (modelsDroppedAtLoad). Past four
-	 * times the cap a word's lines are not held at all, so that a huge file cannot
-	 * stall the start: those are counted too.
+	 * times the cap (heldAtLoad) a word's lines are not held at all, so that a huge
+	 * file can neither stall the start nor exhaust memory: those are counted too.
 	 */
 	Status saveModels(const std::string &path, bool learnedOnly = false) const;
 	Status loadModels(const std::string &path);
@@ -266,6 +266,13 @@ public:
 	bool continuesAfter(int word) const { return continuesRight_[static_cast<std::size_t>(word)]; }
 	int modelCount(int word) const { return static_cast<int>(models_[static_cast<std::size_t>(word)].size()); }
 	int counterExampleCount(int word) const { return static_cast<int>(counterExamples_[static_cast<std::size_t>(word)].size()); }
+	/*
+	 * A word's models held while a file loads, before condensing: four times
+	 * max_models_per_word, but no more than 2048 past it, and none past a cap of 2048
+	 * or more. Condensing keeps an n x n table of floats: 4 MB at the default cap of
+	 * 256, 67 MB at most (a cap just under 2048).
+	 */
+	static std::size_t heldAtLoad(int cap);
 	/* Models (and counter-examples) of the files loaded that were not kept: their word had more than max_models_per_word (loadModels). */
 	std::uint64_t modelsDroppedAtLoad() const { return modelsDroppedAtLoad_; }
 	/* Searched readings refused because a counter-example of the word fit as well (config.counter_examples). */
@@ -343,7 +350,6 @@ private:
 	static constexpr int kMaxCropHeight = 1080; /* taller crops are refused */
 	static constexpr int kMaxCropWidth = 4096;  /* and wider ones */
 	static constexpr int kMinPlacement = 8;     /* columns: the narrowest placement of a searched word */
-	static constexpr std::size_t kHeldAtLoad = 4; /* times max_models_per_word: a word's models held while a file loads, before condensing */
 	void learnRendered(int word);
 
 	std::vector<std::string> lexicon_;
