@@ -234,9 +234,10 @@ public:
 	 * word, a non-finite value is an error naming the file and line. A word whose
 	 * models (or counter-examples) then number more than config.max_models_per_word
 	 * keeps those that stand in best for all (ModelBank::condense, the rendered ones
-	 * always among them); the others are counted (modelsDroppedAtLoad). Past four
-	 * times the cap (heldAtLoad) a word's lines are not held at all, so that a huge
-	 * file can neither stall the start nor exhaust memory: those are counted too.
+	 * always among them); the others are counted (modelsDroppedAtLoad). Past
+	 * heldAtLoad(cap) models (four times the cap, bounded) a word's lines are not held
+	 * at all, so that a huge file can neither stall the start nor exhaust memory:
+	 * those are counted too.
 	 */
 	Status saveModels(const std::string &path, bool learnedOnly = false) const;
 	Status loadModels(const std::string &path);
