@@ -586,11 +586,8 @@ Status JunctionDecoder::loadModels(const std::string &path)
 	}
 	/* Over the cap, a word keeps the models that stand in best for all it was given, not the file's first ones. */
 	const std::size_t cap = static_cast<std::size_t>(std::max(0, config_.max_models_per_word));
-	for (std::size_t w = 0; w < words_.size(); ++w) {
-		modelsDroppedAtLoad_ += models_[w].condense(cap, renderedModels_[w]);
-		modelsDroppedAtLoad_ += counterExamples_[w].condense(cap);
-		updateMean(static_cast<int>(w));
-	}
+	for (std::size_t w = 0; w < words_.size(); ++w)
+		modelsDroppedAtLoad_ += condenseWord(w, cap, cap);
 	return Status::ok();
 }
 
@@ -604,11 +601,15 @@ std::size_t JunctionDecoder::condenseModels(int learned)
 {
 	const std::size_t keep = static_cast<std::size_t>(std::max(0, learned));
 	std::size_t dropped = 0;
-	for (std::size_t w = 0; w < words_.size(); ++w) {
-		dropped += models_[w].condense(renderedModels_[w] + keep, renderedModels_[w]);
-		dropped += counterExamples_[w].condense(keep);
-		updateMean(static_cast<int>(w));
-	}
+	for (std::size_t w = 0; w < words_.size(); ++w)
+		dropped += condenseWord(w, renderedModels_[w] + keep, keep);
+	return dropped;
+}
+
+std::size_t JunctionDecoder::condenseWord(std::size_t word, std::size_t models, std::size_t counterExamples)
+{
+	const std::size_t dropped = models_[word].condense(models, renderedModels_[word]) + counterExamples_[word].condense(counterExamples);
+	updateMean(static_cast<int>(word));
 	return dropped;
 }
 

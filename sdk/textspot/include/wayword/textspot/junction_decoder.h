@@ -316,6 +316,8 @@ private:
 	int inkColumnsIn(int from, int to) const;
 	/* The unit mean of a word's models, which places it in a search. */
 	void updateMean(int word);
+	/* Condenses the word's bank to `models` (its rendered ones kept) and its counter-examples to `counterExamples`, then its mean; returns how many went. */
+	std::size_t condenseWord(std::size_t word, std::size_t models, std::size_t counterExamples);
 	/* Where along the prepared crop the word fits its mean model best: [from, to). */
 	bool placeWord(int word, int &from, int &to, float *fit = nullptr);
 	/* Whether the search may place `word` over [x, x + span): ink, boundaries, crop edges. */
