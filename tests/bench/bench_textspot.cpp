@@ -5,7 +5,9 @@
 // It prints a Table I of our own (time and counts per stage) and the recall at 50 %
 // overlap for lexicon words at least 24 px tall. `--why 1` (with --rectify 1) adds
 // where each true word was lost (seen at half its width or more, and at less), and lists the false
-// detections; with BENCH_WHY_DIR=DIR set it also writes the crops of both there.
+// detections; with BENCH_WHY_DIR=DIR set it also writes the crops of both there. `--deblur K`
+// (with --rectify 1) first deconvolves each frame for the motion blur its VIO poses show over
+// an exposure of --exposure-ms (default 12): a measurement of what motion blur costs.
 
 #include <algorithm>
 #include <cmath>
@@ -54,12 +56,51 @@ float widthALetter(const Truth &t)
 	return (t.x1 - t.x0) / static_cast<float>(std::max<std::size_t>(1, t.text.size()));
 }
 
+/*
+ * The frame deconvolved (Wiener, constant k) with a motion blur of (dx, dy) px: a line
+ * through the origin, rasterised as the simulator rasterises its blur. Over the whole
+ * frame by DFT, a measurement of what undoing the blur buys (about 50 ms a frame), not
+ * the way the spotter would do it.
+ */
+cv::Mat deblurred(const cv::Mat &gray, double dx, double dy, double k)
+{
+	const double length = std::hypot(dx, dy);
+	if (length < 1.0 || k <= 0.0)
+		return gray;
+	constexpr int kPad = 32; /* mirrored, so the frame's sides do not ring */
+	cv::Mat padded;
+	cv::copyMakeBorder(gray, padded, kPad, kPad, kPad, kPad, cv::BORDER_REFLECT);
+	const int width = cv::getOptimalDFTSize(padded.cols), height = cv::getOptimalDFTSize(padded.rows);
+	cv::Mat image = cv::Mat::zeros(height, width, CV_32F), psf = cv::Mat::zeros(height, width, CV_32F);
+	padded.convertTo(image(cv::Rect(0, 0, padded.cols, padded.rows)), CV_32F);
+	const int steps = 4 * std::min(31, static_cast<int>(std::ceil(length)) | 1);
+	for (int i = 0; i <= steps; ++i) {
+		const double s = (static_cast<double>(i) / steps - 0.5) * length;
+		const int x = static_cast<int>(std::lround(s * dx / length)), y = static_cast<int>(std::lround(s * dy / length));
+		psf.at<float>((y + height) % height, (x + width) % width) += 1.0f;
+	}
+	psf /= cv::sum(psf)[0];
+	cv::Mat G, H;
+	cv::dft(image, G, cv::DFT_COMPLEX_OUTPUT);
+	cv::dft(psf, H, cv::DFT_COMPLEX_OUTPUT);
+	for (int y = 0; y < height; ++y)
+		for (int x = 0; x < width; ++x) {
+			const cv::Vec2f g = G.at<cv::Vec2f>(y, x), h = H.at<cv::Vec2f>(y, x);
+			const float d = h[0] * h[0] + h[1] * h[1] + static_cast<float>(k); /* G conj(H) / (|H|^2 + k) */
+			G.at<cv::Vec2f>(y, x) = cv::Vec2f((g[0] * h[0] + g[1] * h[1]) / d, (g[1] * h[0] - g[0] * h[1]) / d);
+		}
+	cv::Mat restored, out;
+	cv::idft(G, restored, cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
+	restored(cv::Rect(kPad, kPad, gray.cols, gray.rows)).convertTo(out, CV_8U);
+	return out;
+}
+
 } /* namespace */
 
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--min-letter-px PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--shortlist N] [--max-models N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--framed-height PX] [--write-crops DIR]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--min-letter-px PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--shortlist N] [--max-models N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--framed-height PX] [--write-crops DIR] [--deblur K] [--exposure-ms E]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -177,7 +218,13 @@ int main(int argc, char **argv)
 #endif
 		}
 	bool rectify = false, why = false;
+	double deblurK = 0.0, exposureMs = 12.0; /* --deblur K: the frame deconvolved for the motion the VIO shows over an exposure */
+	std::vector<double> streaks;
 	for (int i = 2; i + 1 < argc; i += 2) {
+		if (std::string(argv[i]) == "--deblur")
+			deblurK = std::atof(argv[i + 1]);
+		if (std::string(argv[i]) == "--exposure-ms")
+			exposureMs = std::atof(argv[i + 1]);
 		rectify = rectify || (std::string(argv[i]) == "--rectify" && std::string(argv[i + 1]) == "1");
 		why = why || (std::string(argv[i]) == "--why" && std::string(argv[i + 1]) == "1");
 	}
@@ -199,9 +246,13 @@ int main(int argc, char **argv)
 			std::fprintf(stderr, "bench_textspot: --rectify: %s\n", failed.c_str());
 			return 1;
 		}
+	if (deblurK > 0.0 && !rectify) {
+		std::fprintf(stderr, "bench_textspot: --deblur needs --rectify 1 (the session's VIO poses)\n");
+		return 2;
+	}
 #else
-	if (rectify) {
-		std::fprintf(stderr, "bench_textspot: --rectify needs the pipeline library in this build\n");
+	if (rectify || deblurK > 0.0) {
+		std::fprintf(stderr, "bench_textspot: --rectify and --deblur need the pipeline library in this build\n");
 		return 2;
 	}
 #endif
@@ -247,9 +298,18 @@ int main(int argc, char **argv)
 	std::vector<double> nRegionPixels, nRegions, nLetters, nRegionProposals, nPriorNormals;
 	int truths = 0, found = 0, processed = 0;
 	for (std::size_t f = 0; f < rgb.size() && processed < frames; f += static_cast<std::size_t>(every)) {
-		const cv::Mat gray = cv::imread(dir + "/" + rgb[f].second, cv::IMREAD_GRAYSCALE);
+		cv::Mat gray = cv::imread(dir + "/" + rgb[f].second, cv::IMREAD_GRAYSCALE);
 		if (gray.empty())
 			continue;
+#ifdef WAYWORD_BENCH_RECTIFY
+		if (deblurK > 0.0) {
+			double dx = 0.0, dy = 0.0;
+			if (walls.streakAt(f, 1e-3 * exposureMs, 3.0, dx, dy)) {
+				gray = deblurred(gray, dx, dy, deblurK);
+				streaks.push_back(std::hypot(dx, dy));
+			}
+		}
+#endif
 		++processed;
 		const GrayView view{gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
 		(void)view;
@@ -523,6 +583,9 @@ int main(int argc, char **argv)
 		}
 	}
 	std::printf("%d frames of %s (every %d)\n", processed, dir.c_str(), every);
+	if (!streaks.empty())
+		std::printf("deconvolved for motion blur (Wiener, k %.3g, an exposure of %.1f ms): %zu frames, streak median %.1f px\n", deblurK, exposureMs,
+			    streaks.size(), median(streaks));
 	std::printf("| stage | median time ms | median count |\n|---|---|---|\n");
 	std::printf("| FAST keypoints + junction encoding (4 levels) | %.2f | %.0f keypoints, %.0f junctions |\n",
 		    spotter.junctionTimer().summary().median_ms, median(nKeypoints), median(nJunctions));

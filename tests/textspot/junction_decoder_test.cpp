@@ -830,6 +830,8 @@ TEST(JunctionDecoder, ModelsRoundTripAndBadFilesNameTheLine)
 		ASSERT_FALSE(status) << c.text;
 		EXPECT_NE(status.message().find(c.expected), std::string::npos) << status.toString();
 		EXPECT_NE(status.message().find("bad_models.txt:2"), std::string::npos) << status.toString();
+		std::remove(bad.c_str());
 	}
 	EXPECT_EQ(loaded.loadModels("/nonexistent/models.txt").code(), wayword::StatusCode::kNotFound);
+	std::remove(path.c_str());
 }
