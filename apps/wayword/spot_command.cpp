@@ -39,6 +39,7 @@ const std::vector<OptionSpec> kSpotOptions = {
 	{"max-models", "N", "junction-decoder models (and counter-examples) kept a word, 1-65536 (default 256); a word with more in --models keeps those that stand in best for the rest, the others counted"},
 	{"no-rectify", nullptr, "replay mode: decode windows as they are, not rectified onto their wall (depth)"},
 	{"proposals", "SOURCE", "junctions (default: junction windows, Algorithm 1), regions (extremal regions on the walls the depth shows, Algorithm 2) or both"},
+	{"exposure-ms", "MS", "replay mode: the camera's exposure; each frame is deconvolved for the motion blur its VIO shows over it (default 12, the pipeline's spotter.deblur_exposure_ms; 0: off)"},
 	{"assume-walls", "LIST", "replay mode: degrees, e.g. 0 or 0,77,-77: walls assumed where the depth shows none under a window, turned ones only on the side the text's taper shows (default: 0,77,-77, head-on and past the depth camera's grazing limit; none: no wall)"},
 	{"debug-dir", "DIR", "write each frame with junctions, letter regions, proposals and decoded words drawn on it"},
 	{"help", nullptr, "show this help"},
@@ -181,6 +182,26 @@ int spotCommand(const std::vector<std::string> &args)
 		std::fprintf(stderr, "wayword spot: --proposals '%s' is not junctions, regions or both\n", source.c_str());
 		return 2;
 	}
+	/* The motion blur comes from the replay's VIO: images have none. */
+#ifdef WAYWORD_HAVE_PIPELINE
+	const Expected<double> exposureMs = line->number("exposure-ms", pipeline::PipelineConfig{}.deblur_exposure_ms);
+#else
+	const Expected<double> exposureMs = line->number("exposure-ms", 0.0);
+#endif
+	if (!exposureMs || *exposureMs < 0.0 || *exposureMs > 1000.0) {
+		std::fprintf(stderr, "wayword spot: --exposure-ms takes milliseconds from 0 to 1000\n");
+		return 2;
+	}
+#ifndef WAYWORD_HAVE_PIPELINE
+	if (line->has("exposure-ms")) {
+		std::fprintf(stderr, "wayword spot: --exposure-ms: this build has no VIO motion model (the pipeline library)\n");
+		return 2;
+	}
+#endif
+	if (line->has("exposure-ms") && !replay) {
+		std::fprintf(stderr, "wayword spot: --exposure-ms needs a replay directory (images have no VIO motion)\n");
+		return 2;
+	}
 	/* Walls are assumed by the replay's rectifier (gravity from its VIO): images have none, so the option would do nothing there. */
 	if (line->has("assume-walls") && !replay) {
 		std::fprintf(stderr, "wayword spot: --assume-walls needs a replay directory (images have no VIO gravity)\n");
@@ -276,6 +297,8 @@ int spotCommand(const std::vector<std::string> &args)
 		const std::string path = first + "/" + rgb[i].path;
 		const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
 #ifdef WAYWORD_HAVE_PIPELINE
+		const Eigen::Vector2d streak = pipeline::replayMotionStreak(*dataset, rgb[i].timestamp, *exposureMs * 1e-3);
+		spotter.setMotionStreak(static_cast<float>(streak.x()), static_cast<float>(streak.y()));
 		const bool spotted = !gray.empty() && spotter.spot(gray, walls.at(rgb[i].timestamp));
 #else
 		const bool spotted = !gray.empty() && spotter.spot(gray);
@@ -327,11 +350,14 @@ int spotCommand(const std::vector<std::string> &args)
 	std::fprintf(stats, "  \"windows_sided_by_text_taper\": %llu,\n  \"assumed_walls_off_side\": %llu,\n", static_cast<unsigned long long>(wall.sided()),
 		     static_cast<unsigned long long>(wall.offSide()));
 #endif
+	std::fprintf(stats, "  \"frames_deblurred\": %llu,\n  \"streaks_beyond_deblur_filter\": %llu,\n",
+		     static_cast<unsigned long long>(spotter.deblur().framesDeblurred()), static_cast<unsigned long long>(spotter.deblur().streaksClipped()));
 	std::fprintf(stats, "  \"stages\": {\n");
 	writeStageTiming(stats, spotter.junctionTimer(), ",");
 	writeStageTiming(stats, spotter.proposalTimer(), ",");
 	writeStageTiming(stats, spotter.regionTimer(), ",");
-	writeStageTiming(stats, spotter.decodeTimer(), "");
+	writeStageTiming(stats, spotter.decodeTimer(), ",");
+	writeStageTiming(stats, spotter.deblurTimer(), "");
 	std::fprintf(stats, "  },\n  \"peak_rss_kib\": %ld\n}\n", peakResidentKiB());
 	std::fclose(stats);
 	return 0;

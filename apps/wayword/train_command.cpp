@@ -40,6 +40,7 @@ const std::vector<OptionSpec> kTrainOptions = {
 	{"squeeze", "F,...", "also learn each rectified crop squeezed to each share F of its width and stretched back, as a grazing view reads after rectification (default 0.25; none: off)"},
 	{"squeeze-letters", "N", "squeeze the crops of words of at least N letters only (default 4: squeezed, shorter words pass for textures)"},
 	{"no-rectify", nullptr, "learn the windows as they are, not rectified onto their wall (for spotter.rectify 0)"},
+	{"exposure-ms", "MS", "the camera's exposure: each frame's crops are deconvolved for the motion blur its VIO shows over it, as the pipeline decodes them (default 12, spotter.deblur_exposure_ms; 0: off)"},
 	{"no-counter-examples", nullptr, "skip the second pass, which learns the walk's false readings as counter-examples"},
 	{"labels", "RUN_DIRS", "comma-separated `wayword run` output directories, one per session in order: the readings their map kept are the labels, instead of words.txt (a site without ground truth)"},
 	{"min-readings", "N", "with --labels: readings of landmarks read fewer times are not labels (default 3; two readings may be a misread plate)"},
@@ -61,6 +62,7 @@ struct Walk {
 	bool rectify = true;    /* onto the wall the depth frame shows (or the walls the pipeline assumes) */
 	std::vector<float> squeeze{0.25f}; /* each rectified crop also learned squeezed to each of these shares of its width and stretched back */
 	int squeeze_letters = 4; /* of words this long at least: squeezed, shorter ones pass for textures */
+	double exposure = 0.0;   /* s: crops deconvolved for the motion blur over it (0: not) */
 };
 
 /* One frame being learned from: its image, its wall (null where there is none) and the labels at its time. */
@@ -88,12 +90,21 @@ Status walkSession(const hal::ReplayDataset &dataset, const std::vector<hal::Wor
 	const auto &rgb = dataset.rgb();
 	std::size_t nextLabel = 0;
 	long number = 0;
+#ifdef WAYWORD_HAVE_PIPELINE
+	/* The pipeline proposes on the frame as it came and decodes it deconvolved for its motion blur: so are the crops learned. */
+	textspot::MotionDeblur deblur(dataset.calibration().rgb.width);
+	cv::Mat deblurred;
+#endif
 	for (std::size_t i = 0; i < rgb.size() && number < walk.max_frames; i += walk.step) {
-		const cv::Mat gray = cv::imread(dataset.imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
+		cv::Mat gray = cv::imread(dataset.imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
 #ifdef WAYWORD_HAVE_PIPELINE
 		Wall *wall = walls.at(rgb[i].timestamp);
 		/* Only the windows: the passes read them with the decoder being trained. */
 		const bool spotted = !gray.empty() && spotter.propose(gray, wall);
+		const Eigen::Vector2d streak = pipeline::replayMotionStreak(dataset, rgb[i].timestamp, walk.exposure);
+		deblur.setStreak(static_cast<float>(streak.x()), static_cast<float>(streak.y()));
+		if (spotted && deblur.apply(gray, deblurred))
+			gray = deblurred;
 #else
 		Wall *wall = nullptr;
 		const bool spotted = !gray.empty() && spotter.propose(gray);
@@ -352,6 +363,19 @@ int trainCommand(const std::vector<std::string> &args)
 		return 2;
 	}
 	const int squeezeLetters = static_cast<int>(*squeezeLettersValue);
+#ifdef WAYWORD_HAVE_PIPELINE
+	const Expected<double> exposureMs = line->number("exposure-ms", pipeline::PipelineConfig{}.deblur_exposure_ms);
+#else
+	const Expected<double> exposureMs = line->number("exposure-ms", 0.0);
+	if (line->has("exposure-ms")) {
+		std::fprintf(stderr, "wayword train: --exposure-ms: this build has no VIO motion model (the pipeline library)\n");
+		return 2;
+	}
+#endif
+	if (!exposureMs || *exposureMs < 0.0 || *exposureMs > 1000.0) {
+		std::fprintf(stderr, "wayword train: --exposure-ms takes milliseconds from 0 to 1000\n");
+		return 2;
+	}
 	std::vector<hal::ReplayDataset> sessions;
 	for (const std::string &directory : line->positional()) {
 		Expected<hal::ReplayDataset> dataset = hal::ReplayDataset::open(directory);
@@ -406,6 +430,7 @@ int trainCommand(const std::vector<std::string> &args)
 	walk.squeeze = squeeze;
 	walk.squeeze_letters = squeezeLetters;
 	walk.rectify = !line->has("no-rectify");
+	walk.exposure = *exposureMs * 1e-3;
 	Learned learned;
 	learned.models.assign(lexicon.size(), 0);
 	for (std::size_t k = 0; k < sessions.size(); ++k) {

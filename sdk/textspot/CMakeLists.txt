@@ -10,6 +10,7 @@ add_library(wayword_textspot
   src/letter_count.cpp
   src/letter_metrics.cpp
   src/model_bank.cpp
+  src/motion_deblur.cpp
   src/placement_check.cpp
   src/resample_taps.cpp
   src/solid_columns.cpp

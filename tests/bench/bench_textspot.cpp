@@ -6,10 +6,13 @@
 // overlap for lexicon words at least 24 px tall. `--why 1` (with --rectify 1) adds
 // where each true word was lost (seen at half its width or more, and at less), and lists the false
 // detections; with BENCH_WHY_DIR=DIR set it also writes the crops of both there. `--deblur K`
-// (with --rectify 1) first deconvolves each frame for the motion blur its VIO poses show over
-// an exposure of --exposure-ms (default 12): a measurement of what motion blur costs.
+// (with --rectify 1) gives the spotter each frame's motion blur over an exposure of
+// --exposure-ms (default 12) from the session's VIO, as the pipeline does, with the Wiener
+// constant K (the pipeline's 0.01); --deblur-dft 1 instead deconvolves the whole frame by DFT
+// before the spotter sees it (a reference, about 50 ms a frame).
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -100,7 +103,7 @@ cv::Mat deblurred(const cv::Mat &gray, double dx, double dy, double k)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--min-letter-px PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--shortlist N] [--max-models N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--framed-height PX] [--write-crops DIR] [--deblur K] [--exposure-ms E]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--min-letter-px PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--shortlist N] [--max-models N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--framed-height PX] [--write-crops DIR] [--deblur K] [--exposure-ms E] [--deblur-min-streak PX] [--deblur-proposals 0|1] [--deblur-dft 0|1]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -135,6 +138,9 @@ int main(int argc, char **argv)
 	for (int i = 2; i + 1 < argc; i += 2) {
 		const std::string key = argv[i];
 		if (key == "--accept") config.decoder.accept_score = std::strtof(argv[i + 1], nullptr);
+		else if (key == "--deblur") config.deblur.wiener = std::strtof(argv[i + 1], nullptr);
+		else if (key == "--deblur-min-streak") config.deblur.min_streak_px = std::strtof(argv[i + 1], nullptr);
+		else if (key == "--deblur-proposals") config.deblur.for_proposals = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--margin") config.decoder.accept_margin = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--short") config.decoder.short_word_score = std::strtof(argv[i + 1], nullptr);
 		else if (key == "--short-letters") config.decoder.short_word_letters = std::atoi(argv[i + 1]);
@@ -218,13 +224,17 @@ int main(int argc, char **argv)
 #endif
 		}
 	bool rectify = false, why = false;
-	double deblurK = 0.0, exposureMs = 12.0; /* --deblur K: the frame deconvolved for the motion the VIO shows over an exposure */
+	/* --deblur K: each frame deconvolved for the motion the VIO shows over an exposure (the spotter's MotionDeblur; --deblur-dft 1: the whole frame by DFT) */
+	double deblurK = 0.0, exposureMs = 12.0;
+	bool deblurDft = false;
 	std::vector<double> streaks;
 	for (int i = 2; i + 1 < argc; i += 2) {
 		if (std::string(argv[i]) == "--deblur")
 			deblurK = std::atof(argv[i + 1]);
 		if (std::string(argv[i]) == "--exposure-ms")
 			exposureMs = std::atof(argv[i + 1]);
+		if (std::string(argv[i]) == "--deblur-dft")
+			deblurDft = std::string(argv[i + 1]) == "1";
 		rectify = rectify || (std::string(argv[i]) == "--rectify" && std::string(argv[i + 1]) == "1");
 		why = why || (std::string(argv[i]) == "--why" && std::string(argv[i + 1]) == "1");
 	}
@@ -297,6 +307,7 @@ int main(int argc, char **argv)
 	std::vector<double> nJunctions, nProposals, nWindows, nCandidates, nKeypoints;
 	std::vector<double> nRegionPixels, nRegions, nLetters, nRegionProposals, nPriorNormals;
 	int truths = 0, found = 0, processed = 0;
+	std::vector<double> spotMs; /* the whole of spot() a frame, motion deblur included */
 	for (std::size_t f = 0; f < rgb.size() && processed < frames; f += static_cast<std::size_t>(every)) {
 		cv::Mat gray = cv::imread(dir + "/" + rgb[f].second, cv::IMREAD_GRAYSCALE);
 		if (gray.empty())
@@ -304,9 +315,12 @@ int main(int argc, char **argv)
 #ifdef WAYWORD_BENCH_RECTIFY
 		if (deblurK > 0.0) {
 			double dx = 0.0, dy = 0.0;
-			if (walls.streakAt(f, 1e-3 * exposureMs, 3.0, dx, dy)) {
-				gray = deblurred(gray, dx, dy, deblurK);
+			if (walls.streakAt(f, 1e-3 * exposureMs, dx, dy)) {
 				streaks.push_back(std::hypot(dx, dy));
+				if (deblurDft)
+					gray = deblurred(gray, dx, dy, deblurK);
+				else
+					spotter.setMotionStreak(static_cast<float>(dx), static_cast<float>(dy));
 			}
 		}
 #endif
@@ -314,14 +328,17 @@ int main(int argc, char **argv)
 		const GrayView view{gray.data, gray.cols, gray.rows, static_cast<int>(gray.step)};
 		(void)view;
 #ifdef WAYWORD_BENCH_RECTIFY
-		WallRectifier *wall = walls.at(f);
+		WallRectifier *wall = walls.at(f); /* reads the depth frame: not the spotter's time */
+		const auto started = std::chrono::steady_clock::now();
 		if (wall)
 			spotter.spot(gray, wall);
 		else
 			spotter.spot(gray);
 #else
+		const auto started = std::chrono::steady_clock::now();
 		spotter.spot(gray);
 #endif
+		spotMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
 		nKeypoints.push_back(static_cast<double>(detector.lastStats().keypoints));
 		nJunctions.push_back(static_cast<double>(detector.lastStats().junctions));
 		nWindows.push_back(static_cast<double>(proposer.lastStats().windows));
@@ -597,6 +614,11 @@ int main(int argc, char **argv)
 	std::printf("| decoder on every proposal | %.2f | %.1f accepted words per frame (%.1f rectified windows a frame not decoded: no text line) |\n",
 		    spotter.decodeTimer().summary().median_ms, processed ? static_cast<double>(detections) / processed : 0.0,
 		    processed ? static_cast<double>(spotter.windowsWithoutLine()) / processed : 0.0);
+	if (spotter.deblur().framesDeblurred() > 0)
+		std::printf("| motion deblur (the frames deconvolved) | %.2f | %llu of %d frames, %llu streaks longer than the filter |\n",
+			    spotter.deblurTimer().summary().median_ms, static_cast<unsigned long long>(spotter.deblur().framesDeblurred()), processed,
+			    static_cast<unsigned long long>(spotter.deblur().streaksClipped()));
+	std::printf("| the whole of spot() a frame | %.2f | |\n", median(spotMs));
 #ifdef WAYWORD_BENCH_RECTIFY
 	if (const WallRectifier *wall = walls.rectifier(); wall && processed > 0) {
 		const WallRectifier &r = *wall;

@@ -3,16 +3,13 @@
 // wall as the pipeline decodes them. Needs the pipeline library (WAYWORD_BENCH_RECTIFY).
 #pragma once
 
-#include <algorithm>
 #include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
-#include <vector>
 
-#include <Eigen/Geometry>
+#include <Eigen/Core>
 
-#include "wayword/pipeline/pipeline.h"
 #include "wayword/pipeline/replay_rectifier.h"
 
 namespace wayword::bench {
@@ -38,29 +35,13 @@ public:
 	}
 	/* The rectifier holding the depth frame of RGB frame `frame`; null when not opened. */
 	textspot::WallRectifier *at(std::size_t frame) { return walls_ ? walls_->at(dataset_->rgb()[frame].timestamp) : nullptr; }
-	/*
-	 * How far the image of a point `depth` metres ahead of the camera moves over an
-	 * exposure of `seconds` centred on RGB frame `frame`, by the VIO poses (odometry.txt,
-	 * interpolated), px: the motion blur of the frame, as the simulator renders it.
-	 * False without odometry.
-	 */
-	bool streakAt(std::size_t frame, double seconds, double depth, double &dx, double &dy) const
+	/* The motion blur of RGB frame `frame` over an exposure of `seconds`, px, as the pipeline takes it (replayMotionStreak); false when not opened. */
+	bool streakAt(std::size_t frame, double seconds, double &dx, double &dy) const
 	{
-		if (!dataset_ || dataset_->odometry().size() < 2)
+		if (!dataset_)
 			return false;
-		const std::vector<hal::VioPose> &odometry = dataset_->odometry();
-		const auto poseAt = [&](Timestamp t) {
-			auto b = std::lower_bound(odometry.begin(), odometry.end(), t, [](const hal::VioPose &p, Timestamp at) { return p.timestamp < at; });
-			b = b == odometry.end() ? b - 1 : b == odometry.begin() ? b + 1 : b;
-			const auto a = b - 1;
-			return pipeline::interpolatePose(a->timestamp, pipeline::toIsometry(a->T_world_camera), b->timestamp, pipeline::toIsometry(b->T_world_camera), t);
-		};
-		const Timestamp t = dataset_->rgb()[frame].timestamp, half = static_cast<Timestamp>(seconds * 0.5e9);
-		const Eigen::Vector3d P = poseAt(t) * Eigen::Vector3d(0, 0, depth);
-		const Eigen::Vector3d from = poseAt(t - half).inverse() * P, to = poseAt(t + half).inverse() * P;
-		const hal::CameraIntrinsics &rgb = dataset_->calibration().rgb;
-		dx = rgb.fx * (to.x() / to.z() - from.x() / from.z());
-		dy = rgb.fy * (to.y() / to.z() - from.y() / from.z());
+		const Eigen::Vector2d streak = pipeline::replayMotionStreak(*dataset_, dataset_->rgb()[frame].timestamp, seconds);
+		dx = streak.x(), dy = streak.y();
 		return true;
 	}
 	/* The rectifier with the counts of every frame so far; null when not opened. */

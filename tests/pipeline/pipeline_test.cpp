@@ -202,3 +202,35 @@ TEST(Pipeline, PublishesOnlyTheNearMissesTheMapVerified)
 	EXPECT_EQ(without.pipeline->stats().detections, s.detections) << "near misses must not change what the spotter accepts";
 }
 #endif
+
+/* A frame's motion blur from the VIO: a head turn streaks it along its rows, a walk straight on barely at all. */
+TEST(Pipeline, MotionStreakFollowsTheTurnTheVioShows)
+{
+	const double fx = 1040.0, fy = 1040.0, exposure = 0.012;
+	const Timestamp ta = 1'000'000'000, tb = ta + 33'333'333; /* two VIO poses at 30 Hz */
+	Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
+	/* Turning about the camera's y axis (down) at 1 rad/s: a point ahead moves along x by fx tan(rate * exposure). */
+	Eigen::Isometry3d b = a;
+	b.linear() = Eigen::AngleAxisd(1.0 * 1e-9 * static_cast<double>(tb - ta), Eigen::Vector3d::UnitY()).toRotationMatrix();
+	const Eigen::Vector2d turn = motionStreak(ta, a, tb, b, exposure, fx, fy);
+	EXPECT_NEAR(std::abs(turn.x()), fx * std::tan(exposure), 0.01);
+	EXPECT_NEAR(turn.y(), 0.0, 1e-9);
+	EXPECT_LT(turn.x(), 0.0); /* turning right (about +y), the scene moves left in the image */
+	/* Twice the rate, twice the streak. */
+	Eigen::Isometry3d faster = a;
+	faster.linear() = Eigen::AngleAxisd(2.0 * 1e-9 * static_cast<double>(tb - ta), Eigen::Vector3d::UnitY()).toRotationMatrix();
+	EXPECT_NEAR(motionStreak(ta, a, tb, faster, exposure, fx, fy).x(), 2.0 * turn.x(), 0.02);
+	/* Pitching (about x) streaks along the columns. */
+	Eigen::Isometry3d pitch = a;
+	pitch.linear() = Eigen::AngleAxisd(1.0 * 1e-9 * static_cast<double>(tb - ta), Eigen::Vector3d::UnitX()).toRotationMatrix();
+	const Eigen::Vector2d nod = motionStreak(ta, a, tb, pitch, exposure, fx, fy);
+	EXPECT_NEAR(std::abs(nod.y()), fy * std::tan(exposure), 0.01);
+	EXPECT_NEAR(nod.x(), 0.0, 1e-9);
+	/* Walking straight on at 1.4 m/s: the centre does not move at all. */
+	Eigen::Isometry3d ahead = a;
+	ahead.translation() = Eigen::Vector3d(0.0, 0.0, 1.4 * 1e-9 * static_cast<double>(tb - ta));
+	EXPECT_NEAR(motionStreak(ta, a, tb, ahead, exposure, fx, fy).norm(), 0.0, 1e-9);
+	/* No segment (the same time, or backwards): no streak. */
+	EXPECT_EQ(motionStreak(ta, a, ta, b, exposure, fx, fy), Eigen::Vector2d::Zero());
+	EXPECT_EQ(motionStreak(tb, b, ta, a, exposure, fx, fy), Eigen::Vector2d::Zero());
+}

@@ -83,6 +83,21 @@ TEST(TextSpotter, NoAllocationsPerFrame)
 	}
 	EXPECT_GT(proposals, 0u); /* the decoder did run */
 	EXPECT_EQ(allocations, 0u);
+	/* Deconvolved for a head turn's blur where the windows lie, or the whole frame first: still none. */
+	textspot::SpotterConfig early;
+	early.deblur.for_proposals = true;
+	textspot::TextSpotter first({"FOUR", "SCORE", "AND", "SEVEN", "YEARS", "AGO"}, early);
+	ASSERT_TRUE(first.spot(frames[0]));
+	for (textspot::TextSpotter *s : {&spotter, &first})
+		for (std::size_t i = 0; i < frames.size(); ++i) {
+			test::AllocationScope scope;
+			s->setMotionStreak(4.0f + 3.0f * static_cast<float>(i), 0.5f);
+			ASSERT_TRUE(s->spot(frames[i]));
+			allocations += scope.allocations();
+		}
+	EXPECT_EQ(spotter.deblur().framesDeblurred(), frames.size());
+	EXPECT_EQ(first.deblur().framesDeblurred(), frames.size());
+	EXPECT_EQ(allocations, 0u);
 }
 
 /* propose() gives the windows spot() decodes, and decodes none (a trainer reads them with its own decoder). */
@@ -353,4 +368,41 @@ TEST(TextSpotter, HandsOnNearMissesForTheMapToVerify)
 		allocations += scope.allocations();
 	}
 	EXPECT_EQ(allocations, 0u);
+}
+
+/*
+ * SEVEN smeared along the rows by a head turn (7 and 15 px) is not read; told the
+ * streak, the spotter deconvolves the frame (where its windows lie, or the whole of
+ * it before the proposals) and reads it.
+ */
+TEST(TextSpotter, ReadsAWordAHeadTurnBlurredOnceToldTheStreak)
+{
+	const std::vector<std::string> lexicon = {"FOUR", "SCORE", "AND", "SEVEN", "YEARS", "AGO"};
+	cv::RNG rng(7);
+	cv::Mat sharp(720, 1280, CV_8UC1);
+	rng.fill(sharp, cv::RNG::NORMAL, 190, 1);
+	cv::putText(sharp, "SEVEN", cv::Point(400, 400), cv::FONT_HERSHEY_DUPLEX, 1.2, cv::Scalar(30), 3, cv::LINE_AA);
+	for (const bool early : {false, true}) {
+	textspot::SpotterConfig config;
+	config.deblur.for_proposals = early;
+	textspot::TextSpotter spotter(lexicon, config);
+	ASSERT_TRUE(spotter.spot(sharp));
+	ASSERT_EQ(spotter.detections().size(), 1u);
+	EXPECT_EQ(spotter.detections()[0].word, 3);
+	for (const int length : {7, 15}) {
+		cv::Mat blurred, noise(720, 1280, CV_8UC1);
+		cv::blur(sharp, blurred, cv::Size(length, 1));
+		cv::RNG noiseRng(static_cast<std::uint64_t>(100 + length)); /* the same frames in both modes */
+		noiseRng.fill(noise, cv::RNG::NORMAL, 0, 2);
+		blurred += noise;
+		spotter.setMotionStreak(0.0f, 0.0f);
+		ASSERT_TRUE(spotter.spot(blurred));
+		EXPECT_TRUE(spotter.detections().empty()) << length;
+		spotter.setMotionStreak(static_cast<float>(length), 0.0f);
+		ASSERT_TRUE(spotter.spot(blurred));
+		ASSERT_EQ(spotter.detections().size(), 1u) << length << (early ? ", the whole frame first" : ", where the windows lie");
+		EXPECT_EQ(spotter.detections()[0].word, 3) << length;
+	}
+	EXPECT_EQ(spotter.deblur().framesDeblurred(), 2u);
+	}
 }

@@ -39,6 +39,9 @@ struct FrameJob {
 	bool has_depth = false;
 	/* Gravity in the RGB camera frame from the latest VIO pose (the scene priors' vertical); the image's down before any. */
 	Eigen::Vector3d down_rgb = Eigen::Vector3d(0, 1, 0);
+	/* The motion blur (px) over the exposure, from the VIO segment around the frame (or the last before it); zero: none known. */
+	Eigen::Vector2f streak = Eigen::Vector2f::Zero();
+	bool streak_bracketed = false; /* from the VIO poses either side of the frame's time */
 	Timestamp entered = 0; /* wall clock when the source delivered it */
 };
 
@@ -127,6 +130,24 @@ Eigen::Isometry3d interpolatePose(Timestamp ta, const Eigen::Isometry3d &a, Time
 	T.linear() = Eigen::Quaterniond(a.rotation()).slerp(s, Eigen::Quaterniond(b.rotation())).toRotationMatrix();
 	T.translation() = (1.0 - s) * a.translation() + s * b.translation();
 	return T;
+}
+
+Eigen::Vector2d motionStreak(Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b, double exposure, double fx, double fy,
+			     double depth)
+{
+	if (tb <= ta)
+		return Eigen::Vector2d::Zero();
+	/* b's camera in a's frame, then that motion over a time s: the turn scaled along its axis, the move along its line. */
+	const Eigen::Isometry3d step = a.inverse() * b;
+	const Eigen::AngleAxisd turn(step.rotation());
+	const double dt = static_cast<double>(tb - ta) * 1e-9;
+	const Eigen::Vector3d point(0.0, 0.0, depth);
+	const auto seenAt = [&](double s) {
+		const Eigen::Matrix3d R = Eigen::AngleAxisd(turn.angle() * s / dt, turn.axis()).toRotationMatrix();
+		const Eigen::Vector3d X = R.transpose() * (point - step.translation() * (s / dt));
+		return Eigen::Vector2d(fx * X.x() / X.z(), fy * X.y() / X.z());
+	};
+	return seenAt(0.5 * exposure) - seenAt(-0.5 * exposure);
 }
 
 struct Pipeline::Impl {
@@ -235,6 +256,12 @@ Status Pipeline::run(Progress progress, void *context)
 		Timestamp vioTime = 0, previousTime = 0, firstTime = -1, lastTime = 0;
 		Eigen::Isometry3d vio = Eigen::Isometry3d::Identity(), previous = Eigen::Isometry3d::Identity();
 		Timestamp nextProgress = MonotonicClock::now() + kNanosecondsPerSecond;
+		const double exposure = config_.deblur_exposure_ms * 1e-3;
+		auto streakOver = [&](Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b) -> Eigen::Vector2f {
+			if (exposure <= 0.0)
+				return Eigen::Vector2f::Zero();
+			return motionStreak(ta, a, tb, b, exposure, m.rgbCamera.fx, m.rgbCamera.fy).cast<float>();
+		};
 
 		auto emitTick = [&](Timestamp t, bool fallback) {
 			SourceEvent event;
@@ -294,6 +321,11 @@ Status Pipeline::run(Progress progress, void *context)
 					bump(stats_.vio_gaps);
 				previous = vio, previousTime = vioTime, havePrevious = haveVio;
 				vio = toIsometry(pose->T_world_camera), vioTime = pose->timestamp, haveVio = true;
+				if (pending && !pending->streak_bracketed && havePrevious && previousTime <= pending->rgb.timestamp &&
+				    pending->rgb.timestamp <= vioTime) {
+					pending->streak = streakOver(previousTime, previous, vioTime, vio);
+					pending->streak_bracketed = true;
+				}
 				flushTicks(t, false);
 			} else if (auto *rgb = std::get_if<hal::RgbFrame>(&sample)) {
 				bump(stats_.rgb_frames);
@@ -305,6 +337,8 @@ Status Pipeline::run(Progress progress, void *context)
 				job.rgb = std::move(*rgb);
 				if (haveVio)
 					job.down_rgb = gravityInCamera(vio);
+				if (havePrevious)
+					job.streak = streakOver(previousTime, previous, vioTime, vio);
 				job.entered = MonotonicClock::now();
 				pending = std::move(job);
 			} else if (auto *depth = std::get_if<hal::DepthFrame>(&sample)) {
@@ -357,6 +391,7 @@ Status Pipeline::run(Progress progress, void *context)
 				StageTimer::Scope timed(spotTimer_);
 				m.rectifier.setDepth({job.has_depth ? job.depth.pixels() : nullptr, job.depth.width, job.depth.height, job.depth.scale});
 				m.rectifier.setDown(job.down_rgb);
+				m.spotter.setMotionStreak(job.streak.x(), job.streak.y());
 				ok = m.rectify ? m.spotter.spot(view, &m.rectifier) : m.spotter.spot(view);
 			}
 			if (!ok) {

@@ -70,6 +70,10 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"spotter", "near_miss_short_score", &t.decoder.near_miss_short_score, 0, 1, "junction decoder: the same for words of at most short_word_letters letters"},
 		{"spotter", "max_near_misses", &t.max_near_misses, 0, 64, "near misses handed to the map per frame at most, the best scored (0: none)"},
 		{"spotter", "fast_threshold", &t.junctions.fast_threshold, 1, 255, "FAST-9 threshold of the junction keypoints"},
+		{"spotter", "deblur_exposure_ms", &c.deblur_exposure_ms, 0, 1000, "ms: the RGB camera's exposure; each frame is deconvolved for the motion the VIO shows over it (0: off)"},
+		{"spotter", "deblur_wiener", &t.deblur.wiener, 1e-6, 10, "motion deblur: the Wiener filter's noise-to-signal power (lower lifts more of the letters and of the noise)"},
+		{"spotter", "deblur_min_streak_px", &t.deblur.min_streak_px, 0, 1000, "motion deblur: px, shorter streaks are left as they are"},
+		{"spotter", "deblur_proposals", &c.deblur_proposals, 0, 1, "motion deblur: 1 the word proposals see the deconvolved frame too; 0 only the decoder does (cheaper)"},
 		{"depth", "min_samples", &d.min_samples, 1, 1e6, "depth readings inside a word needed for its 3D point"},
 		{"depth", "inner_fraction", &d.inner_fraction, 0.05, 1, "central part of the quad that is sampled"},
 		{"depth", "max_relative_spread", &d.max_relative_spread, 0, 10, "depth spread (MAD / median) above which a word straddles an edge"},
@@ -163,6 +167,7 @@ textspot::SpotterConfig spotterConfigOf(const PipelineConfig &config)
 		spotter.source = textspot::ProposalSource::kJunctions;
 	spotter.regions.keep_without_depth = config.regions_without_depth != 0;
 	spotter.decoder.count_letters = config.count_letters != 0;
+	spotter.deblur.for_proposals = config.deblur_proposals != 0;
 	spotter.decoder.column_polarity = config.column_polarity != 0;
 	spotter.decoder.score_on_ink = config.score_on_ink != 0;
 	(void)textspot::parseWordList(config.other_words, spotter.decoder.other_words); /* validated before: none else */

@@ -1,6 +1,8 @@
 #include "wayword/pipeline/replay_rectifier.h"
 
+#include <algorithm>
 #include <cstdlib>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -33,6 +35,18 @@ textspot::WallRectifier *ReplayRectifier::at(Timestamp t)
 	const bool usable = depth_.type() == CV_16UC1 && depth_.isContinuous();
 	rectifier_.setDepth({usable ? depth_.ptr<std::uint16_t>() : nullptr, depth_.cols, depth_.rows, dataset_.calibration().depth_scale});
 	return &rectifier_;
+}
+
+Eigen::Vector2d replayMotionStreak(const hal::ReplayDataset &dataset, Timestamp t, double exposure)
+{
+	const std::vector<hal::VioPose> &poses = dataset.odometry();
+	if (poses.size() < 2 || exposure <= 0.0)
+		return Eigen::Vector2d::Zero();
+	auto b = std::lower_bound(poses.begin(), poses.end(), t, [](const hal::VioPose &p, Timestamp at) { return p.timestamp < at; });
+	b = b == poses.end() ? b - 1 : b == poses.begin() ? b + 1 : b;
+	const auto a = b - 1;
+	return motionStreak(a->timestamp, toIsometry(a->T_world_camera), b->timestamp, toIsometry(b->T_world_camera), exposure,
+			    dataset.calibration().rgb.fx, dataset.calibration().rgb.fy);
 }
 
 } /* namespace wayword::pipeline */

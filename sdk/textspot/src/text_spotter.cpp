@@ -97,8 +97,15 @@ bool parseProposalSource(const std::string &name, ProposalSource &source)
 TextSpotter::TextSpotter(const std::vector<std::string> &lexicon, const SpotterConfig &config)
 	: config_(config), detector_(config.junctions),
 	  proposer_(config.proposals, lexicon, config.junctions.max_width, config.junctions.max_height, config.junctions.levels),
-	  decoder_(lexicon, decoderConfigOf(config))
+	  decoder_(lexicon, decoderConfigOf(config)), deblur_(config.junctions.max_width, config.deblur)
 {
+	deblurred_.create(std::max(1, config.junctions.max_height), std::max(1, config.junctions.max_width), CV_8UC1);
+	{
+		const std::size_t tilesX = static_cast<std::size_t>((deblurred_.cols + kDeblurTileWidth - 1) / kDeblurTileWidth);
+		const std::size_t tilesY = static_cast<std::size_t>((deblurred_.rows + kDeblurTileHeight - 1) / kDeblurTileHeight);
+		deblurTiles_.resize(tilesX * tilesY);
+		deblurRuns_.resize(tilesY * (tilesX / 2 + 1)); /* a band's runs are separated by unmarked tiles */
+	}
 	detections_.resize(static_cast<std::size_t>(std::max(1, config.max_detections)));
 	nearMisses_.resize(static_cast<std::size_t>(std::max(0, config.max_near_misses)));
 	insideScratch_.resize(detections_.size());
@@ -143,16 +150,70 @@ cv::Mat TextSpotter::cropFor(const cv::Mat &gray, const Proposal &p, WallRectifi
 }
 #endif
 
+cv::Mat TextSpotter::prepared(const cv::Mat &gray)
+{
+	if (!deblur_.active() || gray.empty() || gray.type() != CV_8UC1 || gray.cols > deblurred_.cols || gray.rows > deblurred_.rows)
+		return gray;
+	StageTimer::Scope timed(deblurTimer_);
+	cv::Mat frame = deblurred_(cv::Rect(0, 0, gray.cols, gray.rows));
+	return deblur_.apply(gray, frame) ? frame : gray;
+}
+
+cv::Mat TextSpotter::preparedAroundWindows(const cv::Mat &gray)
+{
+	if (!deblur_.active() || gray.empty() || gray.type() != CV_8UC1 || gray.cols > deblurred_.cols || gray.rows > deblurred_.rows)
+		return gray;
+	StageTimer::Scope timed(deblurTimer_);
+	cv::Mat frame = deblurred_(cv::Rect(0, 0, gray.cols, gray.rows));
+	gray.copyTo(frame);
+	/*
+	 * Tiles a window's crop may sample: the rectifier widens a window by 0.6 of its
+	 * height each side and frames its text line inside; its height either way and half
+	 * of it above and below hold all of that. Runs of marked tiles along a band of
+	 * rows are then deconvolved once each, however many windows overlap there.
+	 */
+	const int tilesX = (gray.cols + kDeblurTileWidth - 1) / kDeblurTileWidth, tilesY = (gray.rows + kDeblurTileHeight - 1) / kDeblurTileHeight;
+	std::fill_n(deblurTiles_.begin(), static_cast<std::size_t>(tilesX) * static_cast<std::size_t>(tilesY), std::uint8_t{0});
+	for (const Proposal &p : std::span<const Proposal>(windows_.data(), windowCount_)) {
+		const float reachX = p.height + 8.0f, reachY = 0.5f * p.height + 4.0f;
+		const int x0 = std::clamp(static_cast<int>((p.x - reachX) / kDeblurTileWidth), 0, tilesX - 1);
+		const int x1 = std::clamp(static_cast<int>((p.x + p.width + reachX) / kDeblurTileWidth), 0, tilesX - 1);
+		const int y0 = std::clamp(static_cast<int>((p.y - reachY) / kDeblurTileHeight), 0, tilesY - 1);
+		const int y1 = std::clamp(static_cast<int>((p.y + p.height + reachY) / kDeblurTileHeight), 0, tilesY - 1);
+		for (int ty = y0; ty <= y1; ++ty)
+			std::fill_n(deblurTiles_.begin() + ty * tilesX + x0, x1 - x0 + 1, std::uint8_t{1});
+	}
+	std::size_t runs = 0;
+	for (int ty = 0; ty < tilesY; ++ty)
+		for (int tx = 0; tx < tilesX;) {
+			if (!deblurTiles_[static_cast<std::size_t>(ty * tilesX + tx)]) {
+				++tx;
+				continue;
+			}
+			const int first = tx;
+			while (tx < tilesX && deblurTiles_[static_cast<std::size_t>(ty * tilesX + tx)])
+				++tx;
+			deblurRuns_[runs++] = cv::Rect(first * kDeblurTileWidth, ty * kDeblurTileHeight, (tx - first) * kDeblurTileWidth, kDeblurTileHeight);
+		}
+	return deblur_.apply(gray, frame, std::span<const cv::Rect>(deblurRuns_.data(), runs)) ? frame : gray;
+}
+
 bool TextSpotter::spot(const cv::Mat &gray)
 {
-	if (!propose(gray))
+	/* Deconvolved first for the proposals too (config.deblur.for_proposals), or after them where the windows lie. */
+	const bool first = config_.deblur.for_proposals;
+	const cv::Mat proposed = first ? prepared(gray) : gray;
+	if (!proposeFrame(proposed))
 		return false;
+	const cv::Mat frame = first ? proposed : preparedAroundWindows(gray);
 	StageTimer::Scope timed(decodeTimer_);
-	decodeWindows(gray);
+	decodeWindows(frame);
 	return true;
 }
 
-bool TextSpotter::propose(const cv::Mat &gray)
+bool TextSpotter::propose(const cv::Mat &gray) { return proposeFrame(prepared(gray)); }
+
+bool TextSpotter::proposeFrame(const cv::Mat &gray)
 {
 	count_ = 0;
 	nearMissCount_ = 0;

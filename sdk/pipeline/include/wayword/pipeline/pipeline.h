@@ -27,6 +27,15 @@ Eigen::Vector3d gravityInCamera(const Eigen::Isometry3d &T_world_camera);
 /* The pose at t between a (at ta) and b (at tb): linear in translation, slerp in rotation; clamped to [ta, tb]. */
 Eigen::Isometry3d interpolatePose(Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b, Timestamp t);
 
+/*
+ * The frame's motion blur: how far (px, image x and y) a point `depth` metres ahead of
+ * the camera moves in the image over an exposure of `exposure` seconds centred on the
+ * frame, with the camera moving as it did from VIO pose a (at ta) to b (at tb), held
+ * constant (turn rate and speed). (0, 0) when tb <= ta.
+ */
+Eigen::Vector2d motionStreak(Timestamp ta, const Eigen::Isometry3d &a, Timestamp tb, const Eigen::Isometry3d &b, double exposure, double fx, double fy,
+			     double depth = 3.0);
+
 /* A HAL camera calibration as the geometry's camera model. */
 geometry::PinholeCamera cameraOf(const hal::CameraIntrinsics &intrinsics);
 /* A HAL 4x4 row-major transform as an Eigen transform. */

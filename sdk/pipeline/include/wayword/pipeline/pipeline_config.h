@@ -51,6 +51,14 @@ struct PipelineConfig {
 	 */
 	std::string other_words;
 	/*
+	 * ms: the RGB camera's exposure. Each frame is deconvolved for the image motion
+	 * the VIO shows over it (textspot::MotionDeblur): a walker turning the head blurs
+	 * a frame by a few pixels along the axis a sign on a side wall is foreshortened
+	 * along. 12 is the simulated phone's (docs/RESULTS.md); 0: off.
+	 */
+	double deblur_exposure_ms = 12.0;
+	int deblur_proposals = 0; /* 1: the word proposals see the deconvolved frame too; 0: only the decoder does, where the windows lie */
+	/*
 	 * Stricter acceptance than the spotter's own defaults: a false word costs a
 	 * spurious landmark, a missed one only a later reading (measured in
 	 * docs/RESULTS.md: rectified and searched windows read at 0.88 / 0.95 with

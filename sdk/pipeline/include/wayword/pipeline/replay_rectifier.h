@@ -2,6 +2,7 @@
 
 #include <cstddef>
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include "wayword/hal/replay_dataset.h"
@@ -37,5 +38,12 @@ private:
 	std::size_t next_ = 0, nextPose_ = 0;
 	cv::Mat depth_;
 };
+
+/*
+ * The motion blur of a replay's RGB frame at t over an exposure of `exposure` seconds,
+ * px, as the pipeline takes it: motionStreak over the replay's VIO segment around t
+ * (the last one when t is past its end). Zero without two VIO poses.
+ */
+Eigen::Vector2d replayMotionStreak(const hal::ReplayDataset &dataset, Timestamp t, double exposure);
 
 } /* namespace wayword::pipeline */

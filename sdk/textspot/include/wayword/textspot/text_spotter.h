@@ -13,6 +13,7 @@
 #include "wayword/core/status.h"
 #include "wayword/textspot/junction_decoder.h"
 #include "wayword/textspot/junction_detector.h"
+#include "wayword/textspot/motion_deblur.h"
 #ifdef WAYWORD_HAVE_TESSERACT
 #include "wayword/textspot/tesseract_decoder.h"
 #endif
@@ -84,6 +85,11 @@ struct SpotterConfig {
 	 * ray). 0: none, and the decoder marks none.
 	 */
 	int max_near_misses = 0;
+	/*
+	 * Frames given a motion streak (setMotionStreak) are deconvolved for it before
+	 * anything else sees them (MotionDeblur); without one they are read as they come.
+	 */
+	MotionDeblurConfig deblur;
 };
 
 /*
@@ -124,6 +130,14 @@ public:
 	cv::Mat cropFor(const cv::Mat &gray, const Proposal &window, WallRectifier *rectifier, bool &rectified);
 #endif
 
+	/*
+	 * The image motion (px, along the image's x and y) during the exposure of the
+	 * frames spot() and propose() take from now on: they are deconvolved for it first.
+	 * (0, 0): read as they come. The pipeline sets it each frame from the VIO.
+	 */
+	void setMotionStreak(float dx, float dy) { deblur_.setStreak(dx, dy); }
+	const MotionDeblur &deblur() const { return deblur_; }
+
 	std::span<const Detection> detections() const { return {detections_.data(), count_}; }
 	/* The last frame's near misses (config.max_near_misses): not accepted, for the map to verify. */
 	std::span<const Detection> nearMisses() const { return {nearMisses_.data(), nearMissCount_}; }
@@ -146,6 +160,7 @@ public:
 	const StageTimer &junctionTimer() const { return junctionTimer_; }
 	const StageTimer &proposalTimer() const { return proposalTimer_; }
 	const StageTimer &decodeTimer() const { return decodeTimer_; }
+	const StageTimer &deblurTimer() const { return deblurTimer_; }
 	std::uint64_t dropped() const { return dropped_; } /* accepted words over max_detections */
 	std::uint64_t windowsWithoutLine() const { return withoutLine_; } /* rectified windows not decoded: no text line */
 	std::uint64_t cutByFrame() const { return cutByFrame_; }     /* words read but not accepted: within frame_margin of the edge */
@@ -155,6 +170,11 @@ public:
 	std::uint64_t nearMissesDropped() const { return nearMissesDropped_; } /* near misses beyond max_near_misses (the lowest scored) */
 
 private:
+	/* The frame the stages read: `gray` deconvolved for the motion streak into deblurred_, or `gray` itself. */
+	cv::Mat prepared(const cv::Mat &gray);
+	/* The same, deconvolved only where the frame's windows may be sampled (config.deblur.for_proposals false). */
+	cv::Mat preparedAroundWindows(const cv::Mat &gray);
+	bool proposeFrame(const cv::Mat &gray);
 	void decodeWindows(const cv::Mat &gray);
 	/* The configured decoder on one crop (searching the word when it is a frontal crop). */
 	Decoded decodeCrop(const cv::Mat &crop, bool rectified);
@@ -178,6 +198,11 @@ private:
 	std::unique_ptr<RegionProposer> regions_;
 	std::unique_ptr<ImagePyramid> regionPyramid_; /* when junctions are off, the pyramid the regions come from */
 #endif
+	static constexpr int kDeblurTileWidth = 32, kDeblurTileHeight = 16;
+	MotionDeblur deblur_;
+	cv::Mat deblurred_; /* the largest frame's size, allocated at start-up */
+	std::vector<std::uint8_t> deblurTiles_; /* tiles a window's crop may sample (preparedAroundWindows), sized at start-up */
+	std::vector<cv::Rect> deblurRuns_;      /* runs of them along each band of rows, sized at start-up */
 	std::vector<Proposal> windows_;
 	std::size_t windowCount_ = 0;
 	cv::Mat rectified_;
@@ -194,7 +219,7 @@ private:
 	std::uint64_t insideLonger_ = 0;
 	std::uint64_t occluded_ = 0;
 	StageTimer junctionTimer_{"junctions", 4096}, proposalTimer_{"proposals", 4096}, decodeTimer_{"decode", 4096};
-	StageTimer regionTimer_{"regions", 4096};
+	StageTimer regionTimer_{"regions", 4096}, deblurTimer_{"deblur", 4096};
 };
 
 /*
