@@ -11,10 +11,11 @@ namespace wayword::textspot {
 struct MotionDeblurConfig {
 	/*
 	 * The Wiener filter's noise-to-signal power: how far the inverse may lift the
-	 * frequencies the blur nearly removed. On a simulated walk (seed 3, whole-frame
-	 * deconvolution) 0.001, 0.003, 0.01 and 0.03 read 0.734, 0.764, 0.775 and 0.748 of
-	 * the words >= 24 px (0.700 as blurred): below it the sensor noise is lifted with
-	 * the letters, above it too little of them comes back.
+	 * frequencies the blur nearly removed. On a simulated walk (seed 3, the whole frame
+	 * deconvolved by DFT) 0.001, 0.003, 0.01 and 0.03 read 0.734, 0.764, 0.775 and 0.748
+	 * of the words >= 24 px (0.700 as blurred); with this filter 0.02 read 0.736 against
+	 * 0.750: below it the sensor noise is lifted with the letters, above it too little
+	 * of them comes back.
 	 */
 	float wiener = 0.01f;
 	/* Streaks shorter than this (px) are left as they are: a pixel of blur costs the letters little. */
@@ -43,8 +44,9 @@ struct MotionDeblurConfig {
  * turning the head smears a frame along its rows (on the simulated walks the streaks
  * of 3 px or more lie a median 5.5 degrees off the horizontal), the same axis along
  * which a sign on a side wall is foreshortened: letters a few pixels wide lose their
- * strokes to a blur of a few pixels. Rows alone read as the full 2-D deconvolution
- * did (0.770 against 0.775 on seed 3) at a fraction of its cost.
+ * strokes to a blur of a few pixels. The rows alone read as a full 2-D deconvolution
+ * did (by DFT over the whole frame: 0.770 against 0.775 on seed 3) at a fraction of
+ * its cost.
  *
  * Memory: the taps, the cosine table and one padded row, sized at construction from
  * the largest frame and config.max_radius; setStreak() and apply() allocate nothing.
