@@ -102,10 +102,18 @@ if(TARGET wayword::pipeline)
   set_tests_properties(wayword.spot.assumed_walls_on_images PROPERTIES PASS_REGULAR_EXPRESSION "--assume-walls needs a replay directory")
   set_tests_properties(wayword.spot.assumed_walls wayword.spot.no_assumed_walls wayword.spot.bad_assumed_walls wayword.spot.assumed_walls_on_images
     PROPERTIES LABELS "apps")
+  # The motion deblur's exposure: a replay's VIO gives the streak, images have none; a bad one is refused.
+  add_test(NAME wayword.spot.bad_exposure COMMAND wayword spot ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/spot_bad_exposure --exposure-ms -2)
+  set_tests_properties(wayword.spot.bad_exposure PROPERTIES PASS_REGULAR_EXPRESSION "--exposure-ms takes milliseconds from 0 to 1000" LABELS "apps")
+  add_test(NAME wayword.spot.exposure_on_images COMMAND wayword spot --lexicon ${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt
+           --exposure-ms 12 ${CMAKE_CURRENT_SOURCE_DIR}/../data/spot_lexicon.txt)
+  set_tests_properties(wayword.spot.exposure_on_images PROPERTIES PASS_REGULAR_EXPRESSION "--exposure-ms needs a replay directory" LABELS "apps")
+  add_test(NAME wayword.train.bad_exposure COMMAND wayword train ${tiny} --out ${CMAKE_CURRENT_BINARY_DIR}/tiny_models_bad.txt --exposure-ms 2000)
+  set_tests_properties(wayword.train.bad_exposure PROPERTIES PASS_REGULAR_EXPRESSION "--exposure-ms takes milliseconds from 0 to 1000" LABELS "apps")
   # stats.json counts the windows rectified, on assumed walls, and those without a wall by reason.
   add_test(NAME wayword.spot.stats_walls COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/spot_assumed/stats.json)
   set_tests_properties(wayword.spot.stats_walls PROPERTIES DEPENDS wayword.spot.assumed_walls LABELS "apps" PASS_REGULAR_EXPRESSION
-    "\"windows_rectified\": [0-9]+,.*\"windows_on_assumed_walls\": [0-9]+,.*\"windows_without_wall\": {\"no_depth_frame\": [0-9]+, \"no_depth\": [0-9]+, \"depth_edge\": [0-9]+, \"ray_misses_the_surface\": [0-9]+, \"no_plane\": [0-9]+, \"footprint_does_not_fit\": [0-9]+}")
+    "\"windows_rectified\": [0-9]+,.*\"windows_on_assumed_walls\": [0-9]+,.*\"windows_without_wall\": {\"no_depth_frame\": [0-9]+, \"no_depth\": [0-9]+, \"depth_edge\": [0-9]+, \"ray_misses_the_surface\": [0-9]+, \"no_plane\": [0-9]+, \"footprint_does_not_fit\": [0-9]+}.*\"frames_deblurred\": [0-9]+,.*\"deblur\"")
 endif()
 
 if(TARGET wayword::pipeline AND WAYWORD_HAVE_SIM)

@@ -107,20 +107,29 @@ TEST(TextSpotter, ProposesTheWindowsItWouldDecodeWithoutDecoding)
 	cv::RNG rng(5);
 	rng.fill(frame, cv::RNG::NORMAL, 150, 12);
 	cv::putText(frame, "SCORE", cv::Point(300, 300), cv::FONT_HERSHEY_DUPLEX, 2.5, cv::Scalar(30), 5, cv::LINE_AA);
-	textspot::TextSpotter spotter({"FOUR", "SCORE", "AND"});
-	ASSERT_TRUE(spotter.spot(frame));
-	ASSERT_FALSE(spotter.detections().empty());
-	const std::vector<textspot::Proposal> spotted(spotter.windows().begin(), spotter.windows().end());
-	ASSERT_TRUE(spotter.propose(frame));
-	EXPECT_TRUE(spotter.detections().empty());
-	ASSERT_EQ(spotter.windows().size(), spotted.size());
-	for (std::size_t i = 0; i < spotted.size(); ++i) {
-		EXPECT_EQ(spotter.windows()[i].x, spotted[i].x);
-		EXPECT_EQ(spotter.windows()[i].y, spotted[i].y);
-		EXPECT_EQ(spotter.windows()[i].width, spotted[i].width);
-		EXPECT_EQ(spotter.windows()[i].word, spotted[i].word);
+	/* As it came, and smeared by 5 px and deconvolved for it where the windows lie or (for_proposals) before them. */
+	cv::Mat smeared;
+	cv::blur(frame, smeared, cv::Size(5, 1));
+	for (const int mode : {0, 1, 2}) {
+		textspot::SpotterConfig config;
+		config.deblur.for_proposals = mode == 2;
+		textspot::TextSpotter spotter({"FOUR", "SCORE", "AND"}, config);
+		spotter.setMotionStreak(mode == 0 ? 0.0f : 5.0f, 0.0f);
+		const cv::Mat &input = mode == 0 ? frame : smeared;
+		ASSERT_TRUE(spotter.spot(input));
+		ASSERT_FALSE(spotter.detections().empty()) << mode;
+		const std::vector<textspot::Proposal> spotted(spotter.windows().begin(), spotter.windows().end());
+		ASSERT_TRUE(spotter.propose(input));
+		EXPECT_TRUE(spotter.detections().empty());
+		ASSERT_EQ(spotter.windows().size(), spotted.size()) << mode;
+		for (std::size_t i = 0; i < spotted.size(); ++i) {
+			EXPECT_EQ(spotter.windows()[i].x, spotted[i].x);
+			EXPECT_EQ(spotter.windows()[i].y, spotted[i].y);
+			EXPECT_EQ(spotter.windows()[i].width, spotted[i].width);
+			EXPECT_EQ(spotter.windows()[i].word, spotted[i].word);
+		}
+		EXPECT_FALSE(spotter.propose(cv::Mat()));
 	}
-	EXPECT_FALSE(spotter.propose(cv::Mat()));
 }
 
 TEST(TextSpotter, RefusesFramesItWasNotSizedFor)
@@ -371,9 +380,9 @@ TEST(TextSpotter, HandsOnNearMissesForTheMapToVerify)
 }
 
 /*
- * SEVEN smeared along the rows by a head turn (7 and 15 px) is not read; told the
- * streak, the spotter deconvolves the frame (where its windows lie, or the whole of
- * it before the proposals) and reads it.
+ * SEVEN smeared along the rows by a head turn of 15 px is not read; told the streak,
+ * the spotter deconvolves the frame (where its windows lie, or the whole of it before
+ * the proposals) and reads it, as it does at 7 px.
  */
 TEST(TextSpotter, ReadsAWordAHeadTurnBlurredOnceToldTheStreak)
 {
@@ -397,7 +406,9 @@ TEST(TextSpotter, ReadsAWordAHeadTurnBlurredOnceToldTheStreak)
 		blurred += noise;
 		spotter.setMotionStreak(0.0f, 0.0f);
 		ASSERT_TRUE(spotter.spot(blurred));
-		EXPECT_TRUE(spotter.detections().empty()) << length;
+		if (length == 15) { /* at 7 px the Hershey faces of a build without FreeType still read it smeared */
+			EXPECT_TRUE(spotter.detections().empty()) << length;
+		}
 		spotter.setMotionStreak(static_cast<float>(length), 0.0f);
 		ASSERT_TRUE(spotter.spot(blurred));
 		ASSERT_EQ(spotter.detections().size(), 1u) << length << (early ? ", the whole frame first" : ", where the windows lie");

@@ -211,7 +211,7 @@ bool TextSpotter::spot(const cv::Mat &gray)
 	return true;
 }
 
-bool TextSpotter::propose(const cv::Mat &gray) { return proposeFrame(prepared(gray)); }
+bool TextSpotter::propose(const cv::Mat &gray) { return proposeFrame(config_.deblur.for_proposals ? prepared(gray) : gray); }
 
 bool TextSpotter::proposeFrame(const cv::Mat &gray)
 {

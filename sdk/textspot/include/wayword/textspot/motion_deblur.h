@@ -63,9 +63,10 @@ public:
 	/* Whether apply() changes a frame: the streak set is long enough. */
 	bool active() const { return radius_ > 0; }
 	/*
-	 * Deconvolves the 8-bit grey `in` into `out` (its size and type; `out` must not
-	 * be `in`). False, leaving `out` alone, when not active, or `in` is not 8-bit grey or
-	 * is wider than the construction's width.
+	 * Deconvolves the 8-bit grey `in` into `out`, which must not be `in` (`out` is
+	 * made `in`'s size and type first when it is not: the one allocation, for a
+	 * caller without a buffer of its own). False, leaving `out` alone, when not
+	 * active, or `in` is not 8-bit grey or is wider than the construction's width.
 	 */
 	bool apply(const cv::Mat &in, cv::Mat &out);
 	/*

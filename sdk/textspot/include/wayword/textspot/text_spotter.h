@@ -86,8 +86,10 @@ struct SpotterConfig {
 	 */
 	int max_near_misses = 0;
 	/*
-	 * Frames given a motion streak (setMotionStreak) are deconvolved for it before
-	 * anything else sees them (MotionDeblur); without one they are read as they come.
+	 * Frames given a motion streak (setMotionStreak) are deconvolved for it
+	 * (MotionDeblur): where the word windows lie, before the decoder reads them, or
+	 * the whole frame before the proposals (deblur.for_proposals). Without a streak
+	 * they are read as they come.
 	 */
 	MotionDeblurConfig deblur;
 };
@@ -132,8 +134,9 @@ public:
 
 	/*
 	 * The image motion (px, along the image's x and y) during the exposure of the
-	 * frames spot() and propose() take from now on: they are deconvolved for it first.
-	 * (0, 0): read as they come. The pipeline sets it each frame from the VIO.
+	 * frames spot() and propose() take from now on, which they are deconvolved for
+	 * (config.deblur). (0, 0): read as they come. The pipeline sets it each frame from
+	 * the VIO.
 	 */
 	void setMotionStreak(float dx, float dy) { deblur_.setStreak(dx, dy); }
 	const MotionDeblur &deblur() const { return deblur_; }
