@@ -122,35 +122,37 @@ void MotionDeblur::deblurRow(const std::uint8_t *src, int width, int from, int t
 		dst[from + x] = static_cast<std::uint8_t>(std::clamp(sum[x] + 0.5f, 0.0f, 255.0f));
 }
 
+bool MotionDeblur::accepts(const cv::Mat &in, const cv::Mat &out) const
+{
+	return active() && !in.empty() && in.type() == CV_8UC1 && in.cols <= maxWidth_ && out.data != in.data;
+}
+
 bool MotionDeblur::apply(const cv::Mat &in, cv::Mat &out)
 {
-	if (!deblurRegion(in, out, cv::Rect(0, 0, in.cols, in.rows)))
+	if (!accepts(in, out))
 		return false;
+	if (out.rows != in.rows || out.cols != in.cols || out.type() != CV_8UC1)
+		out.create(in.rows, in.cols, CV_8UC1); /* the caller's buffer, sized once for its largest frame */
+	deblurRegion(in, out, cv::Rect(0, 0, in.cols, in.rows));
 	++framesDeblurred_;
 	return true;
 }
 
 bool MotionDeblur::apply(const cv::Mat &in, cv::Mat &out, std::span<const cv::Rect> regions)
 {
-	if (!active() || in.empty() || in.type() != CV_8UC1 || in.cols > maxWidth_ || out.data == in.data || out.size() != in.size() ||
-	    out.type() != CV_8UC1)
+	if (!accepts(in, out) || out.size() != in.size() || out.type() != CV_8UC1)
 		return false;
 	for (const cv::Rect &region : regions)
-		(void)deblurRegion(in, out, region);
+		deblurRegion(in, out, region);
 	++framesDeblurred_;
 	return true;
 }
 
-bool MotionDeblur::deblurRegion(const cv::Mat &in, cv::Mat &out, const cv::Rect &region)
+void MotionDeblur::deblurRegion(const cv::Mat &in, cv::Mat &out, const cv::Rect &region)
 {
-	if (!active() || in.empty() || in.type() != CV_8UC1 || in.cols > maxWidth_ || out.data == in.data)
-		return false;
-	if (out.rows != in.rows || out.cols != in.cols || out.type() != CV_8UC1)
-		out.create(in.rows, in.cols, CV_8UC1); /* the caller's buffer, sized once for its largest frame */
 	const cv::Rect clipped = region & cv::Rect(0, 0, in.cols, in.rows);
 	for (int y = clipped.y; y < clipped.y + clipped.height; ++y)
 		deblurRow(in.ptr<std::uint8_t>(y), in.cols, clipped.x, clipped.x + clipped.width, out.ptr<std::uint8_t>(y));
-	return true;
 }
 
 } /* namespace wayword::textspot */

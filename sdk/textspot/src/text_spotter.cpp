@@ -150,29 +150,27 @@ cv::Mat TextSpotter::cropFor(const cv::Mat &gray, const Proposal &p, WallRectifi
 }
 #endif
 
-cv::Mat TextSpotter::prepared(const cv::Mat &gray)
+cv::Mat TextSpotter::prepared(const cv::Mat &gray, bool aroundWindows)
 {
 	if (!deblur_.active() || gray.empty() || gray.type() != CV_8UC1 || gray.cols > deblurred_.cols || gray.rows > deblurred_.rows)
 		return gray;
 	StageTimer::Scope timed(deblurTimer_);
 	cv::Mat frame = deblurred_(cv::Rect(0, 0, gray.cols, gray.rows));
-	return deblur_.apply(gray, frame) ? frame : gray;
+	if (!aroundWindows)
+		return deblur_.apply(gray, frame) ? frame : gray;
+	gray.copyTo(frame);
+	return deblur_.apply(gray, frame, windowRuns(gray.cols, gray.rows)) ? frame : gray;
 }
 
-cv::Mat TextSpotter::preparedAroundWindows(const cv::Mat &gray)
+std::span<const cv::Rect> TextSpotter::windowRuns(int cols, int rows)
 {
-	if (!deblur_.active() || gray.empty() || gray.type() != CV_8UC1 || gray.cols > deblurred_.cols || gray.rows > deblurred_.rows)
-		return gray;
-	StageTimer::Scope timed(deblurTimer_);
-	cv::Mat frame = deblurred_(cv::Rect(0, 0, gray.cols, gray.rows));
-	gray.copyTo(frame);
 	/*
 	 * Tiles a window's crop may sample: the rectifier widens a window by 0.6 of its
 	 * height each side and frames its text line inside; its height either way and half
 	 * of it above and below hold all of that. Runs of marked tiles along a band of
 	 * rows are then deconvolved once each, however many windows overlap there.
 	 */
-	const int tilesX = (gray.cols + kDeblurTileWidth - 1) / kDeblurTileWidth, tilesY = (gray.rows + kDeblurTileHeight - 1) / kDeblurTileHeight;
+	const int tilesX = (cols + kDeblurTileWidth - 1) / kDeblurTileWidth, tilesY = (rows + kDeblurTileHeight - 1) / kDeblurTileHeight;
 	std::fill_n(deblurTiles_.begin(), static_cast<std::size_t>(tilesX) * static_cast<std::size_t>(tilesY), std::uint8_t{0});
 	for (const Proposal &p : std::span<const Proposal>(windows_.data(), windowCount_)) {
 		const float reachX = p.height + 8.0f, reachY = 0.5f * p.height + 4.0f;
@@ -195,23 +193,23 @@ cv::Mat TextSpotter::preparedAroundWindows(const cv::Mat &gray)
 				++tx;
 			deblurRuns_[runs++] = cv::Rect(first * kDeblurTileWidth, ty * kDeblurTileHeight, (tx - first) * kDeblurTileWidth, kDeblurTileHeight);
 		}
-	return deblur_.apply(gray, frame, std::span<const cv::Rect>(deblurRuns_.data(), runs)) ? frame : gray;
+	return {deblurRuns_.data(), runs};
 }
 
 bool TextSpotter::spot(const cv::Mat &gray)
 {
 	/* Deconvolved first for the proposals too (config.deblur.for_proposals), or after them where the windows lie. */
 	const bool first = config_.deblur.for_proposals;
-	const cv::Mat proposed = first ? prepared(gray) : gray;
+	const cv::Mat proposed = first ? prepared(gray, false) : gray;
 	if (!proposeFrame(proposed))
 		return false;
-	const cv::Mat frame = first ? proposed : preparedAroundWindows(gray);
+	const cv::Mat frame = first ? proposed : prepared(gray, true);
 	StageTimer::Scope timed(decodeTimer_);
 	decodeWindows(frame);
 	return true;
 }
 
-bool TextSpotter::propose(const cv::Mat &gray) { return proposeFrame(config_.deblur.for_proposals ? prepared(gray) : gray); }
+bool TextSpotter::propose(const cv::Mat &gray) { return proposeFrame(config_.deblur.for_proposals ? prepared(gray, false) : gray); }
 
 bool TextSpotter::proposeFrame(const cv::Mat &gray)
 {

@@ -87,7 +87,10 @@ public:
 private:
 	/* Deconvolves columns [from, to) of one row of `width` pixels into dst (the same columns). */
 	void deblurRow(const std::uint8_t *src, int width, int from, int to, std::uint8_t *dst);
-	bool deblurRegion(const cv::Mat &in, cv::Mat &out, const cv::Rect &region);
+	/* Whether apply() can take `in` into `out`: active, `in` 8-bit grey and no wider than built for, `out` not `in`. */
+	bool accepts(const cv::Mat &in, const cv::Mat &out) const;
+	/* Deconvolves `region` (clipped to the frame) of an accepted `in` into `out`, already `in`'s size. */
+	void deblurRegion(const cv::Mat &in, cv::Mat &out, const cv::Rect &region);
 
 	static constexpr int kTransformSize = 1024; /* the filter's response sampled this finely: four times the widest filter */
 

@@ -173,10 +173,14 @@ public:
 	std::uint64_t nearMissesDropped() const { return nearMissesDropped_; } /* near misses beyond max_near_misses (the lowest scored) */
 
 private:
-	/* The frame the stages read: `gray` deconvolved for the motion streak into deblurred_, or `gray` itself. */
-	cv::Mat prepared(const cv::Mat &gray);
-	/* The same, deconvolved only where the frame's windows may be sampled (config.deblur.for_proposals false). */
-	cv::Mat preparedAroundWindows(const cv::Mat &gray);
+	/*
+	 * The frame the stages read: `gray` deconvolved for the motion streak into
+	 * deblurred_ (the whole of it, or with aroundWindows only where the frame's windows
+	 * may be sampled), or `gray` itself where there is nothing to deconvolve.
+	 */
+	cv::Mat prepared(const cv::Mat &gray, bool aroundWindows);
+	/* Runs of tiles (deblurRuns_) a window's crop may sample, over a frame of cols x rows. */
+	std::span<const cv::Rect> windowRuns(int cols, int rows);
 	bool proposeFrame(const cv::Mat &gray);
 	void decodeWindows(const cv::Mat &gray);
 	/* The configured decoder on one crop (searching the word when it is a frontal crop). */
@@ -204,7 +208,7 @@ private:
 	static constexpr int kDeblurTileWidth = 32, kDeblurTileHeight = 16;
 	MotionDeblur deblur_;
 	cv::Mat deblurred_; /* the largest frame's size, allocated at start-up */
-	std::vector<std::uint8_t> deblurTiles_; /* tiles a window's crop may sample (preparedAroundWindows), sized at start-up */
+	std::vector<std::uint8_t> deblurTiles_; /* tiles a window's crop may sample (windowRuns), sized at start-up */
 	std::vector<cv::Rect> deblurRuns_;      /* runs of them along each band of rows, sized at start-up */
 	std::vector<Proposal> windows_;
 	std::size_t windowCount_ = 0;
