@@ -80,6 +80,21 @@ Expected<double> CommandLine::number(const std::string &name, double fallback) c
 	return parsed;
 }
 
+bool readExposureMs(const CommandLine &line, const char *command, bool available, double &ms)
+{
+	if (!available && line.has("exposure-ms")) {
+		std::fprintf(stderr, "wayword %s: --exposure-ms: this build has no VIO motion model (the pipeline library)\n", command);
+		return false;
+	}
+	const Expected<double> value = line.number("exposure-ms", ms);
+	if (!value || *value < 0.0 || *value > 1000.0) {
+		std::fprintf(stderr, "wayword %s: --exposure-ms takes milliseconds from 0 to 1000\n", command);
+		return false;
+	}
+	ms = *value;
+	return true;
+}
+
 void printHelp(const char *name, const char *usage, const char *description,
 	       const std::vector<OptionSpec> &options)
 {

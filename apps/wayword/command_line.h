@@ -36,6 +36,14 @@ private:
 	std::vector<std::string> positional_;
 };
 
+/*
+ * --exposure-ms MS (the camera's exposure, which the motion deblur needs) into `ms`,
+ * left as it is without the option. False, with a message naming the command, where
+ * the build has no VIO motion model (`available` false) and the option is given, or
+ * for anything but 0-1000 ms.
+ */
+bool readExposureMs(const CommandLine &line, const char *command, bool available, double &ms);
+
 /* Prints "usage: wayword NAME USAGE", the description and the options table. */
 void printHelp(const char *name, const char *usage, const char *description,
 	       const std::vector<OptionSpec> &options);

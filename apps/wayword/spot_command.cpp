@@ -184,20 +184,14 @@ int spotCommand(const std::vector<std::string> &args)
 	}
 	/* The motion blur comes from the replay's VIO: images have none. */
 #ifdef WAYWORD_HAVE_PIPELINE
-	const Expected<double> exposureMs = line->number("exposure-ms", pipeline::PipelineConfig{}.deblur_exposure_ms);
+	double exposureMs = pipeline::PipelineConfig{}.deblur_exposure_ms;
+	constexpr bool kMotionModel = true;
 #else
-	const Expected<double> exposureMs = line->number("exposure-ms", 0.0);
+	double exposureMs = 0.0;
+	constexpr bool kMotionModel = false;
 #endif
-	if (!exposureMs || *exposureMs < 0.0 || *exposureMs > 1000.0) {
-		std::fprintf(stderr, "wayword spot: --exposure-ms takes milliseconds from 0 to 1000\n");
+	if (!readExposureMs(*line, "spot", kMotionModel, exposureMs))
 		return 2;
-	}
-#ifndef WAYWORD_HAVE_PIPELINE
-	if (line->has("exposure-ms")) {
-		std::fprintf(stderr, "wayword spot: --exposure-ms: this build has no VIO motion model (the pipeline library)\n");
-		return 2;
-	}
-#endif
 	if (line->has("exposure-ms") && !replay) {
 		std::fprintf(stderr, "wayword spot: --exposure-ms needs a replay directory (images have no VIO motion)\n");
 		return 2;
@@ -297,7 +291,7 @@ int spotCommand(const std::vector<std::string> &args)
 		const std::string path = first + "/" + rgb[i].path;
 		const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
 #ifdef WAYWORD_HAVE_PIPELINE
-		const Eigen::Vector2d streak = pipeline::replayMotionStreak(*dataset, rgb[i].timestamp, *exposureMs * 1e-3);
+		const Eigen::Vector2d streak = pipeline::replayMotionStreak(*dataset, rgb[i].timestamp, exposureMs * 1e-3);
 		spotter.setMotionStreak(static_cast<float>(streak.x()), static_cast<float>(streak.y()));
 		const bool spotted = !gray.empty() && spotter.spot(gray, walls.at(rgb[i].timestamp));
 #else

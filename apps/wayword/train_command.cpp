@@ -364,18 +364,14 @@ int trainCommand(const std::vector<std::string> &args)
 	}
 	const int squeezeLetters = static_cast<int>(*squeezeLettersValue);
 #ifdef WAYWORD_HAVE_PIPELINE
-	const Expected<double> exposureMs = line->number("exposure-ms", pipeline::PipelineConfig{}.deblur_exposure_ms);
+	double exposureMs = pipeline::PipelineConfig{}.deblur_exposure_ms;
+	constexpr bool kMotionModel = true;
 #else
-	const Expected<double> exposureMs = line->number("exposure-ms", 0.0);
-	if (line->has("exposure-ms")) {
-		std::fprintf(stderr, "wayword train: --exposure-ms: this build has no VIO motion model (the pipeline library)\n");
-		return 2;
-	}
+	double exposureMs = 0.0;
+	constexpr bool kMotionModel = false;
 #endif
-	if (!exposureMs || *exposureMs < 0.0 || *exposureMs > 1000.0) {
-		std::fprintf(stderr, "wayword train: --exposure-ms takes milliseconds from 0 to 1000\n");
+	if (!readExposureMs(*line, "train", kMotionModel, exposureMs))
 		return 2;
-	}
 	std::vector<hal::ReplayDataset> sessions;
 	for (const std::string &directory : line->positional()) {
 		Expected<hal::ReplayDataset> dataset = hal::ReplayDataset::open(directory);
@@ -430,7 +426,7 @@ int trainCommand(const std::vector<std::string> &args)
 	walk.squeeze = squeeze;
 	walk.squeeze_letters = squeezeLetters;
 	walk.rectify = !line->has("no-rectify");
-	walk.exposure = *exposureMs * 1e-3;
+	walk.exposure = exposureMs * 1e-3;
 	Learned learned;
 	learned.models.assign(lexicon.size(), 0);
 	for (std::size_t k = 0; k < sessions.size(); ++k) {
