@@ -9,7 +9,9 @@
 // (with --rectify 1) gives the spotter each frame's motion blur over an exposure of
 // --exposure-ms (default 12) from the session's VIO, as the pipeline does, with the Wiener
 // constant K (the pipeline's 0.01); --deblur-dft 1 instead deconvolves the whole frame by DFT
-// before the spotter sees it (a reference, about 50 ms a frame).
+// before the spotter sees it (a reference, about 50 ms a frame). `--why 1` decodes the windows
+// again in the frame the spotter decoded them in (TextSpotter::decodedFrame: deconvolved where
+// they lie with --deblur), so its losses are the spotter's own.
 
 #include <algorithm>
 #include <chrono>
@@ -339,6 +341,8 @@ int main(int argc, char **argv)
 		spotter.spot(gray);
 #endif
 		spotMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
+		/* What the spotter decoded its windows in (deconvolved there with --deblur): windows decoded again below read the same pixels. */
+		const cv::Mat decodedGray = spotter.decodedFrame().empty() ? gray : spotter.decodedFrame();
 		nKeypoints.push_back(static_cast<double>(detector.lastStats().keypoints));
 		nJunctions.push_back(static_cast<double>(detector.lastStats().junctions));
 		nWindows.push_back(static_cast<double>(proposer.lastStats().windows));
@@ -426,7 +430,7 @@ int main(int argc, char **argv)
 			int k = 0;
 			for (const Proposal &p : spotter.windows()) {
 				bool rectified = false;
-				const cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
+				const cv::Mat crop = spotter.cropFor(decodedGray, p, wall, rectified);
 				const Decoded d = spotter.decoder().decode(crop, rectified);
 				char name[256];
 				std::snprintf(name, sizeof name, "%s/window%02d_%.0f_%.0f_%.0fx%.0f_%s_%.3f_%.3f.png", std::getenv("BENCH_WHY_DIR"), k++,
@@ -451,7 +455,7 @@ int main(int argc, char **argv)
 				if (iou(p, t) < 0.5f)
 					continue;
 				bool rectified = false;
-				const cv::Mat crop = spotter.cropFor(gray, p, wall, rectified);
+				const cv::Mat crop = spotter.cropFor(decodedGray, p, wall, rectified);
 				const Decoded d = spotter.decoder().decode(crop, rectified);
 				const auto outcomeOf = [&](const Decoded &got) { return got.best != index ? kWrongWord : got.word != index ? kBelowAccept : kMisplaced; };
 				/* Its own word the runner-up, at the pipeline's near-miss floors (0.6; 0.85 for words of up to four letters). */
@@ -462,10 +466,10 @@ int main(int argc, char **argv)
 					missed = std::max(missed, static_cast<int>(wall->lastMiss()));
 				/* No wall from depth: decoded on each assumed wall as the spotter does, and on those off the text's side for what the side test costs. */
 				if (!rectified && wall && wall->assumedWalls() > 0) {
-					const WallSide side = wall->textSide(gray, p);
+					const WallSide side = wall->textSide(decodedGray, p);
 					for (int k = 0; k < wall->assumedWalls(); ++k) {
 						cv::Mat assumed;
-						if (!wall->rectifyAssumed(gray, p, k, assumed))
+						if (!wall->rectifyAssumed(decodedGray, p, k, assumed))
 							continue;
 						const Decoded a = spotter.decoder().decode(assumed, true);
 						const int there = outcomeOf(a);

@@ -406,6 +406,7 @@ TEST(TextSpotter, ReadsAWordAHeadTurnBlurredOnceToldTheStreak)
 		blurred += noise;
 		spotter.setMotionStreak(0.0f, 0.0f);
 		ASSERT_TRUE(spotter.spot(blurred));
+		EXPECT_EQ(spotter.decodedFrame().data, blurred.data) << "read as it came";
 		if (length == 15) { /* at 7 px the Hershey faces of a build without FreeType still read it smeared */
 			EXPECT_TRUE(spotter.detections().empty()) << length;
 		}
@@ -413,6 +414,11 @@ TEST(TextSpotter, ReadsAWordAHeadTurnBlurredOnceToldTheStreak)
 		ASSERT_TRUE(spotter.spot(blurred));
 		ASSERT_EQ(spotter.detections().size(), 1u) << length << (early ? ", the whole frame first" : ", where the windows lie");
 		EXPECT_EQ(spotter.detections()[0].word, 3) << length;
+		/* A tool decoding the windows again reads the deconvolved frame, sharper where the word is than the frame given. */
+		ASSERT_NE(spotter.decodedFrame().data, blurred.data);
+		ASSERT_EQ(spotter.decodedFrame().size(), blurred.size());
+		const cv::Rect word(380, 350, 200, 70);
+		EXPECT_LT(cv::norm(spotter.decodedFrame()(word), sharp(word), cv::NORM_L2), cv::norm(blurred(word), sharp(word), cv::NORM_L2)) << length;
 	}
 	EXPECT_EQ(spotter.deblur().framesDeblurred(), 2u);
 	}

@@ -204,6 +204,7 @@ bool TextSpotter::spot(const cv::Mat &gray)
 	if (!proposeFrame(proposed))
 		return false;
 	const cv::Mat frame = first ? proposed : prepared(gray, true);
+	decodedFrame_ = frame;
 	StageTimer::Scope timed(decodeTimer_);
 	decodeWindows(frame);
 	return true;

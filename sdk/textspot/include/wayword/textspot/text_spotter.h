@@ -140,6 +140,13 @@ public:
 	 */
 	void setMotionStreak(float dx, float dy) { deblur_.setStreak(dx, dy); }
 	const MotionDeblur &deblur() const { return deblur_; }
+	/*
+	 * The frame the last spot() decoded its windows in: the one given, or where it was
+	 * deconvolved (setMotionStreak), the deconvolved one, sharp where the windows lie.
+	 * A tool that decodes those windows again must read this one. Valid until the next
+	 * spot().
+	 */
+	const cv::Mat &decodedFrame() const { return decodedFrame_; }
 
 	std::span<const Detection> detections() const { return {detections_.data(), count_}; }
 	/* The last frame's near misses (config.max_near_misses): not accepted, for the map to verify. */
@@ -208,6 +215,7 @@ private:
 	static constexpr int kDeblurTileWidth = 32, kDeblurTileHeight = 16;
 	MotionDeblur deblur_;
 	cv::Mat deblurred_; /* the largest frame's size, allocated at start-up */
+	cv::Mat decodedFrame_; /* a header onto the caller's frame or deblurred_: no allocation */
 	std::vector<std::uint8_t> deblurTiles_; /* tiles a window's crop may sample (windowRuns), sized at start-up */
 	std::vector<cv::Rect> deblurRuns_;      /* runs of them along each band of rows, sized at start-up */
 	std::vector<Proposal> windows_;
