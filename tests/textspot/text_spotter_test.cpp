@@ -137,7 +137,12 @@ TEST(TextSpotter, RefusesFramesItWasNotSizedFor)
 	textspot::TextSpotter spotter({"FOUR"});
 	EXPECT_FALSE(spotter.spot(cv::Mat()));
 	EXPECT_FALSE(spotter.spot(cv::Mat(800, 1400, CV_8UC1, cv::Scalar(128))));
+	/* A frame it takes, then one it refuses: no decoded frame is left over from the first. */
+	const cv::Mat taken(720, 1280, CV_8UC1, cv::Scalar(128));
+	ASSERT_TRUE(spotter.spot(taken));
+	EXPECT_EQ(spotter.decodedFrame().data, taken.data);
 	EXPECT_FALSE(spotter.spot(cv::Mat(100, 100, CV_8UC3, cv::Scalar(128, 128, 128))));
+	EXPECT_TRUE(spotter.decodedFrame().empty());
 }
 
 #ifdef WAYWORD_HAVE_RECTIFIER

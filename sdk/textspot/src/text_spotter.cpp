@@ -198,6 +198,7 @@ std::span<const cv::Rect> TextSpotter::windowRuns(int cols, int rows)
 
 bool TextSpotter::spot(const cv::Mat &gray)
 {
+	decodedFrame_.release();
 	/* Deconvolved first for the proposals too (config.deblur.for_proposals), or after them where the windows lie. */
 	const bool first = config_.deblur.for_proposals;
 	const cv::Mat proposed = first ? prepared(gray, false) : gray;

@@ -143,8 +143,9 @@ public:
 	/*
 	 * The frame the last spot() decoded its windows in: the one given, or where it was
 	 * deconvolved (setMotionStreak), the deconvolved one, sharp where the windows lie.
-	 * A tool that decodes those windows again must read this one. Valid until the next
-	 * spot().
+	 * A tool that decodes those windows again must read this one. Empty where the last
+	 * spot() refused its frame. A view, not a copy: valid while the frame given lives and
+	 * until the next spot() (it holds a reference to a reference-counted frame until then).
 	 */
 	const cv::Mat &decodedFrame() const { return decodedFrame_; }
 
