@@ -32,7 +32,7 @@ find_package(Threads REQUIRED)
 # The HAL decodes images and reads calibration through OpenCV; only the modules it
 # needs are asked for so that a minimal sysroot (aarch64) suffices.
 include(WaywordFindOpenCV)
-wayword_find_opencv(COMPONENTS core imgproc imgcodecs OPTIONAL_COMPONENTS freetype calib3d text features2d)
+wayword_find_opencv(COMPONENTS core imgproc imgcodecs OPTIONAL_COMPONENTS freetype calib3d text features2d objdetect)
 find_package(Eigen3 3.3 NO_MODULE)
 
 add_subdirectory(sdk)

@@ -361,6 +361,7 @@ int runCommand(const std::vector<std::string> &args)
 		{"near_misses_verified", s.near_misses_verified}, {"near_misses_along_ray", ms.near_misses_along_ray}, {"near_misses_stale", ms.near_misses_stale},
 		{"near_misses_dropped", run.spotter().nearMissesDropped()}, {"readings_refused_letter_count", run.spotter().decoder().refusedByLetterCount()},
 		{"readings_refused_counter_example", run.spotter().decoder().refusedByCounterExample()},
+		{"near_misses_accepted_by_verifier", run.spotter().decoder().acceptedByVerifier()},
 		{"models_not_kept", run.spotter().decoder().modelsDroppedAtLoad()},
 		{"keyframes", ms.keyframes}, {"observations", ms.observations}, {"observations_without_point", ms.observations_without_point},
 		{"observations_unknown_frame", ms.observations_unknown_frame}, {"measurements", ms.measurements},
@@ -585,7 +586,7 @@ int runCommand(const std::vector<std::string> &args)
 		     "  candidates             %llu started, %llu mapped, %llu expired unconfirmed, %llu misreadings of a mapped sign\n"
 		     "  readings' error by the wall's incidence (the true pose; median / 90th percentile, m; whitened by each reading's covariance, 1.54 / 2.50 if it is right)\n%s\n"
 		     "Spotter\n  words accepted         %llu in %llu frames; %llu without depth, %llu on depth edges\n"
-		     "  near misses            %llu handed to the map, %llu verified by a landmark of their word\n%s\n"
+		     "  near misses            %llu handed to the map, %llu verified by a landmark of their word; %llu readings passed by their word's verifier instead\n%s\n"
 		     "Timing (ms: median / p99 / max)\n"
 		     "  spot a frame           %.2f / %.2f / %.2f\n"
 		     "  map a frame or words   %.2f / %.2f / %.2f\n"
@@ -600,7 +601,8 @@ int runCommand(const std::vector<std::string> &args)
 		     static_cast<unsigned long long>(ms.candidates_promoted), static_cast<unsigned long long>(ms.candidates_expired),
 		     static_cast<unsigned long long>(ms.candidates_excluded), incidenceLines.c_str(), static_cast<unsigned long long>(s.detections), static_cast<unsigned long long>(s.spotted_frames),
 		     static_cast<unsigned long long>(s.words_no_depth), static_cast<unsigned long long>(s.words_depth_edge),
-		     static_cast<unsigned long long>(s.near_misses), static_cast<unsigned long long>(s.near_misses_verified), spottingLines.c_str(), spot.median_ms,
+		     static_cast<unsigned long long>(s.near_misses), static_cast<unsigned long long>(s.near_misses_verified),
+		     static_cast<unsigned long long>(run.spotter().decoder().acceptedByVerifier()), spottingLines.c_str(), spot.median_ms,
 		     spot.p99_ms, spot.max_ms, map.median_ms, map.p99_ms, map.max_ms, latency.median_ms, latency.p99_ms, latency.max_ms,
 		     static_cast<unsigned long long>(s.frames_dropped_spotter), static_cast<unsigned long long>(s.words_dropped),
 		     static_cast<unsigned long long>(s.events_dropped), static_cast<unsigned long long>(s.updates_dropped),

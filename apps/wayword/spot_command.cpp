@@ -330,6 +330,7 @@ int spotCommand(const std::vector<std::string> &args)
 		     static_cast<unsigned long long>(spotter.decoder().refusedByLetterCount()));
 	std::fprintf(stats, "  \"readings_refused_counter_example\": %llu,\n  \"models_not_kept\": %llu,\n", static_cast<unsigned long long>(spotter.decoder().refusedByCounterExample()),
 		     static_cast<unsigned long long>(spotter.decoder().modelsDroppedAtLoad()));
+	std::fprintf(stats, "  \"near_misses_accepted_by_verifier\": %llu,\n", static_cast<unsigned long long>(spotter.decoder().acceptedByVerifier()));
 #ifdef WAYWORD_HAVE_PIPELINE
 	/* Windows decoded as they are for want of a wall under them, by reason (no depth: beyond range, too grazing, outside its view). */
 	const textspot::WallRectifier &wall = walls.rectifier();

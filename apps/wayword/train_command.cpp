@@ -25,6 +25,7 @@
 #endif
 #include "wayword/textspot/placement_check.h"
 #include "wayword/textspot/text_spotter.h"
+#include "wayword/textspot/verifier_training.h"
 
 namespace wayword::app {
 
@@ -42,6 +43,7 @@ const std::vector<OptionSpec> kTrainOptions = {
 	{"no-rectify", nullptr, "learn the windows as they are, not rectified onto their wall (for spotter.rectify 0)"},
 	{"exposure-ms", "MS", "the camera's exposure: each frame's crops are deconvolved for the motion blur its VIO shows over it, as the pipeline decodes them (default 12, spotter.deblur_exposure_ms; 0: off)"},
 	{"no-counter-examples", nullptr, "skip the second pass, which learns the walk's false readings as counter-examples"},
+	{"no-verifier", nullptr, "skip the third pass, which learns each word's verifier of the decoder's near misses (spotter.verify_near_misses)"},
 	{"labels", "RUN_DIRS", "comma-separated `wayword run` output directories, one per session in order: the readings their map kept are the labels, instead of words.txt (a site without ground truth)"},
 	{"min-readings", "N", "with --labels: readings of landmarks read fewer times are not labels (default 3; two readings may be a misread plate)"},
 	{"help", nullptr, "show this help"},
@@ -207,6 +209,7 @@ Expected<std::vector<RunLabels>> readLabels(const std::vector<std::string> &dirs
 struct Learned {
 	std::vector<int> models; /* per lexicon word */
 	long frames = 0, refused = 0, counter_examples = 0, squeezed = 0; /* squeezed: models of squeezed crops (--squeeze), among models */
+	long placements = 0; /* verifier examples gathered (third pass) */
 	int total() const { return std::accumulate(models.begin(), models.end(), 0); }
 };
 
@@ -297,6 +300,45 @@ Status mineCounterExamples(const hal::ReplayDataset &dataset, const std::vector<
 				     learned.counter_examples);
 	});
 }
+
+/*
+ * Third pass, with the models and counter-examples as they are written: every
+ * searched window's best word (accepted or not) at its placement is an example for
+ * that word's verifier: true where the labels hold the word over half the placement's
+ * box, false where they hold none of it there (and, with a run's labels, the map holds
+ * no landmark of it). Placements between the two teach nothing certain and are left.
+ */
+Status gatherVerifierExamples(const hal::ReplayDataset &dataset, const std::vector<hal::WordTruth> &labels, const std::vector<std::string> *mapped,
+			      const Walk &walk, textspot::TextSpotter &spotter, textspot::JunctionDecoder &trained, textspot::VerifierTrainer &examples,
+			      Learned &learned)
+{
+	const std::vector<std::string> &lexicon = dataset.lexicon();
+	const int minLetters = textspot::DecoderConfig{}.verifier_min_letters;
+	return walkSession(dataset, labels, walk, spotter, [&](const LabelledFrame &frame) {
+		for (const textspot::Proposal &p : spotter.proposer().proposals())
+			forEachCrop(spotter, frame.gray, p, frame.wall, [&](const cv::Mat &crop, bool rectified) {
+				if (!rectified) /* the verifier judges searched readings only */
+					return;
+				const textspot::Decoded d = trained.decode(crop, true);
+				if (d.best < 0 || static_cast<int>(lexicon[static_cast<std::size_t>(d.best)].size()) < minLetters)
+					return;
+				const std::string &read = lexicon[static_cast<std::size_t>(d.best)];
+				const std::array<double, 8> placed = placedInImage(*frame.wall, crop, d.from, d.to);
+				double cover = 0.0;
+				for (const hal::WordTruth &truth : frame.words)
+					if (truth.text == read)
+						cover = std::max(cover, textspot::boxOverlap(placed, truth.quad));
+				const bool there = cover >= 0.5;
+				const bool absent = cover < 0.3 && !(mapped && std::find(mapped->begin(), mapped->end(), read) != mapped->end());
+				if ((there || absent) && trained.verifier().describe(crop, d.from, d.to)) {
+					examples.add(d.best, trained.verifier().features(), there);
+					++learned.placements;
+				}
+			});
+		if (frame.number % 20 == 0)
+			std::fprintf(stderr, "\rtrain: %s, verifier, frame %ld, %ld placements   ", dataset.directory().c_str(), frame.number, learned.placements);
+	});
+}
 #endif
 
 } /* namespace */
@@ -304,7 +346,7 @@ Status mineCounterExamples(const hal::ReplayDataset &dataset, const std::vector<
 int trainCommand(const std::vector<std::string> &args)
 {
 	static const char *kUsage =
-		"SESSION_DIR... --out MODELS [--every K] [--frames N] [--per-word N] [--max-models N] [--squeeze F,...] [--no-counter-examples] [--labels RUN_DIR,...]";
+		"SESSION_DIR... --out MODELS [--every K] [--frames N] [--per-word N] [--max-models N] [--squeeze F,...] [--no-counter-examples] [--no-verifier] [--labels RUN_DIR,...]";
 	static const char *kDescription =
 		"Learns junction-decoder models from a session with ground truth (words.txt), e.g. a\n"
 		"simulated walk: every word window the spotter proposes over a true word (overlap at\n"
@@ -317,7 +359,11 @@ int trainCommand(const std::vector<std::string> &args)
 		"reads so after rectification, and few walks show enough such views. A second pass\n"
 		"reads the walk again with those models: what they read where the true words hold no\n"
 		"such word (a sign not in the lexicon, a word the frame cuts) is learned as a\n"
-		"counter-example of the word read.\n"
+		"counter-example of the word read. A third pass reads it once more: each searched\n"
+		"window's best word, where the labels hold it or none of it, teaches that word's\n"
+		"verifier (a logistic regression on the placement's gradients), which the pipeline\n"
+		"asks about the readings the decoder refused for their score alone\n"
+		"(spotter.verify_near_misses; --no-verifier skips it).\n"
 		"Several sessions (walks with the same lexicon) are learned from in turn, and all\n"
 		"their models read each in the second pass. Train on other sessions than the ones\n"
 		"you evaluate on. Before that pass, a word with more than --max-models models keeps\n"
@@ -451,6 +497,22 @@ int trainCommand(const std::vector<std::string> &args)
 #endif
 	if (*maxModels > 0) /* and the counter-examples it mined */
 		condensed += trained.condenseModels(static_cast<int>(*maxModels));
+	std::size_t verifiers = 0;
+#ifdef WAYWORD_HAVE_PIPELINE
+	/* The verifiers learn the readings of the models just condensed: those the pipeline will load. */
+	if (!line->has("no-verifier") && walk.rectify) {
+		textspot::VerifierTrainer examples(lexicon.size());
+		for (std::size_t k = 0; k < sessions.size(); ++k) {
+			const std::vector<std::string> *mapped = runLabels->empty() ? nullptr : &(*runLabels)[k].map_texts;
+			const Status status = gatherVerifierExamples(sessions[k], labelsOf(k), mapped, walk, spotter, trained, examples, learned);
+			if (!status) {
+				std::fprintf(stderr, "\nwayword train: %s\n", status.message().c_str());
+				return 1;
+			}
+		}
+		verifiers = examples.fit(trained.verifier());
+	}
+#endif
 	Status saved = trained.saveModels(*line->value("out"), true); /* the rendered ones every decoder renders itself */
 	if (!saved) {
 		std::fprintf(stderr, "\nwayword train: %s\n", saved.toString().c_str());
@@ -459,8 +521,10 @@ int trainCommand(const std::vector<std::string> &args)
 	std::fprintf(stderr, "\n");
 	const long none = std::count(learned.models.begin(), learned.models.end(), 0);
 	std::printf("train: %ld frames, %d models learned (%ld of them from squeezed crops; %ld lexicon words without any; %ld windows refused: the word placed "
-		    "over part of the true word; %zu not kept: the others of their word stand in for them, --max-models), %ld counter-examples, written to %s\n",
-		    learned.frames, learned.total(), learned.squeezed, none, learned.refused, condensed, learned.counter_examples, line->value("out")->c_str());
+		    "over part of the true word; %zu not kept: the others of their word stand in for them, --max-models), %ld counter-examples, "
+		    "verifiers of %zu words (from %ld placements), written to %s\n",
+		    learned.frames, learned.total(), learned.squeezed, none, learned.refused, condensed, learned.counter_examples, verifiers, learned.placements,
+		    line->value("out")->c_str());
 	return 0;
 }
 

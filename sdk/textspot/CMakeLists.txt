@@ -11,12 +11,14 @@ add_library(wayword_textspot
   src/letter_metrics.cpp
   src/model_bank.cpp
   src/motion_deblur.cpp
+  src/placement_verifier.cpp
   src/placement_check.cpp
   src/resample_taps.cpp
   src/solid_columns.cpp
   src/text_line.cpp
   src/text_vanishing.cpp
   src/text_spotter.cpp
+  src/verifier_training.cpp
   src/word_proposals.cpp
 )
 add_library(wayword::textspot ALIAS wayword_textspot)

@@ -2,7 +2,8 @@
 # models, and crops of words of four letters or more are learned squeezed as well
 # (grazing views); with --squeeze none there are none of those, and fewer models. With
 # --max-models 2 each word keeps two learned models (and two counter-examples), the
-# others counted.
+# others counted. The third pass gathers placements for the words' verifiers
+# (--no-verifier: none).
 # Named wayword.sim.*: like the other simulator tests, too slow under TSan, which skips them.
 file(REMOVE_RECURSE ${WORK})
 execute_process(COMMAND ${WAYWORD} sim --out ${WORK}/walk --seed 2 --duration 8 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -12,7 +13,7 @@ endif()
 foreach(mode squeezed plain)
   set(extra)
   if(mode STREQUAL "plain")
-    set(extra --squeeze none)
+    set(extra --squeeze none --no-verifier)
   endif()
   execute_process(COMMAND ${WAYWORD} train ${WORK}/walk --out ${WORK}/${mode}.txt --every 1 ${extra} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0 OR NOT out MATCHES "train: 40 frames, ([0-9]+) models learned \\(([0-9]+) of them from squeezed crops")
@@ -20,7 +21,14 @@ foreach(mode squeezed plain)
   endif()
   set(${mode}_models ${CMAKE_MATCH_1})
   set(${mode}_squeezed ${CMAKE_MATCH_2})
+  if(NOT out MATCHES "verifiers of ([0-9]+) words \\(from ([0-9]+) placements\\)")
+    message(FATAL_ERROR "wayword train ${extra}: no verifier summary: ${out}")
+  endif()
+  set(${mode}_placements ${CMAKE_MATCH_2})
 endforeach()
+if(squeezed_placements EQUAL 0 OR NOT plain_placements EQUAL 0)
+  message(FATAL_ERROR "verifier placements: ${squeezed_placements} by default, ${plain_placements} with --no-verifier")
+endif()
 if(squeezed_squeezed EQUAL 0 OR NOT plain_squeezed EQUAL 0 OR NOT squeezed_models GREATER plain_models)
   message(FATAL_ERROR "squeezed crops: ${squeezed_squeezed} of ${squeezed_models} models by default, ${plain_squeezed} of ${plain_models} with --squeeze none")
 endif()
@@ -52,4 +60,4 @@ math(EXPR all "${kept} + ${not_kept}")
 if(not_kept EQUAL 0 OR all LESS squeezed_models)
   message(FATAL_ERROR "--max-models 2: ${kept} kept and ${not_kept} not kept of ${squeezed_models} learned")
 endif()
-message(STATUS "train: ${squeezed_models} models (${squeezed_squeezed} squeezed), ${plain_models} with --squeeze none; ${kept} kept with --max-models 2")
+message(STATUS "train: ${squeezed_models} models (${squeezed_squeezed} squeezed, ${squeezed_placements} verifier placements), ${plain_models} with --squeeze none; ${kept} kept with --max-models 2")

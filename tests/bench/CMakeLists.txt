@@ -59,3 +59,10 @@ add_executable(bench_model_bank bench_model_bank.cpp)
 target_link_libraries(bench_model_bank PRIVATE wayword::textspot benchmark::benchmark)
 target_include_directories(bench_model_bank PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 wayword_set_warnings(bench_model_bank)
+
+# The decoder's near-miss verifier against OpenCV's HOGDescriptor (tests/bench/bench_verifier.cpp).
+if(TARGET opencv_objdetect)
+  add_executable(bench_verifier bench_verifier.cpp)
+  target_link_libraries(bench_verifier PRIVATE wayword::textspot opencv_core opencv_imgproc opencv_objdetect benchmark::benchmark)
+  wayword_set_warnings(bench_verifier)
+endif()

@@ -105,7 +105,7 @@ cv::Mat deblurred(const cv::Mat &gray, double dx, double dy, double k)
 int main(int argc, char **argv)
 {
 	if (argc < 2 || std::string(argv[1]) == "--help") {
-		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--min-letter-px PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--fine-letters N] [--fine-steps N] [--shortlist N] [--max-models N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--framed-height PX] [--write-crops DIR] [--deblur K] [--exposure-ms E] [--deblur-min-streak PX] [--deblur-proposals 0|1] [--deblur-dft 0|1]\n");
+		std::fprintf(stderr, "usage: bench_textspot SESSION_DIR [--frames N] [--every K] [--debug DIR] [--accept S] [--margin M] [--short S] [--short-letters N] [--other-words LIST] [--frame-margin PX] [--min-letter-px PX] [--inside-longer 0|1] [--boundary-ink F] [--count-letters 0|1] [--letter-core F] [--column-polarity 0|1] [--score-on-ink 0|1] [--counter-examples 0|1] [--near-misses N] [--verify 0|1] [--verifier-logit L] [--fine-letters N] [--fine-steps N] [--shortlist N] [--max-models N] [--occluder-gap M] [--ring F] [--max-proposals N] [--models FILE] [--oracle 1] [--rectify 1] [--why 1] [--decoder junction|tesseract] [--proposals junctions|regions|both] [--assume-walls DEGREES,...] [--text-side 0|1] [--grow F] [--grow-vertical F] [--plane-visits N] [--text-fraction F] [--text-margin F] [--framed-height PX] [--write-crops DIR] [--deblur K] [--exposure-ms E] [--deblur-min-streak PX] [--deblur-proposals 0|1] [--deblur-dft 0|1]\n");
 		return argc < 2 ? 2 : 0;
 	}
 	const std::string dir = argv[1];
@@ -161,6 +161,12 @@ int main(int argc, char **argv)
 		else if (key == "--column-polarity") config.decoder.column_polarity = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--score-on-ink") config.decoder.score_on_ink = std::atoi(argv[i + 1]) != 0;
 		else if (key == "--counter-examples") config.decoder.counter_examples = std::atoi(argv[i + 1]) != 0;
+		else if (key == "--near-misses") {
+			/* The pipeline's near misses (spotter.max_near_misses, near_miss_score 0.6 and 0.85): the verifier judges those. */
+			config.max_near_misses = std::atoi(argv[i + 1]);
+			config.decoder.near_miss_score = config.max_near_misses > 0 ? 0.6f : 0.0f;
+		} else if (key == "--verify") config.decoder.verify_near_misses = std::atoi(argv[i + 1]) != 0;
+		else if (key == "--verifier-logit") config.decoder.verifier_logit = static_cast<float>(std::atof(argv[i + 1]));
 		else if (key == "--fine-letters") config.decoder.fine_search_letters = std::atoi(argv[i + 1]);
 		else if (key == "--fine-steps") config.decoder.fine_search_steps = std::atoi(argv[i + 1]);
 		else if (key == "--shortlist") config.decoder.shortlist_words = std::atoi(argv[i + 1]);
@@ -641,6 +647,8 @@ int main(int argc, char **argv)
 	std::printf("end to end: precision %d / %d = %.3f, recall (words >= 24 px) %d / %d = %.3f\n", correctDetections, detections,
 		    detections ? static_cast<double>(correctDetections) / detections : 0.0, wordsFound, wordTruths,
 		    wordTruths ? static_cast<double>(wordsFound) / wordTruths : 0.0);
+	std::printf("near misses accepted by their word's verifier: %llu (%zu words with a verifier)\n",
+		    static_cast<unsigned long long>(spotter.decoder().acceptedByVerifier()), spotter.decoder().verifier().models());
 	std::printf("right detections' centres off their word's: median %+.3f of its width across, %+.3f of its height up\n", median(centreAcross), median(centreUp));
 	for (int oblique = 0; oblique < 2; ++oblique) {
 		std::vector<double> &widths = centreOffWidths[oblique], &pixels = centreOffPixels[oblique];

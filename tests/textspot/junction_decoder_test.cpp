@@ -835,3 +835,128 @@ TEST(JunctionDecoder, ModelsRoundTripAndBadFilesNameTheLine)
 	EXPECT_EQ(loaded.loadModels("/nonexistent/models.txt").code(), wayword::StatusCode::kNotFound);
 	std::remove(path.c_str());
 }
+
+namespace wayword::textspot {
+namespace {
+
+/* A decoder for which every searched reading of a known word is a near miss: accepted only at a score no crop reaches. */
+DecoderConfig nearMissesOnly()
+{
+	DecoderConfig config;
+	config.accept_score = 0.9999f;
+	config.short_word_score = 0.9999f;
+	config.near_miss_score = 0.05f;
+	config.near_miss_short_score = 0.05f;
+	config.count_letters = false;
+	return config;
+}
+
+/*
+ * A near miss is accepted where its word's verifier passes the placement, and only
+ * there: not where it fails it, nor with the verifier off, nor for a word shorter than
+ * verifier_min_letters, nor for a word without a verifier; none of it allocates.
+ */
+TEST(JunctionDecoder, AVerifierAcceptsTheNearMissesItPasses)
+{
+	const std::vector<std::string> lexicon = {"SEVEN", "YEARS", "AGO"};
+	const cv::Mat seven = onPlate(render("SEVEN", cv::FONT_HERSHEY_DUPLEX, 3));
+	const std::vector<float> none(PlacementVerifier::kFeatures, 0.0f);
+	const auto decodeWith = [&](DecoderConfig config, float bias) {
+		JunctionDecoder decoder(lexicon, config);
+		learnHersheyOnly(decoder, lexicon);
+		if (bias != 0.0f) {
+			EXPECT_TRUE(decoder.verifier().setModel(0, bias, none));
+		}
+		Decoded d = decoder.decode(seven, true);
+		EXPECT_EQ(decoder.acceptedByVerifier(), d.verified ? 1u : 0u);
+		return d;
+	};
+	const Decoded without = decodeWith(nearMissesOnly(), 0.0f);
+	ASSERT_EQ(without.best, 0);
+	ASSERT_TRUE(without.near_miss) << "score " << without.score;
+	EXPECT_EQ(without.word, -1);
+
+	const Decoded passed = decodeWith(nearMissesOnly(), 10.0f);
+	EXPECT_EQ(passed.word, 0);
+	EXPECT_TRUE(passed.verified);
+	EXPECT_FALSE(passed.near_miss);
+	EXPECT_EQ(passed.score, without.score) << "the decoder's own score is kept";
+
+	const Decoded failed = decodeWith(nearMissesOnly(), -10.0f);
+	EXPECT_EQ(failed.word, -1);
+	EXPECT_TRUE(failed.near_miss);
+	EXPECT_FALSE(failed.verified);
+
+	DecoderConfig off = nearMissesOnly();
+	off.verify_near_misses = false;
+	EXPECT_TRUE(decodeWith(off, 10.0f).near_miss);
+	DecoderConfig longer = nearMissesOnly();
+	longer.verifier_min_letters = 6;
+	EXPECT_TRUE(decodeWith(longer, 10.0f).near_miss) << "SEVEN has five letters";
+	DecoderConfig noNearMisses = nearMissesOnly();
+	noNearMisses.near_miss_score = 0.0f;
+	EXPECT_EQ(decodeWith(noNearMisses, 10.0f).word, -1) << "only near misses are verified";
+
+	JunctionDecoder decoder(lexicon, nearMissesOnly());
+	learnHersheyOnly(decoder, lexicon);
+	ASSERT_TRUE(decoder.verifier().setModel(0, 10.0f, none));
+	(void)decoder.decode(seven, true);
+	wayword::test::AllocationScope scope;
+	int verified = 0;
+	for (int round = 0; round < 3; ++round)
+		verified += decoder.decode(seven, true).verified ? 1 : 0;
+	EXPECT_EQ(scope.allocations(), 0u);
+	EXPECT_EQ(verified, 3);
+}
+
+TEST(JunctionDecoder, VerifiersRoundTripThroughTheModelsFileAndBadOnesNameTheLine)
+{
+	DecoderConfig config;
+	config.other_words = {"EXIT"};
+	const std::vector<std::string> lexicon = {"FOUR", "SCORE"};
+	JunctionDecoder decoder(lexicon, config);
+	std::vector<float> weights(PlacementVerifier::kFeatures);
+	for (std::size_t i = 0; i < weights.size(); ++i)
+		weights[i] = 0.001f * static_cast<float>(i) - 0.7f;
+	ASSERT_TRUE(decoder.verifier().setModel(1, -1.25f, weights));
+	const std::string path = tempPath("verifier_models.txt");
+	ASSERT_TRUE(decoder.saveModels(path, true));
+	JunctionDecoder loaded(lexicon, config);
+	ASSERT_TRUE(loaded.loadModels(path));
+	EXPECT_FALSE(loaded.verifier().hasModel(0));
+	ASSERT_TRUE(loaded.verifier().hasModel(1));
+	EXPECT_EQ(loaded.verifier().bias(1), -1.25f);
+	EXPECT_TRUE(std::equal(weights.begin(), weights.end(), loaded.verifier().weights(1).begin())) << "written in full precision";
+	loaded.clearModels();
+	EXPECT_EQ(loaded.verifier().models(), 0u);
+	std::remove(path.c_str());
+
+	const std::string ones = [] {
+		std::string s;
+		for (std::size_t i = 0; i < PlacementVerifier::kFeatures; ++i)
+			s += " 1";
+		return s;
+	}();
+	struct Case {
+		std::string text;
+		const char *expected;
+	} cases[] = {
+		{"?FOUR 10 1 2 3 4 5 6 7 8 9 10\n", "values for the verifier of 'FOUR'"},
+		{"?FOUR 1621 0.5 1 2\n", "finite numbers"},
+		{"?FOUR 1621 nan" + ones + "\n", "finite numbers"},
+		{"?EXIT 1621 0" + ones + "\n", "a verifier of 'EXIT', which is not a lexicon word"},
+		{"?SEVEN 1621 0" + ones + "\n", "'SEVEN' is not in the lexicon"},
+	};
+	for (const Case &c : cases) {
+		const std::string bad = tempPath("bad_verifier.txt");
+		std::ofstream(bad) << "# header\n" << c.text;
+		const Status status = loaded.loadModels(bad);
+		ASSERT_FALSE(status) << c.text.substr(0, 40);
+		EXPECT_NE(status.message().find(c.expected), std::string::npos) << status.toString();
+		EXPECT_NE(status.message().find("bad_verifier.txt:2"), std::string::npos) << status.toString();
+		std::remove(bad.c_str());
+	}
+}
+
+} /* namespace */
+} /* namespace wayword::textspot */

@@ -69,6 +69,9 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"spotter", "near_miss_score", &t.decoder.near_miss_score, 0, 1, "junction decoder: refused readings scoring this much, passing every other test, go to the map to verify (0: none)"},
 		{"spotter", "near_miss_short_score", &t.decoder.near_miss_short_score, 0, 1, "junction decoder: the same for words of at most short_word_letters letters"},
 		{"spotter", "max_near_misses", &t.max_near_misses, 0, 64, "near misses handed to the map per frame at most, the best scored (0: none)"},
+		{"spotter", "verify_near_misses", &c.verify_near_misses, 0, 1, "junction decoder: 1 accepts a near miss where its word's verifier, learned by `wayword train` into spotter.models, passes its placement"},
+		{"spotter", "verifier_logit", &t.decoder.verifier_logit, -100, 100, "junction decoder: the verifier's logit a near miss must reach to be accepted"},
+		{"spotter", "verifier_min_letters", &t.decoder.verifier_min_letters, 1, 64, "junction decoder: words shorter than this are not verified"},
 		{"spotter", "fast_threshold", &t.junctions.fast_threshold, 1, 255, "FAST-9 threshold of the junction keypoints"},
 		{"spotter", "deblur_exposure_ms", &c.deblur_exposure_ms, 0, 1000, "ms: the RGB camera's exposure; each frame is deconvolved for the motion the VIO shows over it (0: off)"},
 		{"spotter", "deblur_wiener", &t.deblur.wiener, 1e-6, 10, "motion deblur: the Wiener filter's noise-to-signal power (lower lifts more of the letters and of the noise)"},
@@ -170,6 +173,7 @@ textspot::SpotterConfig spotterConfigOf(const PipelineConfig &config)
 	spotter.deblur.for_proposals = config.deblur_proposals != 0;
 	spotter.decoder.column_polarity = config.column_polarity != 0;
 	spotter.decoder.score_on_ink = config.score_on_ink != 0;
+	spotter.decoder.verify_near_misses = config.verify_near_misses != 0;
 	(void)textspot::parseWordList(config.other_words, spotter.decoder.other_words); /* validated before: none else */
 	return spotter;
 }

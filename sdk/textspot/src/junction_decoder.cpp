@@ -72,7 +72,8 @@ std::vector<std::string> JunctionDecoder::withOtherWords(const std::vector<std::
 JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const DecoderConfig &config)
 	: lexicon_(lexicon), words_(withOtherWords(lexicon, config.other_words)), config_(config), encoder_(config.jbp), models_(words_.size()),
 	  rowTaps_(kMaxCropHeight, config.height),
-	  columnTaps_(kMaxCropWidth, config.max_width), letters_(config.max_width, config.height)
+	  columnTaps_(kMaxCropWidth, config.max_width), letters_(config.max_width, config.height),
+	  verifier_(lexicon.size(), kMaxCropHeight, kMaxCropWidth)
 {
 	const int margin = encoder_.margin() + 1;
 	normalized_.create(config_.height, config_.max_width, CV_8UC1);
@@ -512,6 +513,7 @@ void JunctionDecoder::clearModels()
 	std::fill(renderedModels_.begin(), renderedModels_.end(), 0);
 	for (auto &counter : counterExamples_)
 		counter.clear();
+	verifier_.clear();
 }
 
 Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) const
@@ -538,6 +540,17 @@ Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) co
 	for (std::size_t w = 0; w < words_.size(); ++w)
 		for (std::size_t m = 0; m < counterExamples_[w].size(); ++m)
 			write("!", w, counterExamples_[w], m);
+	/* The verifier's weights in full precision: its logits are compared with a threshold. */
+	for (std::size_t w = 0; w < lexicon_.size(); ++w) {
+		if (!verifier_.hasModel(static_cast<int>(w)))
+			continue;
+		std::string text = words_[w];
+		std::replace(text.begin(), text.end(), ' ', '_');
+		std::fprintf(out, "?%s %zu %.9g", text.c_str(), PlacementVerifier::kFeatures + 1, static_cast<double>(verifier_.bias(static_cast<int>(w))));
+		for (const float v : verifier_.weights(static_cast<int>(w)))
+			std::fprintf(out, " %.9g", static_cast<double>(v));
+		std::fprintf(out, "\n");
+	}
 	return std::fclose(out) == 0 ? Status::ok() : makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 }
 
@@ -559,15 +572,32 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		std::size_t n = 0;
 		if (!(fields >> text >> n))
 			return makeError(StatusCode::kParseError, path, ":", number, ": expected 'WORD n v1 .. vn'");
-		/* '!WORD': a counter-example of the word. */
+		/* '!WORD': a counter-example of the word; '?WORD': its verifier. */
 		const bool counter = !text.empty() && text[0] == '!';
-		if (counter)
+		const bool verifier = !text.empty() && text[0] == '?';
+		if (counter || verifier)
 			text.erase(0, 1);
 		std::replace(text.begin(), text.end(), '_', ' ');
 		const int index = wordIndex(text);
 		if (index < 0)
 			return makeError(StatusCode::kParseError, path, ":", number, ": '", text, "' is not in the lexicon");
 		const std::size_t word = static_cast<std::size_t>(index);
+		if (verifier) {
+			if (word >= lexicon_.size())
+				return makeError(StatusCode::kParseError, path, ":", number, ": a verifier of '", text, "', which is not a lexicon word");
+			if (n != PlacementVerifier::kFeatures + 1)
+				return makeError(StatusCode::kParseError, path, ":", number, ": ", n, " values for the verifier of '", text, "' (",
+						 PlacementVerifier::kFeatures + 1, " expected: the bias, then a weight a feature)");
+			float bias = 0.0f;
+			std::vector<float> weights(PlacementVerifier::kFeatures);
+			bool read = static_cast<bool>(fields >> bias) && std::isfinite(bias);
+			for (float &v : weights)
+				read = read && static_cast<bool>(fields >> v) && std::isfinite(v);
+			if (!read)
+				return makeError(StatusCode::kParseError, path, ":", number, ": expected ", n, " finite numbers");
+			(void)verifier_.setModel(index, bias, weights); /* sizes and values checked above */
+			continue;
+		}
 		if (n != std::max<std::size_t>(1, text.size()) * kCellFeatures)
 			return makeError(StatusCode::kParseError, path, ":", number, ": ", n, " values do not fit '", text, "' (",
 					 std::max<std::size_t>(1, text.size()) * kCellFeatures, " expected)");
@@ -963,6 +993,15 @@ Decoded JunctionDecoder::decodeSearching()
 		snapToInk(static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()), bestFrom, bestTo);
 	result.from = static_cast<float>(bestFrom) / static_cast<float>(width_);
 	result.to = static_cast<float>(bestTo) / static_cast<float>(width_);
+	/* A near miss its word's verifier passes: the grey levels of the placement hold the word the binarised junctions only nearly fit. */
+	if (result.near_miss && config_.verify_near_misses && verifier_.hasModel(bestWord) &&
+	    static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()) >= config_.verifier_min_letters &&
+	    verifier_.describe(gray_, result.from, result.to) && verifier_.logit(bestWord) >= config_.verifier_logit) {
+		result.word = bestWord;
+		result.near_miss = false;
+		result.verified = true;
+		++acceptedByVerifier_;
+	}
 	return result;
 }
 

@@ -35,6 +35,7 @@ struct PipelineConfig {
 	int count_letters = 1;               /* 1: a searched word whose placement holds more letters than it has is refused */
 	int column_polarity = 1;             /* 1: the decoder tells the letters' level from the columns outside walls beside a plate */
 	int score_on_ink = 1;                /* 1: a searched word is scored again with its ends on its ink, the better counting */
+	int verify_near_misses = 1;          /* 1: a near miss its word's learned verifier (in spotter.models) passes is accepted */
 	/*
 	 * Walls assumed where the depth frame shows none under a window: degrees each is
 	 * turned from facing the camera, comma-separated (the default: head-on and 77

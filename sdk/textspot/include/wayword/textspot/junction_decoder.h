@@ -12,6 +12,7 @@
 #include "wayword/textspot/junction.h"
 #include "wayword/textspot/letter_count.h"
 #include "wayword/textspot/model_bank.h"
+#include "wayword/textspot/placement_verifier.h"
 #include "wayword/textspot/resample_taps.h"
 #include "wayword/textspot/solid_columns.h"
 
@@ -39,6 +40,20 @@ struct DecoderConfig {
 	 */
 	float near_miss_score = 0.0f;
 	float near_miss_short_score = 0.85f;
+	/*
+	 * A searched reading about to be marked a near miss is accepted instead where the
+	 * word's learned verifier (PlacementVerifier, in the models file `wayword train`
+	 * writes) scores its placement at least verifier_logit, and the word has at least
+	 * verifier_min_letters letters: a short word's placement holds too few strokes to
+	 * tell it from part of a longer sign. Needs near misses marked (near_miss_score);
+	 * words without a learned verifier are left as they are. On the main job 3 read
+	 * 0.781 against 0.777 with one walk's models and verifiers, 0.812 against 0.801
+	 * with eight walks', precision 0.994 and 0.988 (2: a little more read, less
+	 * precise; docs/RESULTS.md). false: off.
+	 */
+	bool verify_near_misses = true;
+	float verifier_logit = 3.0f;
+	int verifier_min_letters = 4;
 	/*
 	 * Junction pixels per letter a crop must have: nearly empty crops give sparse
 	 * descriptors whose cosine with some model is 1 by accident.
@@ -177,6 +192,7 @@ struct Decoded {
 	bool too_many_letters = false; /* refused: its placement holds more letters than the word (config.count_letters) */
 	bool counter_example = false;  /* refused: a counter-example of the word fits as well (config.counter_examples) */
 	bool near_miss = false;        /* refused for its score or margin alone, at or above config.near_miss_score: `best` is the word */
+	bool verified = false;         /* accepted: a near miss its word's verifier passed (config.verify_near_misses) */
 	/* Where the word was found along the crop (a searched decode), as fractions of its width; else 0 and 1. */
 	float from = 0.0f, to = 1.0f;
 	int second = -1;           /* the second-best word scored (-1: none) and its score: how near another reading came */
@@ -228,7 +244,8 @@ public:
 	/*
 	 * Writes every model to a text file (a header, then 'WORD n v1 .. vn' per model;
 	 * with learnedOnly, not those rendered at construction, which any decoder renders;
-	 * counter-examples as '!WORD n v1 .. vn'),
+	 * counter-examples as '!WORD n v1 .. vn'; a word's verifier as '?WORD n bias w1 ..
+	 * w(n-1)', n = PlacementVerifier::kFeatures + 1),
 	 * and reads such a file back, adding its models to those there are. Reading
 	 * checks each line: a word not in the lexicon, a length that does not fit the
 	 * word, a non-finite value is an error naming the file and line. A word whose
@@ -241,7 +258,7 @@ public:
 	 */
 	Status saveModels(const std::string &path, bool learnedOnly = false) const;
 	Status loadModels(const std::string &path);
-	/* Drops every model (e.g. the rendered ones, before loading learned ones). */
+	/* Drops every model, the verifier's too (e.g. the rendered ones, before loading learned ones). */
 	void clearModels();
 	/*
 	 * Keeps at most `learned` learned models (besides the rendered ones) and `learned`
@@ -276,6 +293,11 @@ public:
 	static std::size_t heldAtLoad(int cap);
 	/* Models (and counter-examples) of the files loaded that were not kept: their word had more than max_models_per_word (loadModels). */
 	std::uint64_t modelsDroppedAtLoad() const { return modelsDroppedAtLoad_; }
+	/* The learned second opinion on near misses (config.verify_near_misses): a trainer fits it, loadModels() fills it. */
+	PlacementVerifier &verifier() { return verifier_; }
+	const PlacementVerifier &verifier() const { return verifier_; }
+	/* Near misses accepted because their word's verifier passed them. */
+	std::uint64_t acceptedByVerifier() const { return acceptedByVerifier_; }
 	/* Searched readings refused because a counter-example of the word fit as well (config.counter_examples). */
 	std::uint64_t refusedByCounterExample() const { return refusedByCounterExample_; }
 	/* Searched readings refused because their placement held more letters than the word, or cut one (config.count_letters). */
@@ -392,6 +414,8 @@ private:
 	LetterCounter letters_; /* sized for the normalised height and max_width */
 	std::uint64_t refusedByLetterCount_ = 0;
 	std::uint64_t refusedByCounterExample_ = 0;
+	PlacementVerifier verifier_; /* per lexicon word, sized for the largest crop */
+	std::uint64_t acceptedByVerifier_ = 0;
 	int width_ = 0;
 };
 
