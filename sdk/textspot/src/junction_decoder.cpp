@@ -522,6 +522,8 @@ Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) co
 	if (!out)
 		return makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 	std::fprintf(out, "%s: WORD n v1 .. vn (n = letters x %d)\n", kModelsHeader, kCellFeatures);
+	std::fprintf(out, "# '!WORD n v1 .. vn': a counter-example of WORD; '?WORD %zu bias w1 .. w%zu': WORD's near-miss verifier\n",
+		     PlacementVerifier::kFeatures + 1, PlacementVerifier::kFeatures);
 	/* One line a descriptor; spaces in a word become '_', a counter-example's word is prefixed with '!'. */
 	Descriptor d;
 	const auto write = [&](const char *prefix, std::size_t w, const ModelBank &bank, std::size_t m) {

@@ -28,8 +28,8 @@ struct VerifierFit {
  * word and fits the word's logistic regression on them: mini-batch Adam on the
  * log-loss, the classes weighted to count equally (a walk holds far more false
  * placements of a word than true ones), with weight decay. The features are held as 8
- * bits each (they lie in [0, 1]): a walk's tens of thousands of placements stay a few
- * hundred megabytes at most.
+ * bits each (they lie in [0, 1]): at most 2 x max_examples x 1620 bytes a word, 9.7 MB
+ * at the default cap, however many walks are read.
  *
  * Memory: grows with add() up to the caps; a training tool, not a hot path.
  * Thread contract: thread-bound. Ownership: owns its examples; fit() writes the
