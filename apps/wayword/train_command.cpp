@@ -265,6 +265,26 @@ Status learnLabelledWords(const hal::ReplayDataset &dataset, const std::vector<h
 }
 
 #ifdef WAYWORD_HAVE_PIPELINE
+/* The most a labelled word of `text` overlaps a placed quad (IoU of their boxes); 0 where the frame labels none. */
+double labelledCover(std::span<const hal::WordTruth> words, const std::string &text, const std::array<double, 8> &placed)
+{
+	double cover = 0.0;
+	for (const hal::WordTruth &truth : words)
+		if (truth.text == text)
+			cover = std::max(cover, textspot::boxOverlap(placed, truth.quad));
+	return cover;
+}
+
+/*
+ * The labels say `text` is not where it was placed: no labelled word of it covers the
+ * placement by 0.3, and with a run's labels the map holds no landmark of it either
+ * (a run labels only the readings its map kept, so a mapped word may be there unlabelled).
+ */
+bool knownAbsent(double cover, const std::vector<std::string> *mapped, const std::string &text)
+{
+	return cover < 0.3 && !(mapped && std::find(mapped->begin(), mapped->end(), text) != mapped->end());
+}
+
 /*
  * Second pass, with all the models just learned: every searched window the decoder
  * now accepts where the labels hold no such word (a sign not in the lexicon, a word
@@ -287,10 +307,7 @@ Status mineCounterExamples(const hal::ReplayDataset &dataset, const std::vector<
 					return;
 				const std::string &read = lexicon[static_cast<std::size_t>(d.word)];
 				const std::array<double, 8> placed = placedInImage(*frame.wall, crop, d.from, d.to);
-				bool there = mapped && std::find(mapped->begin(), mapped->end(), read) != mapped->end();
-				for (const hal::WordTruth &truth : frame.words)
-					there = there || (truth.text == read && textspot::boxOverlap(placed, truth.quad) >= 0.3);
-				if (!there && trained.learnCounterExample(crop, d.word)) {
+				if (knownAbsent(labelledCover(frame.words, read, placed), mapped, read) && trained.learnCounterExample(crop, d.word)) {
 					++here[static_cast<std::size_t>(d.word)];
 					++learned.counter_examples;
 				}
@@ -324,13 +341,9 @@ Status gatherVerifierExamples(const hal::ReplayDataset &dataset, const std::vect
 					return;
 				const std::string &read = lexicon[static_cast<std::size_t>(d.best)];
 				const std::array<double, 8> placed = placedInImage(*frame.wall, crop, d.from, d.to);
-				double cover = 0.0;
-				for (const hal::WordTruth &truth : frame.words)
-					if (truth.text == read)
-						cover = std::max(cover, textspot::boxOverlap(placed, truth.quad));
+				const double cover = labelledCover(frame.words, read, placed);
 				const bool there = cover >= 0.5;
-				const bool absent = cover < 0.3 && !(mapped && std::find(mapped->begin(), mapped->end(), read) != mapped->end());
-				if ((there || absent) && trained.verifier().describe(crop, d.from, d.to)) {
+				if ((there || knownAbsent(cover, mapped, read)) && trained.verifier().describe(crop, d.from, d.to)) {
 					examples.add(d.best, trained.verifier().features(), there);
 					++learned.placements;
 				}
@@ -485,15 +498,22 @@ int trainCommand(const std::vector<std::string> &args)
 	/* The second pass mines with the models that will be written. */
 	std::size_t condensed = *maxModels > 0 ? trained.condenseModels(static_cast<int>(*maxModels)) : 0;
 #ifdef WAYWORD_HAVE_PIPELINE
-	const bool mine = !line->has("no-counter-examples") && walk.rectify;
-	for (std::size_t k = 0; k < sessions.size() && mine; ++k) {
-		const std::vector<std::string> *mapped = runLabels->empty() ? nullptr : &(*runLabels)[k].map_texts;
-		const Status status = mineCounterExamples(sessions[k], labelsOf(k), mapped, walk, spotter, trained, learned);
-		if (!status) {
-			std::fprintf(stderr, "\nwayword train: %s\n", status.message().c_str());
-			return 1;
+	/* A later pass over every session in turn, with the map's words of each where a run labels it; false (said) where a session fails. */
+	const auto eachSession = [&](const auto &pass) {
+		for (std::size_t k = 0; k < sessions.size(); ++k) {
+			const std::vector<std::string> *mapped = runLabels->empty() ? nullptr : &(*runLabels)[k].map_texts;
+			if (const Status status = pass(sessions[k], labelsOf(k), mapped); !status) {
+				std::fprintf(stderr, "\nwayword train: %s\n", status.message().c_str());
+				return false;
+			}
 		}
-	}
+		return true;
+	};
+	const bool mine = !line->has("no-counter-examples") && walk.rectify;
+	if (mine && !eachSession([&](const hal::ReplayDataset &session, const std::vector<hal::WordTruth> &labels, const std::vector<std::string> *mapped) {
+		    return mineCounterExamples(session, labels, mapped, walk, spotter, trained, learned);
+	    }))
+		return 1;
 #endif
 	if (*maxModels > 0) /* and the counter-examples it mined */
 		condensed += trained.condenseModels(static_cast<int>(*maxModels));
@@ -502,14 +522,10 @@ int trainCommand(const std::vector<std::string> &args)
 	/* The verifiers learn the readings of the models just condensed: those the pipeline will load. */
 	if (!line->has("no-verifier") && walk.rectify) {
 		textspot::VerifierTrainer examples(lexicon.size());
-		for (std::size_t k = 0; k < sessions.size(); ++k) {
-			const std::vector<std::string> *mapped = runLabels->empty() ? nullptr : &(*runLabels)[k].map_texts;
-			const Status status = gatherVerifierExamples(sessions[k], labelsOf(k), mapped, walk, spotter, trained, examples, learned);
-			if (!status) {
-				std::fprintf(stderr, "\nwayword train: %s\n", status.message().c_str());
-				return 1;
-			}
-		}
+		if (!eachSession([&](const hal::ReplayDataset &session, const std::vector<hal::WordTruth> &labels, const std::vector<std::string> *mapped) {
+			    return gatherVerifierExamples(session, labels, mapped, walk, spotter, trained, examples, learned);
+		    }))
+			return 1;
 		verifiers = examples.fit(trained.verifier());
 	}
 #endif
