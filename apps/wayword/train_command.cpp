@@ -330,14 +330,13 @@ Status gatherVerifierExamples(const hal::ReplayDataset &dataset, const std::vect
 			      Learned &learned)
 {
 	const std::vector<std::string> &lexicon = dataset.lexicon();
-	const int minLetters = textspot::DecoderConfig{}.verifier_min_letters;
 	return walkSession(dataset, labels, walk, spotter, [&](const LabelledFrame &frame) {
 		for (const textspot::Proposal &p : spotter.proposer().proposals())
 			forEachCrop(spotter, frame.gray, p, frame.wall, [&](const cv::Mat &crop, bool rectified) {
 				if (!rectified) /* the verifier judges searched readings only */
 					return;
 				const textspot::Decoded d = trained.decode(crop, true);
-				if (d.best < 0 || static_cast<int>(lexicon[static_cast<std::size_t>(d.best)].size()) < minLetters)
+				if (!trained.verifiable(d.best))
 					return;
 				const std::string &read = lexicon[static_cast<std::size_t>(d.best)];
 				const std::array<double, 8> placed = placedInImage(*frame.wall, crop, d.from, d.to);

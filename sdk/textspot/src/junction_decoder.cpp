@@ -54,6 +54,12 @@ void JunctionDecoder::resampleColumns(cv::Mat &dst)
 	}
 }
 
+bool JunctionDecoder::verifiable(int word) const
+{
+	return word >= 0 && static_cast<std::size_t>(word) < lexicon_.size() &&
+	       static_cast<int>(lexicon_[static_cast<std::size_t>(word)].size()) >= config_.verifier_min_letters;
+}
+
 int JunctionDecoder::wordIndex(const std::string &word) const
 {
 	const auto it = std::find(words_.begin(), words_.end(), word);
@@ -996,8 +1002,7 @@ Decoded JunctionDecoder::decodeSearching()
 	result.from = static_cast<float>(bestFrom) / static_cast<float>(width_);
 	result.to = static_cast<float>(bestTo) / static_cast<float>(width_);
 	/* A near miss its word's verifier passes: the grey levels of the placement hold the word the binarised junctions only nearly fit. */
-	if (result.near_miss && config_.verify_near_misses && verifier_.hasModel(bestWord) &&
-	    static_cast<int>(words_[static_cast<std::size_t>(bestWord)].size()) >= config_.verifier_min_letters &&
+	if (result.near_miss && config_.verify_near_misses && verifier_.hasModel(bestWord) && verifiable(bestWord) &&
 	    verifier_.describe(gray_, result.from, result.to) && verifier_.logit(bestWord) >= config_.verifier_logit) {
 		result.word = bestWord;
 		result.near_miss = false;

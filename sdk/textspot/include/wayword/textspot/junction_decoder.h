@@ -296,6 +296,8 @@ public:
 	/* The learned second opinion on near misses (config.verify_near_misses): a trainer fits it, loadModels() fills it. */
 	PlacementVerifier &verifier() { return verifier_; }
 	const PlacementVerifier &verifier() const { return verifier_; }
+	/* A lexicon word long enough to be verified (config.verifier_min_letters): a trainer learns verifiers of these alone. */
+	bool verifiable(int word) const;
 	/* Near misses accepted because their word's verifier passed them. */
 	std::uint64_t acceptedByVerifier() const { return acceptedByVerifier_; }
 	/* Searched readings refused because a counter-example of the word fit as well (config.counter_examples). */
