@@ -27,16 +27,8 @@ void JunctionDecoder::resampleRows(const cv::Mat &src)
 	 */
 	(void)rowTaps_.build(src.rows, config_.height); /* load() keeps src.rows within kMaxCropHeight */
 	const std::size_t stride = static_cast<std::size_t>(kMaxCropWidth);
-	for (int y = 0; y < config_.height; ++y) {
-		float *out = &rows_[static_cast<std::size_t>(y) * stride];
-		std::fill_n(out, src.cols, 0.0f);
-		for (int t = rowTaps_.firstTap(y); t < rowTaps_.endTap(y); ++t) {
-			const std::uint8_t *in = src.ptr<std::uint8_t>(rowTaps_.source(t));
-			const float w = rowTaps_.unitWeight(t);
-			for (int x = 0; x < src.cols; ++x)
-				out[x] += static_cast<float>(in[x]) * w;
-		}
-	}
+	for (int y = 0; y < config_.height; ++y)
+		rowTaps_.accumulateRow(y, [&src](int row) { return src.ptr<std::uint8_t>(row); }, src.cols, &rows_[static_cast<std::size_t>(y) * stride]);
 	sourceWidth_ = src.cols;
 }
 

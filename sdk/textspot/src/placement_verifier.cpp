@@ -24,15 +24,8 @@ bool PlacementVerifier::describe(const cv::Mat &gray, float from, float to)
 		return false;
 	/* Area means when shrinking, linear when growing (as the decoder normalises): a row down, then along it. */
 	for (int y = 0; y < kRows; ++y) {
-		float *out = rows_.data();
-		std::fill_n(out, span, 0.0f);
-		for (int t = rowTaps_.firstTap(y); t < rowTaps_.endTap(y); ++t) {
-			const std::uint8_t *in = gray.ptr<std::uint8_t>(rowTaps_.source(t)) + x0;
-			const float w = rowTaps_.unitWeight(t);
-			for (int x = 0; x < span; ++x)
-				out[x] += static_cast<float>(in[x]) * w;
-		}
-		const float *row = out;
+		rowTaps_.accumulateRow(y, [&gray, x0](int r) { return gray.ptr<std::uint8_t>(r) + x0; }, span, rows_.data());
+		const float *row = rows_.data();
 		for (int x = 0; x < kCols; ++x)
 			placed_[static_cast<std::size_t>(y * kCols + x)] = columnTaps_.applyUnit([row](int k) { return row[k]; }, x);
 	}

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace wayword::textspot {
@@ -64,6 +65,23 @@ public:
 		for (int t = first_[static_cast<std::size_t>(i)]; t < first_[static_cast<std::size_t>(i) + 1]; ++t)
 			sum += get(source_[static_cast<std::size_t>(t)]) * unit_[static_cast<std::size_t>(t)];
 		return sum;
+	}
+
+	/*
+	 * Output row i of a vertical pass over 8-bit rows: out[x] for x in [0, width) is the
+	 * sum of rowAt(source)[x] x unitWeight over the taps of i (applyUnit's terms, a row
+	 * at a time, so the inner loop runs along memory and vectorises).
+	 */
+	template<typename RowAt>
+	void accumulateRow(int i, RowAt rowAt, int width, float *out) const
+	{
+		std::fill_n(out, width, 0.0f);
+		for (int t = firstTap(i); t < endTap(i); ++t) {
+			const std::uint8_t *in = rowAt(source(t));
+			const float w = unitWeight(t);
+			for (int x = 0; x < width; ++x)
+				out[x] += static_cast<float>(in[x]) * w;
+		}
 	}
 
 	/* The plain formula for one output, without tables (the reference of the tests). */
