@@ -909,6 +909,23 @@ TEST(JunctionDecoder, AVerifierAcceptsTheNearMissesItPasses)
 	EXPECT_EQ(verified, 3);
 }
 
+/* Which words get a verifier: three letters or more by default (AND, OUR, THE are most of what the walks leave unread), not the lexicon's one-letter words. */
+TEST(JunctionDecoder, WordsOfThreeLettersOrMoreAreVerifiable)
+{
+	const std::vector<std::string> lexicon = {"A", "ON", "AND", "FOUR"};
+	const JunctionDecoder decoder(lexicon, DecoderConfig{});
+	EXPECT_FALSE(decoder.verifiable(0));
+	EXPECT_FALSE(decoder.verifiable(1));
+	EXPECT_TRUE(decoder.verifiable(2));
+	EXPECT_TRUE(decoder.verifiable(3));
+	EXPECT_FALSE(decoder.verifiable(-1)) << "no word";
+	DecoderConfig fourOrMore;
+	fourOrMore.verifier_min_letters = 4;
+	const JunctionDecoder longer(lexicon, fourOrMore);
+	EXPECT_FALSE(longer.verifiable(2));
+	EXPECT_TRUE(longer.verifiable(3));
+}
+
 TEST(JunctionDecoder, VerifiersRoundTripThroughTheModelsFileAndBadOnesNameTheLine)
 {
 	DecoderConfig config;

@@ -44,16 +44,16 @@ struct DecoderConfig {
 	 * A searched reading about to be marked a near miss is accepted instead where the
 	 * word's learned verifier (PlacementVerifier, in the models file `wayword train`
 	 * writes) scores its placement at least verifier_logit, and the word has at least
-	 * verifier_min_letters letters: a short word's placement holds too few strokes to
-	 * tell it from part of a longer sign. Needs near misses marked (near_miss_score);
-	 * words without a learned verifier are left as they are. On the main job 3 read
-	 * 0.781 against 0.777 with one walk's models and verifiers, 0.812 against 0.801
-	 * with eight walks', precision 0.994 and 0.988 (2: a little more read, less
-	 * precise; docs/RESULTS.md). false: off.
+	 * verifier_min_letters letters (a trainer learns verifiers of those words alone).
+	 * Needs near misses marked (near_miss_score); words without a learned verifier are
+	 * left as they are. On the main job logit 3 read 0.781 against 0.777 with one
+	 * walk's models and verifiers of words of four letters or more, precision 0.994
+	 * (2: a little more read, less precise); verifying the three-letter words too read
+	 * 0.786 at 0.993, and 0.822 at 0.983 with eight walks' (docs/RESULTS.md). false: off.
 	 */
 	bool verify_near_misses = true;
 	float verifier_logit = 3.0f;
-	int verifier_min_letters = 4;
+	int verifier_min_letters = 3;
 	/*
 	 * Junction pixels per letter a crop must have: nearly empty crops give sparse
 	 * descriptors whose cosine with some model is 1 by accident.
