@@ -196,6 +196,12 @@ TEST(TextSpotter, AssumedWallsOnTheTextsSideAllocateNothing)
 	EXPECT_EQ(rectifier.rectified(), 0u);
 	EXPECT_GT(rectifier.assumed(), 0u) << "windows were read on assumed walls";
 	EXPECT_GT(rectifier.offSide(), 0u) << "level text shows no side: its turned walls are passed over";
+	/* Level text is read on the head-on wall alone (not as the window is as well): both words still. */
+	std::vector<std::string> read;
+	for (const textspot::Detection &d : spotter.detections())
+		read.push_back(spotter.lexicon()[static_cast<std::size_t>(d.word)]);
+	EXPECT_NE(std::find(read.begin(), read.end(), "SEVEN"), read.end());
+	EXPECT_NE(std::find(read.begin(), read.end(), "YEARS"), read.end());
 }
 #endif
 

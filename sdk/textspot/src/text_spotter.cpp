@@ -313,14 +313,28 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 #else
 		const cv::Mat crop = gray(box);
 #endif
+#ifdef WAYWORD_HAVE_RECTIFIER
+		const bool onAssumedWalls = !rectified && rectifier_ && rectifier_->assumedWalls() > 0;
+		const WallSide turned = onAssumedWalls ? rectifier_->textSide(gray, p) : WallSide::kAny;
+		/*
+		 * A window whose text shows no turn is read on the head-on assumed wall, which
+		 * frames and searches it: read as it is as well, it added nothing on the default
+		 * session, at about 1 ms a frame. One whose text shows a turn is also read as it
+		 * is, its wall perhaps turned other than the walls assumed: the map verifies some
+		 * of what that reads (docs/RESULTS.md, session 26).
+		 */
+		const bool readAsIs = !onAssumedWalls || turned != WallSide::kHeadOn;
+		Decoded d = readAsIs ? decodeCrop(crop, rectified) : Decoded{};
+#else
 		Decoded d = decodeCrop(crop, rectified);
+#endif
 		std::array<float, 8> quad;
 		if (d.word >= 0 || d.near_miss)
 			quadOf(d, box, crop, rectified, quad);
 #ifdef WAYWORD_HAVE_RECTIFIER
 		/* No wall under the window in the depth frame: the walls assumed instead, the best read kept (accepted over near misses). */
-		if (!rectified && rectifier_ && rectifier_->assumedWalls() > 0)
-			rectifier_->forEachAssumedCrop(gray, p, [&](const cv::Mat &assumed) {
+		if (onAssumedWalls &&
+		    rectifier_->forEachAssumedCrop(gray, p, turned, [&](const cv::Mat &assumed) {
 				if (config_.skip_without_text_line && rectifier_->lastWithoutLine())
 					return;
 				const Decoded a = decodeCrop(assumed, true);
@@ -329,7 +343,12 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 					return;
 				d = a;
 				quadOf(d, box, assumed, true, quad);
-			});
+			}) == 0 && !readAsIs) {
+			/* No head-on wall fits the window: read as it is after all. */
+			d = decodeCrop(crop, false);
+			if (d.word >= 0 || d.near_miss)
+				quadOf(d, box, crop, false, quad);
+		}
 #endif
 		if (d.word < 0 && !d.near_miss)
 			continue;

@@ -192,7 +192,12 @@ public:
 	template <typename PerCrop>
 	int forEachAssumedCrop(const cv::Mat &gray, const Proposal &window, PerCrop perCrop)
 	{
-		const WallSide side = textSide(gray, window);
+		return forEachAssumedCrop(gray, window, textSide(gray, window), perCrop);
+	}
+	/* The same, for a window whose textSide() the caller has asked already. */
+	template <typename PerCrop>
+	int forEachAssumedCrop(const cv::Mat &gray, const Proposal &window, WallSide side, PerCrop perCrop)
+	{
 		int crops = 0;
 		for (int k = 0; k < assumedWalls(); ++k) {
 			cv::Mat crop;
