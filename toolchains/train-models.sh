@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Learns junction-decoder models from several simulated training walks (seed 2, then
 # seeds 7, 8, ...: the 25 lexicon signs in other buildings' fonts, sizes and plates),
-# for runs that read more than the main job's one-walk models do. On five walks, eight
-# walks' models read 0.725 of all words and 0.911 of the legible ones against 0.650 and
-# 0.868 from one, at 0.8 ms more a frame: the trainer keeps the 128 models a word that
-# stand in best for all it learned (docs/BENCHMARKS.md; sixteen walks', condensed alike,
-# read a little more at lower precision). Rendered walks are reused; each new one takes
-# half a minute.
+# for runs that read more than the main job's one-walk models do. On the main job (in
+# the pipeline, with their verifiers) eight walks' models read 0.822 of all words >= 24
+# px at precision 0.983 against 0.786 at 0.994 from one, at about 1 ms more a frame; the
+# trainer keeps the 128 models a word that stand in best for all it learned (sixteen
+# walks', condensed alike: 0.826 at 0.985; docs/RESULTS.md). Rendered walks are reused;
+# each new one takes half a minute.
 #
 #   toolchains/train-models.sh [--walks N] [--out FILE]
 #     --walks N   training walks, 1-16 (default 8)

@@ -344,7 +344,11 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 				d = a;
 				quadOf(d, box, assumed, true, quad);
 			}) == 0 && !readAsIs) {
-			/* No head-on wall fits the window: read as it is after all. */
+			/*
+			 * No head-on wall fits the window: read as it is after all. (One that fits
+			 * but shows no line of text is not: a frontal crop without one holds no
+			 * word, as on a wall from depth.)
+			 */
 			d = decodeCrop(crop, false);
 			if (d.word >= 0 || d.near_miss)
 				quadOf(d, box, crop, false, quad);
