@@ -319,7 +319,7 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 		/*
 		 * A window whose text shows no turn is read on the head-on assumed wall, which
 		 * frames and searches it: read as it is as well, it added nothing on the default
-		 * session, at about 1 ms a frame. One whose text shows a turn is also read as it
+		 * session, at about 0.5 ms a frame. One whose text shows a turn is also read as it
 		 * is, its wall perhaps turned other than the walls assumed: the map verifies some
 		 * of what that reads (docs/RESULTS.md, session 26).
 		 */
