@@ -313,6 +313,13 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 #else
 		const cv::Mat crop = gray(box);
 #endif
+		Decoded d;
+		std::array<float, 8> quad;
+		const auto readAsIs = [&] {
+			d = decodeCrop(crop, rectified);
+			if (d.word >= 0 || d.near_miss)
+				quadOf(d, box, crop, rectified, quad);
+		};
 #ifdef WAYWORD_HAVE_RECTIFIER
 		const bool onAssumedWalls = !rectified && rectifier_ && rectifier_->assumedWalls() > 0;
 		const WallSide turned = onAssumedWalls ? rectifier_->textSide(gray, p) : WallSide::kAny;
@@ -323,15 +330,9 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 		 * is, its wall perhaps turned other than the walls assumed: the map verifies some
 		 * of what that reads (docs/RESULTS.md, session 26).
 		 */
-		const bool readAsIs = !onAssumedWalls || turned != WallSide::kHeadOn;
-		Decoded d = readAsIs ? decodeCrop(crop, rectified) : Decoded{};
-#else
-		Decoded d = decodeCrop(crop, rectified);
-#endif
-		std::array<float, 8> quad;
-		if (d.word >= 0 || d.near_miss)
-			quadOf(d, box, crop, rectified, quad);
-#ifdef WAYWORD_HAVE_RECTIFIER
+		const bool readFirstAsIs = !onAssumedWalls || turned != WallSide::kHeadOn;
+		if (readFirstAsIs)
+			readAsIs();
 		/* No wall under the window in the depth frame: the walls assumed instead, the best read kept (accepted over near misses). */
 		if (onAssumedWalls &&
 		    rectifier_->forEachAssumedCrop(gray, p, turned, [&](const cv::Mat &assumed) {
@@ -343,16 +344,15 @@ void TextSpotter::decodeWindows(const cv::Mat &gray)
 					return;
 				d = a;
 				quadOf(d, box, assumed, true, quad);
-			}) == 0 && !readAsIs) {
+			}) == 0 && !readFirstAsIs)
 			/*
 			 * No head-on wall fits the window: read as it is after all. (One that fits
 			 * but shows no line of text is not: a frontal crop without one holds no
 			 * word, as on a wall from depth.)
 			 */
-			d = decodeCrop(crop, false);
-			if (d.word >= 0 || d.near_miss)
-				quadOf(d, box, crop, false, quad);
-		}
+			readAsIs();
+#else
+		readAsIs();
 #endif
 		if (d.word < 0 && !d.near_miss)
 			continue;
