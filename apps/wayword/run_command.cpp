@@ -65,7 +65,7 @@ public:
 	void onDetection(const mapping::WordObservation &d) override
 	{
 		std::fprintf(out_, "%s %s\n", hal::formatTimestamp(d.timestamp).c_str(), detectionFields(d.text.view(), d.score, d.quad).c_str());
-		published_.push_back({d.timestamp, std::string(d.text.view()), d.quad, d.near_miss});
+		published_.push_back({d.timestamp, std::string(d.text.view()), d.quad, d.near_miss, d.tracked});
 	}
 	const std::vector<SpottedWord> &published() const { return published_; }
 	void onLandmark(const pipeline::LandmarkState &) override { ++landmarkUpdates_; }
@@ -317,6 +317,7 @@ int runCommand(const std::vector<std::string> &args)
 
 	const pipeline::PipelineStats &s = run.stats();
 	const mapping::MapperStats &ms = mapper.stats();
+	const pipeline::TrackerStats &ts = run.trackerStats();
 	const TrajectoryEvaluation te = evaluateTrajectory(mapper, truth);
 	const MapEvaluation me = evaluateMap(mapper, truth, (*source)->info().lexicon);
 	const long peakKiB = peakResidentKiB();
@@ -343,6 +344,7 @@ int runCommand(const std::vector<std::string> &args)
 	writeStageTiming(stats, run.spotter().decodeTimer(), ",");
 	writeStageTiming(stats, run.spotTimer(), ",");
 	writeStageTiming(stats, run.depthTimer(), ",");
+	writeStageTiming(stats, run.trackTimer(), ",");
 	writeStageTiming(stats, run.mapTimer(), ",");
 	writeStageTiming(stats, mapper.updateTimer(), ",");
 	writeStageTiming(stats, run.latencyTimer(), "");
@@ -363,6 +365,9 @@ int runCommand(const std::vector<std::string> &args)
 		{"readings_refused_counter_example", run.spotter().decoder().refusedByCounterExample()},
 		{"near_misses_accepted_by_verifier", run.spotter().decoder().acceptedByVerifier()},
 		{"models_not_kept", run.spotter().decoder().modelsDroppedAtLoad()},
+		{"tracked", s.tracked}, {"tracked_duplicates", s.tracked_duplicates}, {"tracker_reads", ts.reads}, {"tracker_read_forward", ts.read_forward}, {"tracker_read_back", ts.read_back},
+		{"tracker_tracks_started", ts.tracks_started}, {"tracker_tracks_renewed", ts.tracks_renewed}, {"tracker_tracks_let_go", ts.tracks_let_go},
+		{"tracker_seeds_without_plane", ts.seeds_without_plane}, {"tracker_seeds_on_remembered", ts.seeds_on_remembered}, {"tracker_off_frame", ts.off_frame}, {"tracker_occluded", ts.occluded}, {"tracker_readings_dropped", ts.readings_dropped},
 		{"keyframes", ms.keyframes}, {"observations", ms.observations}, {"observations_without_point", ms.observations_without_point},
 		{"observations_unknown_frame", ms.observations_unknown_frame}, {"measurements", ms.measurements},
 		{"loop_closures", ms.loop_closures}, {"rejected_associations", ms.rejected_associations},
@@ -397,9 +402,10 @@ int runCommand(const std::vector<std::string> &args)
 			     "  \"spotting\": {\"frames\": %d, \"words\": %d, \"recall_spotter\": %.4f, \"recall_with_map\": %.4f, "
 			     "\"legible_words\": %d, \"legible_recall_spotter\": %.4f, \"legible_recall_with_map\": %.4f, "
 			     "\"accepted\": %d, \"precision_accepted\": %.4f, \"near_misses_verified\": %d, \"precision_near_misses\": %.4f, "
-			     "\"precision_with_map\": %.4f",
+			     "\"tracked\": %d, \"precision_tracked\": %.4f, \"precision_with_map\": %.4f",
 			     se.frames, se.all.words, se.all.recallBySpotter(), se.all.recallWithMap(), se.legible.words, se.legible.recallBySpotter(),
-			     se.legible.recallWithMap(), se.accepted, se.precisionAccepted(), se.near_misses, se.precisionNearMisses(), se.precision());
+			     se.legible.recallWithMap(), se.accepted, se.precisionAccepted(), se.near_misses, se.precisionNearMisses(), se.tracked,
+			     se.precisionTracked(), se.precision());
 	if (!trueWords.empty() && !se.by_incidence.empty()) {
 		std::fprintf(stats, ", \"within_70_deg_words\": %d, \"within_70_deg_recall_spotter\": %.4f, \"within_70_deg_recall_with_map\": %.4f, \"recall_by_incidence\": [",
 			     se.within_70_deg.words, se.within_70_deg.recallBySpotter(), se.within_70_deg.recallWithMap());
@@ -493,13 +499,17 @@ int runCommand(const std::vector<std::string> &args)
 	if (!se.views.empty()) {
 		SvgPlot reading("Each view of a sign (words >= 24 px) and how it was read", "t (s)", "sign (its word written at its first view)", false, 1200, 720);
 		const std::vector<std::string> &lexicon = (*source)->info().lexicon;
-		SvgPlot::Points unread, bySpotter, byMap;
+		SvgPlot::Points unread, bySpotter, byMap, byTracker;
 		std::vector<bool> labelled(lexicon.size(), false);
 		for (const ViewOutcome &v : se.views) {
 			const auto word = std::find(lexicon.begin(), lexicon.end(), v.text);
 			const double row = static_cast<double>(word - lexicon.begin());
 			const double t = toSeconds(v.timestamp - frames.front().timestamp);
-			(v.read == ViewOutcome::Read::kBySpotter ? bySpotter : v.read == ViewOutcome::Read::kByMap ? byMap : unread).emplace_back(t, row);
+			(v.read == ViewOutcome::Read::kBySpotter ? bySpotter
+			 : v.read == ViewOutcome::Read::kByMap   ? byMap
+			 : v.read == ViewOutcome::Read::kByTracker ? byTracker
+								   : unread)
+				.emplace_back(t, row);
 			if (word != lexicon.end() && !labelled[static_cast<std::size_t>(row)]) {
 				labelled[static_cast<std::size_t>(row)] = true;
 				reading.addLabel(t, row, v.text, "#444444");
@@ -508,6 +518,7 @@ int runCommand(const std::vector<std::string> &args)
 		reading.addMarkers(unread, "#9a9a9a", 2.0, "not read", true);
 		reading.addMarkers(bySpotter, "#3b7dd8", 2.0, "read by the spotter");
 		reading.addMarkers(byMap, "#e4572e", 2.5, "verified by the map");
+		reading.addMarkers(byTracker, "#2a9d5c", 2.5, "read by the tracker");
 		wroteSpotting = reading.write(out + "/spotting.svg");
 	}
 	/* Recall against the incidence the sign was seen at: where reading gives out as a wall turns away. */
@@ -552,15 +563,15 @@ int runCommand(const std::vector<std::string> &args)
 	if (!trueWords.empty()) {
 		char text[768];
 		std::snprintf(text, sizeof text,
-			      "  true words >= 24 px   %d in %d frames: read %.3f by the spotter, %.3f with the map's near misses\n"
+			      "  true words >= 24 px   %d in %d frames: read %.3f by the spotter, %.3f with the map's near misses and the tracker\n"
 			      "  of those, legible     %d (>= 12 px a letter): %.3f, %.3f\n"
-			      "  precision             accepted %.3f (%d of %d), near misses verified %.3f (%d of %d), together %.3f\n",
+			      "  precision             accepted %.3f (%d of %d), near misses verified %.3f (%d of %d), tracked %.3f (%d of %d), together %.3f\n",
 			      se.all.words, se.frames, se.all.recallBySpotter(), se.all.recallWithMap(), se.legible.words, se.legible.recallBySpotter(),
 			      se.legible.recallWithMap(), se.precisionAccepted(), se.accepted_right, se.accepted, se.precisionNearMisses(), se.near_misses_right,
-			      se.near_misses, se.precision());
+			      se.near_misses, se.precisionTracked(), se.tracked_right, se.tracked, se.precision());
 		spottingLines = text;
 		if (!se.by_incidence.empty()) {
-			std::snprintf(text, sizeof text, "  by the sign's incidence (the true pose; read by the spotter, with the map)\n");
+			std::snprintf(text, sizeof text, "  by the sign's incidence (the true pose; read by the spotter, with the map and the tracker)\n");
 			spottingLines += text;
 			for (const IncidenceRecall &bin : se.by_incidence) {
 				std::snprintf(text, sizeof text, "    %2.0f-%2.0f degrees       %5d words, %.3f, %.3f\n", bin.from_deg, bin.to_deg, bin.counts.words,

@@ -87,29 +87,33 @@ SpottingEvaluation evaluateSpotting(const std::vector<SpottedWord> &published, c
 		bool right = false;
 		for (auto it = from; it != truths.end() && (*it)->timestamp == w->timestamp && !right; ++it)
 			right = hal::replay_text::textOfToken((*it)->text) == w->text && overlap(boxOf(w->quad), boxOf((*it)->quad)) >= 0.5;
-		(w->near_miss ? e.near_misses : e.accepted) += 1;
-		(w->near_miss ? e.near_misses_right : e.accepted_right) += right ? 1 : 0;
+		(w->tracked ? e.tracked : w->near_miss ? e.near_misses : e.accepted) += 1;
+		(w->tracked ? e.tracked_right : w->near_miss ? e.near_misses_right : e.accepted_right) += right ? 1 : 0;
 	}
-	/* Recall: each true word tall enough, read by an accepted word, or by a verified near miss. */
+	/* Recall: each true word tall enough, read by an accepted word, by a verified near miss, or by the tracker. */
 	for (const hal::WordTruth *t : truths) {
 		if (sideHeight(t->quad) < minHeight)
 			continue;
 		const std::string text = hal::replay_text::textOfToken(t->text);
 		const Box box = boxOf(t->quad);
-		bool accepted = false, nearMiss = false;
+		bool accepted = false, nearMiss = false, tracked = false;
 		const auto [from, to] = inFrame(t->timestamp);
 		for (auto it = from; it != to; ++it)
 			if ((*it)->text == text && overlap(boxOf((*it)->quad), box) >= 0.5)
-				((*it)->near_miss ? nearMiss : accepted) = true;
+				((*it)->tracked ? tracked : (*it)->near_miss ? nearMiss : accepted) = true;
 		const double incidence = incidenceOf ? incidenceOf(*t) : -1.0;
-		e.views.push_back({accepted ? ViewOutcome::Read::kBySpotter : nearMiss ? ViewOutcome::Read::kByMap : ViewOutcome::Read::kNot, t->timestamp, text, incidence});
+		const ViewOutcome::Read read = accepted ? ViewOutcome::Read::kBySpotter
+					       : nearMiss ? ViewOutcome::Read::kByMap
+					       : tracked  ? ViewOutcome::Read::kByTracker
+							  : ViewOutcome::Read::kNot;
+		e.views.push_back({read, t->timestamp, text, incidence});
 		const double letterWidth = (box.x1 - box.x0) / static_cast<double>(std::max<std::size_t>(1, text.size()));
 		for (RecallCounts *counts : {&e.all, letterWidth >= 12.0 ? &e.legible : nullptr}) {
 			if (!counts)
 				continue;
 			++counts->words;
 			counts->by_spotter += accepted ? 1 : 0;
-			counts->with_map += accepted || nearMiss ? 1 : 0;
+			counts->with_map += accepted || nearMiss || tracked ? 1 : 0;
 		}
 	}
 	/* The bands, and the views within 70 degrees of head-on, from the views' incidences. */

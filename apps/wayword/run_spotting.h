@@ -24,13 +24,14 @@ struct SpottedWord {
 	std::string text;
 	std::array<float, 8> quad{};
 	bool near_miss = false; /* refused by the spotter, verified by the map */
+	bool tracked = false;   /* read by the tracker where the VIO carried a sign read in another frame */
 };
 
 /* Counts over the true lexicon words of the frames the run mapped. */
 struct RecallCounts {
 	int words = 0;      /* true words */
 	int by_spotter = 0; /* read by an accepted word */
-	int with_map = 0;   /* read by an accepted word or a verified near miss */
+	int with_map = 0;   /* read by an accepted word, a verified near miss or the tracker */
 
 	double recallBySpotter() const { return share(by_spotter, words); }
 	double recallWithMap() const { return share(with_map, words); }
@@ -40,7 +41,7 @@ struct RecallCounts {
 
 /* One true word >= min_height of one frame, and how it was read. */
 struct ViewOutcome {
-	enum class Read : std::uint8_t { kNot, kBySpotter, kByMap } read = Read::kNot;
+	enum class Read : std::uint8_t { kNot, kBySpotter, kByMap, kByTracker } read = Read::kNot;
 	Timestamp timestamp = 0;
 	std::string text;
 	double incidence_deg = -1.0; /* the angle between the ray to its sign and the sign's normal; < 0: not known */
@@ -68,13 +69,15 @@ struct SpottingEvaluation {
 	RecallCounts within_70_deg; /* the words seen within 70 degrees of head-on */
 	int accepted = 0, accepted_right = 0;         /* the spotter's accepted words, and those right */
 	int near_misses = 0, near_misses_right = 0;   /* the verified near misses, and those right */
+	int tracked = 0, tracked_right = 0;           /* the tracker's readings, and those right */
 	int frames = 0;                                /* frames scored */
 	std::vector<ViewOutcome> views;                /* every true word counted in `all`, in time order */
 
 	double precisionAccepted() const { return RecallCounts::share(accepted_right, accepted); }
 	double precisionNearMisses() const { return RecallCounts::share(near_misses_right, near_misses); }
-	double precision() const { return RecallCounts::share(accepted_right + near_misses_right, accepted + near_misses); }
-	int published() const { return accepted + near_misses; }
+	double precisionTracked() const { return RecallCounts::share(tracked_right, tracked); }
+	double precision() const { return RecallCounts::share(accepted_right + near_misses_right + tracked_right, accepted + near_misses + tracked); }
+	int published() const { return accepted + near_misses + tracked; }
 };
 
 /*

@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <numeric>
 #include <optional>
+#include <random>
 #include <span>
 #include <string>
 #include <vector>
@@ -23,7 +25,9 @@
 #include "wayword/pipeline/pipeline_config.h"
 #include "wayword/pipeline/replay_rectifier.h"
 #endif
+#include "wayword/textspot/letter_metrics.h"
 #include "wayword/textspot/placement_check.h"
+#include "wayword/textspot/sign_reader.h"
 #include "wayword/textspot/text_spotter.h"
 #include "wayword/textspot/verifier_training.h"
 
@@ -44,6 +48,7 @@ const std::vector<OptionSpec> kTrainOptions = {
 	{"exposure-ms", "MS", "the camera's exposure: each frame's crops are deconvolved for the motion blur its VIO shows over it, as the pipeline decodes them (default 12, spotter.deblur_exposure_ms; 0: off)"},
 	{"no-counter-examples", nullptr, "skip the second pass, which learns the walk's false readings as counter-examples"},
 	{"no-verifier", nullptr, "skip the third pass, which learns each word's verifier of the decoder's near misses (spotter.verify_near_misses)"},
+	{"no-sign-reader", nullptr, "skip the fourth pass, which learns each word's sign reader from its labelled quads (tracker.enabled)"},
 	{"labels", "RUN_DIRS", "comma-separated `wayword run` output directories, one per session in order: the readings their map kept are the labels, instead of words.txt (a site without ground truth)"},
 	{"min-readings", "N", "with --labels: readings of landmarks read fewer times are not labels (default 3; two readings may be a misread plate)"},
 	{"help", nullptr, "show this help"},
@@ -210,6 +215,7 @@ struct Learned {
 	std::vector<int> models; /* per lexicon word */
 	long frames = 0, refused = 0, counter_examples = 0, squeezed = 0; /* squeezed: models of squeezed crops (--squeeze), among models */
 	long placements = 0; /* verifier examples gathered (third pass) */
+	long quads = 0;      /* sign-reader examples gathered (fourth pass) */
 	int total() const { return std::accumulate(models.begin(), models.end(), 0); }
 };
 
@@ -353,6 +359,88 @@ Status gatherVerifierExamples(const hal::ReplayDataset &dataset, const std::vect
 }
 #endif
 
+/* Detail across of grazing views, as shares of a word's frontal width in pixels: a frontal view is also learned so. */
+constexpr float kGrazingShares[] = {0.2f, 0.3f, 0.45f};
+
+/*
+ * Fourth pass: each word's sign reader (textspot::SignReader), learned from every
+ * frame's labelled quads as they are in the frame (no deblur: the tracker reads frames
+ * as they came). A labelled word is an example of its word and a counter-example of
+ * every other; so is it again with its detail across cut to that of a grazing view
+ * (kGrazingShares of its frontal width: few walks show enough grazing views of each
+ * word, and those are what the readers are for). Its quad moved across by 0.7 of its
+ * width (part of the word and the wall beside it) and moved to two places where no
+ * labelled word lies are counter-examples of every word.
+ */
+Status gatherSignReaderExamples(const hal::ReplayDataset &dataset, const std::vector<hal::WordTruth> &labels, const Walk &walk,
+				textspot::PlacementVerifier &describer, textspot::VerifierTrainer &examples, Learned &learned)
+{
+	const std::vector<std::string> &lexicon = dataset.lexicon();
+	const auto &rgb = dataset.rgb();
+	std::mt19937 random(7);
+	std::size_t nextLabel = 0;
+	long number = 0;
+	const auto addAll = [&](int word) {
+		for (std::size_t w = 0; w < lexicon.size(); ++w)
+			examples.add(static_cast<int>(w), describer.features(), static_cast<int>(w) == word);
+		++learned.quads;
+	};
+	for (std::size_t i = 0; i < rgb.size() && number < walk.max_frames; ++i, ++number) {
+		while (nextLabel < labels.size() && labels[nextLabel].timestamp < rgb[i].timestamp)
+			++nextLabel;
+		std::size_t count = 0;
+		while (nextLabel + count < labels.size() && labels[nextLabel + count].timestamp == rgb[i].timestamp)
+			++count;
+		if (count == 0)
+			continue;
+		const cv::Mat gray = cv::imread(dataset.imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
+		if (gray.empty())
+			return makeError(StatusCode::kInvalidArgument, dataset.imagePath(rgb[i]), ": cannot read");
+		const std::span<const hal::WordTruth> words(labels.data() + nextLabel, count);
+		const auto clear = [&](const std::array<float, 8> &q) { /* no labelled word within the quad's box */
+			const std::array<double, 8> box{q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7]};
+			return std::none_of(words.begin(), words.end(), [&](const hal::WordTruth &t) { return textspot::boxOverlap(box, t.quad) > 0.0; });
+		};
+		for (const hal::WordTruth &truth : words) {
+			const auto it = std::find(lexicon.begin(), lexicon.end(), truth.text);
+			if (it == lexicon.end())
+				continue;
+			const int word = static_cast<int>(it - lexicon.begin());
+			std::array<float, 8> quad{};
+			std::transform(truth.quad.begin(), truth.quad.end(), quad.begin(), [](double v) { return static_cast<float>(v); });
+			const float height = textspot::quadHeight(quad);
+			if (height < textspot::SignReaderConfig{}.min_height_px || !describer.describeQuad(gray, quad))
+				continue;
+			addAll(word);
+			const float width = 0.5f * (std::hypot(quad[2] - quad[0], quad[3] - quad[1]) + std::hypot(quad[4] - quad[6], quad[5] - quad[7]));
+			const float frontal = height * textspot::wordAspect(truth.text);
+			for (const float share : kGrazingShares) {
+				const int columns = static_cast<int>(std::lround(frontal * share));
+				if (static_cast<float>(columns) < width - 2.0f && describer.describeQuad(gray, quad, columns))
+					addAll(word);
+			}
+			const auto moved = [&quad](float dx, float dy) {
+				std::array<float, 8> q = quad;
+				for (int k = 0; k < 4; ++k)
+					q[static_cast<std::size_t>(2 * k)] += dx, q[static_cast<std::size_t>(2 * k + 1)] += dy;
+				return q;
+			};
+			for (const float side : {-0.7f, 0.7f})
+				if (describer.describeQuad(gray, moved(side * width, 0.0f)))
+					addAll(-1);
+			std::uniform_real_distribution<float> across(-3.0f, 3.0f), up(-2.0f, 2.0f);
+			for (int k = 0; k < 2; ++k) {
+				const std::array<float, 8> q = moved(across(random) * width, up(random) * height);
+				if (clear(q) && describer.describeQuad(gray, q))
+					addAll(-1);
+			}
+		}
+		if (number % 50 == 0)
+			std::fprintf(stderr, "\rtrain: %s, sign readers, frame %ld, %ld quads   ", dataset.directory().c_str(), number, learned.quads);
+	}
+	return Status::ok();
+}
+
 } /* namespace */
 
 int trainCommand(const std::vector<std::string> &args)
@@ -375,7 +463,11 @@ int trainCommand(const std::vector<std::string> &args)
 		"window's best word, where the labels hold it or none of it, teaches that word's\n"
 		"verifier (a logistic regression on the placement's gradients), which the pipeline\n"
 		"asks about the readings the decoder refused for their score alone\n"
-		"(spotter.verify_near_misses; --no-verifier skips it).\n"
+		"(spotter.verify_near_misses; --no-verifier skips it). A fourth pass learns each\n"
+		"word's sign reader from every frame's labelled quads (as they are, and with the\n"
+		"detail across of a grazing view), which the pipeline's tracker reads a sign with\n"
+		"in the frames before and after one it was read in (tracker.enabled;\n"
+		"--no-sign-reader skips it).\n"
 		"Several sessions (walks with the same lexicon) are learned from in turn, and all\n"
 		"their models read each in the second pass. Train on other sessions than the ones\n"
 		"you evaluate on. Before that pass, a word with more than --max-models models keeps\n"
@@ -528,6 +620,17 @@ int trainCommand(const std::vector<std::string> &args)
 		verifiers = examples.fit(trained.verifier());
 	}
 #endif
+	std::size_t signReaders = 0;
+	if (!line->has("no-sign-reader")) {
+		textspot::VerifierTrainer examples(lexicon.size());
+		textspot::PlacementVerifier describer(lexicon.size(), 1, 1);
+		for (std::size_t k = 0; k < sessions.size(); ++k)
+			if (const Status status = gatherSignReaderExamples(sessions[k], labelsOf(k), walk, describer, examples, learned); !status) {
+				std::fprintf(stderr, "\nwayword train: %s\n", status.message().c_str());
+				return 1;
+			}
+		signReaders = examples.fit(trained.signReaders());
+	}
 	Status saved = trained.saveModels(*line->value("out"), true); /* the rendered ones every decoder renders itself */
 	if (!saved) {
 		std::fprintf(stderr, "\nwayword train: %s\n", saved.toString().c_str());
@@ -537,9 +640,9 @@ int trainCommand(const std::vector<std::string> &args)
 	const long none = std::count(learned.models.begin(), learned.models.end(), 0);
 	std::printf("train: %ld frames, %d models learned (%ld of them from squeezed crops; %ld lexicon words without any; %ld windows refused: the word placed "
 		    "over part of the true word; %zu not kept: the others of their word stand in for them, --max-models), %ld counter-examples, "
-		    "verifiers of %zu words (from %ld placements), written to %s\n",
+		    "verifiers of %zu words (from %ld placements), sign readers of %zu words (from %ld quads), written to %s\n",
 		    learned.frames, learned.total(), learned.squeezed, none, learned.refused, condensed, learned.counter_examples, verifiers, learned.placements,
-		    line->value("out")->c_str());
+		    signReaders, learned.quads, line->value("out")->c_str());
 	return 0;
 }
 

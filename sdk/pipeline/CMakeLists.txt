@@ -3,7 +3,8 @@
 add_library(wayword_pipeline
   src/pipeline.cpp
   src/pipeline_config.cpp
-  src/replay_rectifier.cpp)
+  src/replay_rectifier.cpp
+  src/sign_tracker.cpp)
 add_library(wayword::pipeline ALIAS wayword_pipeline)
 target_include_directories(wayword_pipeline PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(wayword_pipeline

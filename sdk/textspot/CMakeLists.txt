@@ -14,6 +14,7 @@ add_library(wayword_textspot
   src/placement_verifier.cpp
   src/placement_check.cpp
   src/resample_taps.cpp
+  src/sign_reader.cpp
   src/solid_columns.cpp
   src/text_line.cpp
   src/text_vanishing.cpp

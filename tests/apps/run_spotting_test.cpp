@@ -23,6 +23,32 @@ SpottedWord spotted(Timestamp t, const char *text, float x0, float y0, float x1,
 
 } /* namespace */
 
+/* The tracker's readings count apart from the spotter's and the map's, in precision and as views read. */
+TEST(RunSpotting, CountsTheTrackersReadingsApart)
+{
+	const std::vector<Timestamp> frames = {100, 200};
+	const std::vector<hal::WordTruth> truth = {
+		trueWord(100, "FOUR", 100, 100, 260, 140),
+		trueWord(200, "FOUR", 120, 100, 280, 140),
+	};
+	SpottedWord tracked = spotted(100, "FOUR", 104, 101, 258, 139, false);
+	tracked.tracked = true;
+	SpottedWord wrong = spotted(200, "FOUR", 600, 100, 760, 140, false);
+	wrong.tracked = true;
+	const SpottingEvaluation e = evaluateSpotting({tracked, wrong, spotted(200, "FOUR", 121, 100, 279, 141, false)}, truth, frames);
+	EXPECT_EQ(e.tracked, 2);
+	EXPECT_EQ(e.tracked_right, 1);
+	EXPECT_EQ(e.accepted, 1);
+	EXPECT_EQ(e.all.by_spotter, 1);
+	EXPECT_EQ(e.all.with_map, 2);
+	EXPECT_DOUBLE_EQ(e.precisionTracked(), 0.5);
+	EXPECT_DOUBLE_EQ(e.precision(), 2.0 / 3.0);
+	EXPECT_EQ(e.published(), 3);
+	ASSERT_EQ(e.views.size(), 2u);
+	EXPECT_EQ(e.views[0].read, ViewOutcome::Read::kByTracker);
+	EXPECT_EQ(e.views[1].read, ViewOutcome::Read::kBySpotter);
+}
+
 TEST(RunSpotting, CountsRecallWithAndWithoutTheMapsNearMisses)
 {
 	const std::vector<Timestamp> frames = {100, 200, 300};

@@ -3,7 +3,8 @@
 # (grazing views); with --squeeze none there are none of those, and fewer models. With
 # --max-models 2 each word keeps two learned models (and two counter-examples), the
 # others counted. The third pass gathers placements for the words' verifiers
-# (--no-verifier: none).
+# (--no-verifier: none), the fourth labelled quads for their sign readers, written as
+# '@WORD' lines (--no-sign-reader: none).
 # Named wayword.sim.*: like the other simulator tests, too slow under TSan, which skips them.
 file(REMOVE_RECURSE ${WORK})
 execute_process(COMMAND ${WAYWORD} sim --out ${WORK}/walk --seed 2 --duration 8 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -13,7 +14,7 @@ endif()
 foreach(mode squeezed plain)
   set(extra)
   if(mode STREQUAL "plain")
-    set(extra --squeeze none --no-verifier)
+    set(extra --squeeze none --no-verifier --no-sign-reader)
   endif()
   execute_process(COMMAND ${WAYWORD} train ${WORK}/walk --out ${WORK}/${mode}.txt --every 1 ${extra} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0 OR NOT out MATCHES "train: 40 frames, ([0-9]+) models learned \\(([0-9]+) of them from squeezed crops")
@@ -25,7 +26,17 @@ foreach(mode squeezed plain)
     message(FATAL_ERROR "wayword train ${extra}: no verifier summary: ${out}")
   endif()
   set(${mode}_placements ${CMAKE_MATCH_2})
+  if(NOT out MATCHES "sign readers of ([0-9]+) words \\(from ([0-9]+) quads\\)")
+    message(FATAL_ERROR "wayword train ${extra}: no sign-reader summary: ${out}")
+  endif()
+  set(${mode}_readers ${CMAKE_MATCH_1})
+  set(${mode}_quads ${CMAKE_MATCH_2})
+  file(STRINGS ${WORK}/${mode}.txt reader_lines REGEX "^@")
+  list(LENGTH reader_lines ${mode}_reader_lines)
 endforeach()
+if(squeezed_readers EQUAL 0 OR NOT squeezed_reader_lines EQUAL squeezed_readers OR NOT plain_quads EQUAL 0 OR NOT plain_reader_lines EQUAL 0)
+  message(FATAL_ERROR "sign readers: ${squeezed_readers} (${squeezed_reader_lines} '@' lines, ${squeezed_quads} quads) by default, ${plain_reader_lines} lines from ${plain_quads} quads with --no-sign-reader")
+endif()
 if(squeezed_placements EQUAL 0 OR NOT plain_placements EQUAL 0)
   message(FATAL_ERROR "verifier placements: ${squeezed_placements} by default, ${plain_placements} with --no-verifier")
 endif()
@@ -60,4 +71,4 @@ math(EXPR all "${kept} + ${not_kept}")
 if(not_kept EQUAL 0 OR all LESS squeezed_models)
   message(FATAL_ERROR "--max-models 2: ${kept} kept and ${not_kept} not kept of ${squeezed_models} learned")
 endif()
-message(STATUS "train: ${squeezed_models} models (${squeezed_squeezed} squeezed, ${squeezed_placements} verifier placements), ${plain_models} with --squeeze none; ${kept} kept with --max-models 2")
+message(STATUS "train: ${squeezed_models} models (${squeezed_squeezed} squeezed, ${squeezed_placements} verifier placements, sign readers of ${squeezed_readers} words), ${plain_models} with --squeeze none; ${kept} kept with --max-models 2")

@@ -936,6 +936,8 @@ TEST(JunctionDecoder, VerifiersRoundTripThroughTheModelsFileAndBadOnesNameTheLin
 	for (std::size_t i = 0; i < weights.size(); ++i)
 		weights[i] = 0.001f * static_cast<float>(i) - 0.7f;
 	ASSERT_TRUE(decoder.verifier().setModel(1, -1.25f, weights));
+	std::vector<float> reader(weights.rbegin(), weights.rend());
+	ASSERT_TRUE(decoder.signReaders().setModel(0, 0.5f, reader));
 	const std::string path = tempPath("verifier_models.txt");
 	ASSERT_TRUE(decoder.saveModels(path, true));
 	JunctionDecoder loaded(lexicon, config);
@@ -944,8 +946,14 @@ TEST(JunctionDecoder, VerifiersRoundTripThroughTheModelsFileAndBadOnesNameTheLin
 	ASSERT_TRUE(loaded.verifier().hasModel(1));
 	EXPECT_EQ(loaded.verifier().bias(1), -1.25f);
 	EXPECT_TRUE(std::equal(weights.begin(), weights.end(), loaded.verifier().weights(1).begin())) << "written in full precision";
+	/* The sign reader ('@WORD') beside it, and only where it was set. */
+	EXPECT_EQ(loaded.signReaders().models(), 1u);
+	ASSERT_TRUE(loaded.signReaders().hasModel(0));
+	EXPECT_EQ(loaded.signReaders().bias(0), 0.5f);
+	EXPECT_TRUE(std::equal(reader.begin(), reader.end(), loaded.signReaders().weights(0).begin()));
 	loaded.clearModels();
 	EXPECT_EQ(loaded.verifier().models(), 0u);
+	EXPECT_EQ(loaded.signReaders().models(), 0u);
 	std::remove(path.c_str());
 
 	const std::string ones = [] {
@@ -963,6 +971,9 @@ TEST(JunctionDecoder, VerifiersRoundTripThroughTheModelsFileAndBadOnesNameTheLin
 		{"?FOUR 1621 nan" + ones + "\n", "finite numbers"},
 		{"?EXIT 1621 0" + ones + "\n", "a verifier of 'EXIT', which is not a lexicon word"},
 		{"?SEVEN 1621 0" + ones + "\n", "'SEVEN' is not in the lexicon"},
+		{"@FOUR 10 1 2 3 4 5 6 7 8 9 10\n", "values for the sign reader of 'FOUR'"},
+		{"@FOUR 1621 inf" + ones + "\n", "finite numbers"},
+		{"@EXIT 1621 0" + ones + "\n", "a sign reader of 'EXIT', which is not a lexicon word"},
 	};
 	for (const Case &c : cases) {
 		const std::string bad = tempPath("bad_verifier.txt");

@@ -21,6 +21,8 @@ namespace wayword::pipeline {
 namespace {
 
 constexpr int kMaxWordsPerFrame = 64;
+/* Published words the mapper thread remembers to keep a tracked reading from repeating one: a few frames' worth. */
+constexpr std::size_t kRecentPublished = 512;
 constexpr int kMaxPendingTicks = 32;
 constexpr Duration kDepthPairing = 100'000'000; /* a depth frame up to 100 ms after its RGB frame */
 
@@ -42,14 +44,18 @@ struct FrameJob {
 	/* The motion blur (px) over the exposure, from the VIO segment around the frame (or the last before it); zero: none known. */
 	Eigen::Vector2f streak = Eigen::Vector2f::Zero();
 	bool streak_bracketed = false; /* from the VIO poses either side of the frame's time */
+	/* T_world_camera at the frame's time: the VIO poses either side interpolated (vio_bracketed), else the latest. */
+	Eigen::Isometry3d vio = Eigen::Isometry3d::Identity();
+	bool has_vio = false, vio_bracketed = false;
 	Timestamp entered = 0; /* wall clock when the source delivered it */
 };
 
-/* Spotter -> mapper: the accepted words of one frame, then its near misses. */
+/* Spotter -> mapper: the accepted words of one frame, then its near misses, then (not for the mapper) the tracker's readings. */
 struct FrameWords {
 	Timestamp timestamp = 0;
 	Timestamp entered = 0;
-	int count = 0;
+	int count = 0;   /* words [0, count): for the mapper */
+	int tracked = 0; /* words [count, count + tracked): the tracker's, of this frame or kept ones, published as they are */
 	std::array<mapping::WordObservation, kMaxWordsPerFrame> words;
 };
 
@@ -150,6 +156,27 @@ Eigen::Vector2d motionStreak(Timestamp ta, const Eigen::Isometry3d &a, Timestamp
 	return seenAt(0.5 * exposure) - seenAt(-0.5 * exposure);
 }
 
+/* A quad grown about its centre by `across` of its width each side and `up` of its height above and below. */
+std::array<float, 8> grown(const std::array<float, 8> &q, float across, float up)
+{
+	const float cx = 0.25f * (q[0] + q[2] + q[4] + q[6]), cy = 0.25f * (q[1] + q[3] + q[5] + q[7]);
+	std::array<float, 8> g = q;
+	const float sx = 1.0f + 2.0f * across, sy = 1.0f + 2.0f * up;
+	for (int k = 0; k < 4; ++k) {
+		g[static_cast<std::size_t>(2 * k)] = cx + (q[static_cast<std::size_t>(2 * k)] - cx) * sx;
+		g[static_cast<std::size_t>(2 * k + 1)] = cy + (q[static_cast<std::size_t>(2 * k + 1)] - cy) * sy;
+	}
+	return g;
+}
+
+/* The tracker a pipeline runs: config.tracker, its words kept off the frame's edge as the spotter's are. */
+TrackerConfig trackerConfigOf(const PipelineConfig &config)
+{
+	TrackerConfig tracker = config.tracker;
+	tracker.reader.frame_margin = config.spotter.frame_margin;
+	return tracker;
+}
+
 struct Pipeline::Impl {
 	hal::Source &source;
 	textspot::TextSpotter spotter;
@@ -158,6 +185,7 @@ struct Pipeline::Impl {
 	textspot::WallRectifier rectifier;
 	bool rectify = true;
 	mapping::TextMapper mapper;
+	SignTracker tracker;
 	std::unique_ptr<SpscQueue<FrameJob>> frames;
 	std::unique_ptr<SpscQueue<FrameWords>> words;
 	std::unique_ptr<SpscQueue<SourceEvent>> events;
@@ -172,7 +200,9 @@ struct Pipeline::Impl {
 		: source(s), spotter(s.info().lexicon, spotterConfigOf(config)), rgbCamera(cameraOf(s.info().calibration.rgb)),
 		  points(cameraOf(s.info().calibration.rgb), cameraOf(s.info().calibration.depth),
 			 transformOf(s.info().calibration.T_rgb_depth), config.depth),
-		  rectifier(makeRectifier(s.info().calibration, config.depth, rectifierConfigOf(config))), rectify(config.rectify != 0), mapper(config.mapper), covariances(static_cast<std::size_t>(config.mapper.max_landmarks)),
+		  rectifier(makeRectifier(s.info().calibration, config.depth, rectifierConfigOf(config))), rectify(config.rectify != 0), mapper(config.mapper),
+		  tracker(cameraOf(s.info().calibration.rgb), cameraOf(s.info().calibration.depth), transformOf(s.info().calibration.T_rgb_depth), s.info().lexicon.size(), config.spotter.junctions.max_width, config.spotter.junctions.max_height, trackerConfigOf(config)),
+		  covariances(static_cast<std::size_t>(config.mapper.max_landmarks)),
 		  gray(config.spotter.junctions.max_height, config.spotter.junctions.max_width, CV_8UC1)
 	{
 		for (int i = 0; i < config.mapper.max_landmarks; ++i)
@@ -192,11 +222,12 @@ Expected<std::unique_ptr<Pipeline>> Pipeline::create(hal::Source &source, const 
 		return makeError(StatusCode::kInvalidArgument, info.uri, ": RGB frames of ", info.calibration.rgb.width, "x",
 				 info.calibration.rgb.height, " exceed the spotter's ", config.spotter.junctions.max_width, "x",
 				 config.spotter.junctions.max_height);
-	if (config.spotter.max_detections + config.spotter.max_near_misses > kMaxWordsPerFrame)
-		return makeError(StatusCode::kOutOfRange, "spotter.max_detections + spotter.max_near_misses: at most ", kMaxWordsPerFrame, " a frame");
+	if (config.spotter.max_detections + config.spotter.max_near_misses + config.tracker.max_readings > kMaxWordsPerFrame)
+		return makeError(StatusCode::kOutOfRange, "spotter.max_detections + spotter.max_near_misses + tracker.max_readings: at most ", kMaxWordsPerFrame, " a frame");
 	auto impl = std::make_unique<Impl>(source, config);
 	if (!config.models.empty())
 		WAYWORD_RETURN_IF_ERROR(impl->spotter.decoder().loadModels(config.models));
+	WAYWORD_RETURN_IF_ERROR(impl->tracker.setModels(impl->spotter.decoder().signReaders()));
 	if (config.decoder == "tesseract") {
 #ifdef WAYWORD_HAVE_TESSERACT
 		WAYWORD_RETURN_IF_ERROR(impl->spotter.useTesseract());
@@ -233,6 +264,7 @@ void Pipeline::addSink(PipelineSink *sink) { impl_->sinks.push_back(sink); }
 
 const mapping::TextMapper &Pipeline::mapper() const { return impl_->mapper; }
 const textspot::TextSpotter &Pipeline::spotter() const { return impl_->spotter; }
+const TrackerStats &Pipeline::trackerStats() const { return impl_->tracker.stats(); }
 
 Status Pipeline::run(Progress progress, void *context)
 {
@@ -321,6 +353,10 @@ Status Pipeline::run(Progress progress, void *context)
 					bump(stats_.vio_gaps);
 				previous = vio, previousTime = vioTime, havePrevious = haveVio;
 				vio = toIsometry(pose->T_world_camera), vioTime = pose->timestamp, haveVio = true;
+				if (pending && !pending->vio_bracketed && havePrevious && previousTime <= pending->rgb.timestamp && pending->rgb.timestamp <= vioTime) {
+					pending->vio = interpolatePose(previousTime, previous, vioTime, vio, pending->rgb.timestamp);
+					pending->has_vio = pending->vio_bracketed = true;
+				}
 				if (pending && !pending->streak_bracketed && havePrevious && previousTime <= pending->rgb.timestamp &&
 				    pending->rgb.timestamp <= vioTime) {
 					pending->streak = streakOver(previousTime, previous, vioTime, vio);
@@ -335,8 +371,10 @@ Status Pipeline::run(Progress progress, void *context)
 					ticks[static_cast<std::size_t>(tickCount++)] = rgb->timestamp;
 				FrameJob job;
 				job.rgb = std::move(*rgb);
-				if (haveVio)
+				if (haveVio) {
 					job.down_rgb = gravityInCamera(vio);
+					job.vio = vio, job.has_vio = true;
+				}
 				if (havePrevious)
 					job.streak = streakOver(previousTime, previous, vioTime, vio);
 				job.entered = MonotonicClock::now();
@@ -380,10 +418,12 @@ Status Pipeline::run(Progress progress, void *context)
 			out.timestamp = rgb.timestamp;
 			out.entered = job.entered;
 			out.count = 0;
+			out.tracked = 0;
 			bool ok = rgb.width <= m.gray.cols && rgb.height <= m.gray.rows && rgb.buffer &&
 				  (rgb.format == hal::PixelFormat::kBgr8 || rgb.format == hal::PixelFormat::kGray8);
+			cv::Mat view;
 			if (ok) {
-				cv::Mat view = m.gray(cv::Rect(0, 0, rgb.width, rgb.height));
+				view = m.gray(cv::Rect(0, 0, rgb.width, rgb.height));
 				if (rgb.format == hal::PixelFormat::kBgr8)
 					cv::cvtColor(cv::Mat(rgb.height, rgb.width, CV_8UC3, rgb.buffer.data(), rgb.strideBytes()), view, cv::COLOR_BGR2GRAY);
 				else
@@ -402,6 +442,11 @@ Status Pipeline::run(Progress progress, void *context)
 			bump(stats_.spotted_frames);
 			const geometry::DepthImageView depth{job.has_depth ? job.depth.pixels() : nullptr, job.depth.width, job.depth.height,
 							     job.depth.scale};
+			const bool tracking = m.tracker.active() && job.has_vio;
+			if (tracking) {
+				StageTimer::Scope timed(trackTimer_);
+				m.tracker.beginFrame(view, rgb.timestamp, job.vio, depth);
+			}
 			{ /* the depth lookups alone, not the wait for the mapper's queue */
 				StageTimer::Scope timed(depthTimer_);
 				const auto observe = [&](const textspot::Detection &d, bool nearMiss) {
@@ -422,17 +467,45 @@ Status Pipeline::run(Progress progress, void *context)
 						word.has_point = true;
 						word.point_camera = point.point_camera;
 						word.covariance = point.covariance;
+						if (tracking && !nearMiss) {
+							/* A word too small for a plane of its own: the wall around it (the quad grown) gives the normal. */
+							if (point.normal_camera.isZero()) {
+								geometry::WordPoint around;
+								if (m.points.estimate(grown(d.quad, 1.0f, 1.0f).data(), depth, around) == geometry::WordPointOutcome::kOk)
+									point.normal_camera = around.normal_camera;
+							}
+							m.tracker.accepted(d.word, d.quad, &point.point_camera, &point.normal_camera);
+						}
 						break;
 					case geometry::WordPointOutcome::kNoDepth: bump(nearMiss ? stats_.near_misses_no_point : stats_.words_no_depth); break;
 					case geometry::WordPointOutcome::kDepthEdge: bump(nearMiss ? stats_.near_misses_no_point : stats_.words_depth_edge); break;
 					case geometry::WordPointOutcome::kBadQuad: bump(nearMiss ? stats_.near_misses_no_point : stats_.words_bad_quad); break;
 					}
+					if (tracking && !nearMiss && !word.has_point)
+						m.tracker.accepted(d.word, d.quad, nullptr, nullptr);
 					bump(nearMiss ? stats_.near_misses : stats_.detections);
 				};
 				for (const textspot::Detection &d : m.spotter.detections())
 					observe(d, false);
 				for (const textspot::Detection &d : m.spotter.nearMisses())
 					observe(d, true);
+			}
+			if (tracking) {
+				StageTimer::Scope timed(trackTimer_);
+				m.tracker.finishFrame();
+				for (const TrackedReading &reading : m.tracker.readings()) {
+					if (out.count + out.tracked == kMaxWordsPerFrame)
+						break;
+					mapping::WordObservation &word = out.words[static_cast<std::size_t>(out.count + out.tracked++)];
+					word = mapping::WordObservation{};
+					word.timestamp = reading.timestamp;
+					word.word = reading.word;
+					word.text.assign(m.spotter.lexicon()[static_cast<std::size_t>(reading.word)]);
+					word.score = 1.0f / (1.0f + std::exp(-reading.logit));
+					word.quad = reading.quad;
+					word.tracked = true;
+					rayOf(m.rgbCamera, reading.quad, word.ray_camera, word.ray_radius);
+				}
 			}
 			job = FrameJob{}; /* the frame buffers go back to the source's pools now */
 			push(*m.words, std::move(out), stats_.words_dropped);
@@ -465,7 +538,23 @@ Status Pipeline::run(Progress progress, void *context)
 			}
 		};
 		std::array<mapping::ObservationFate, kMaxWordsPerFrame> fates{};
+		/* The words published lately, so that a tracked reading of a word read there already (a near miss the map verified) is not published twice. */
+		struct Published {
+			Timestamp timestamp = 0;
+			int word = -1;
+			std::array<float, 8> quad{};
+		};
+		std::array<Published, kRecentPublished> recent{};
+		std::size_t recentNext = 0;
+		auto publishedAlready = [&](const mapping::WordObservation &o) {
+			return std::any_of(recent.begin(), recent.end(), [&](const Published &p) {
+				return p.word == o.word && p.timestamp == o.timestamp && quadBoxOverlap(p.quad, o.quad) > 0.3f;
+			});
+		};
 		auto publishDetection = [&](const FrameWords &w, int i) {
+			const mapping::WordObservation &o = w.words[static_cast<std::size_t>(i)];
+			recent[recentNext] = Published{o.timestamp, o.word, o.quad};
+			recentNext = (recentNext + 1) % recent.size();
 			PublishMessage detection;
 			detection.kind = PublishMessage::Kind::kDetection;
 			detection.timestamp = w.timestamp;
@@ -485,6 +574,14 @@ Status Pipeline::run(Progress progress, void *context)
 					bump(stats_.near_misses_verified);
 					publishDetection(w, i);
 				}
+			for (int i = w.count; i < w.count + w.tracked; ++i) {
+				if (publishedAlready(w.words[static_cast<std::size_t>(i)])) {
+					bump(stats_.tracked_duplicates);
+					continue;
+				}
+				bump(stats_.tracked);
+				publishDetection(w, i);
+			}
 			const std::span<const int> changed = m.mapper.takeChangedLandmarks();
 			if (changed.empty())
 				return;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <span>
 #include <sstream>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 #ifdef WAYWORD_HAVE_FREETYPE
@@ -71,7 +72,7 @@ JunctionDecoder::JunctionDecoder(const std::vector<std::string> &lexicon, const 
 	: lexicon_(lexicon), words_(withOtherWords(lexicon, config.other_words)), config_(config), encoder_(config.jbp), models_(words_.size()),
 	  rowTaps_(kMaxCropHeight, config.height),
 	  columnTaps_(kMaxCropWidth, config.max_width), letters_(config.max_width, config.height),
-	  verifier_(lexicon.size(), kMaxCropHeight, kMaxCropWidth)
+	  verifier_(lexicon.size(), kMaxCropHeight, kMaxCropWidth), signReaders_(lexicon.size(), 1, 1)
 {
 	const int margin = encoder_.margin() + 1;
 	normalized_.create(config_.height, config_.max_width, CV_8UC1);
@@ -512,6 +513,7 @@ void JunctionDecoder::clearModels()
 	for (auto &counter : counterExamples_)
 		counter.clear();
 	verifier_.clear();
+	signReaders_.clear();
 }
 
 Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) const
@@ -520,7 +522,7 @@ Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) co
 	if (!out)
 		return makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 	std::fprintf(out, "%s: WORD n v1 .. vn (n = letters x %d)\n", kModelsHeader, kCellFeatures);
-	std::fprintf(out, "# '!WORD n v1 .. vn': a counter-example of WORD; '?WORD %zu bias w1 .. w%zu': WORD's near-miss verifier\n",
+	std::fprintf(out, "# '!WORD n v1 .. vn': a counter-example of WORD; '?WORD %zu bias w1 .. w%zu': WORD's near-miss verifier; '@WORD' (the same): its sign reader\n",
 		     PlacementVerifier::kFeatures + 1, PlacementVerifier::kFeatures);
 	/* One line a descriptor; spaces in a word become '_', a counter-example's word is prefixed with '!'. */
 	Descriptor d;
@@ -540,17 +542,18 @@ Status JunctionDecoder::saveModels(const std::string &path, bool learnedOnly) co
 	for (std::size_t w = 0; w < words_.size(); ++w)
 		for (std::size_t m = 0; m < counterExamples_[w].size(); ++m)
 			write("!", w, counterExamples_[w], m);
-	/* The verifier's weights in full precision: its logits are compared with a threshold. */
-	for (std::size_t w = 0; w < lexicon_.size(); ++w) {
-		if (!verifier_.hasModel(static_cast<int>(w)))
-			continue;
-		std::string text = words_[w];
-		std::replace(text.begin(), text.end(), ' ', '_');
-		std::fprintf(out, "?%s %zu %.9g", text.c_str(), PlacementVerifier::kFeatures + 1, static_cast<double>(verifier_.bias(static_cast<int>(w))));
-		for (const float v : verifier_.weights(static_cast<int>(w)))
-			std::fprintf(out, " %.9g", static_cast<double>(v));
-		std::fprintf(out, "\n");
-	}
+	/* The verifiers' and sign readers' weights in full precision: their logits are compared with a threshold. */
+	for (const auto &[prefix, models] : {std::pair<const char *, const PlacementVerifier *>{"?", &verifier_}, {"@", &signReaders_}})
+		for (std::size_t w = 0; w < lexicon_.size(); ++w) {
+			if (!models->hasModel(static_cast<int>(w)))
+				continue;
+			std::string text = words_[w];
+			std::replace(text.begin(), text.end(), ' ', '_');
+			std::fprintf(out, "%s%s %zu %.9g", prefix, text.c_str(), PlacementVerifier::kFeatures + 1, static_cast<double>(models->bias(static_cast<int>(w))));
+			for (const float v : models->weights(static_cast<int>(w)))
+				std::fprintf(out, " %.9g", static_cast<double>(v));
+			std::fprintf(out, "\n");
+		}
 	return std::fclose(out) == 0 ? Status::ok() : makeError(StatusCode::kIoError, path, ": cannot write the decoder models");
 }
 
@@ -572,9 +575,10 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		std::size_t n = 0;
 		if (!(fields >> text >> n))
 			return makeError(StatusCode::kParseError, path, ":", number, ": expected 'WORD n v1 .. vn'");
-		/* '!WORD': a counter-example of the word; '?WORD': its verifier. */
+		/* '!WORD': a counter-example of the word; '?WORD': its verifier; '@WORD': its sign reader. */
 		const bool counter = !text.empty() && text[0] == '!';
-		const bool verifier = !text.empty() && text[0] == '?';
+		const bool reader = !text.empty() && text[0] == '@';
+		const bool verifier = (!text.empty() && text[0] == '?') || reader;
 		if (counter || verifier)
 			text.erase(0, 1);
 		std::replace(text.begin(), text.end(), '_', ' ');
@@ -584,9 +588,9 @@ Status JunctionDecoder::loadModels(const std::string &path)
 		const std::size_t word = static_cast<std::size_t>(index);
 		if (verifier) {
 			if (word >= lexicon_.size())
-				return makeError(StatusCode::kParseError, path, ":", number, ": a verifier of '", text, "', which is not a lexicon word");
+				return makeError(StatusCode::kParseError, path, ":", number, ": a ", reader ? "sign reader" : "verifier", " of '", text, "', which is not a lexicon word");
 			if (n != PlacementVerifier::kFeatures + 1)
-				return makeError(StatusCode::kParseError, path, ":", number, ": ", n, " values for the verifier of '", text, "' (",
+				return makeError(StatusCode::kParseError, path, ":", number, ": ", n, " values for the ", reader ? "sign reader" : "verifier", " of '", text, "' (",
 						 PlacementVerifier::kFeatures + 1, " expected: the bias, then a weight a feature)");
 			float bias = 0.0f;
 			std::vector<float> weights(PlacementVerifier::kFeatures);
@@ -595,7 +599,7 @@ Status JunctionDecoder::loadModels(const std::string &path)
 				read = read && static_cast<bool>(fields >> v) && std::isfinite(v);
 			if (!read)
 				return makeError(StatusCode::kParseError, path, ":", number, ": expected ", n, " finite numbers");
-			(void)verifier_.setModel(index, bias, weights); /* sizes and values checked above */
+			(void)(reader ? signReaders_ : verifier_).setModel(index, bias, weights); /* sizes and values checked above */
 			continue;
 		}
 		if (n != std::max<std::size_t>(1, text.size()) * kCellFeatures)

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace wayword::textspot {
 
 PlacementVerifier::PlacementVerifier(std::size_t words, int max_rows, int max_cols)
     : maxRows_(std::max(1, max_rows)), maxCols_(std::max(1, max_cols)), rowTaps_(maxRows_, kRows), columnTaps_(maxCols_, kCols),
-      rows_(static_cast<std::size_t>(maxCols_)), placed_(static_cast<std::size_t>(kRows) * kCols),
+      rows_(static_cast<std::size_t>(maxCols_)), placed_(static_cast<std::size_t>(kRows) * kCols), narrow_(placed_.size()),
       cells_(static_cast<std::size_t>(kCellRows) * kCellCols * kBins), features_(kFeatures, 0.0f), weights_(words), bias_(words, 0.0f)
 {
 }
@@ -29,6 +30,94 @@ bool PlacementVerifier::describe(const cv::Mat &gray, float from, float to)
 		for (int x = 0; x < kCols; ++x)
 			placed_[static_cast<std::size_t>(y * kCols + x)] = columnTaps_.applyUnit([row](int k) { return row[k]; }, x);
 	}
+	gradients();
+	return true;
+}
+
+namespace {
+
+/* The perspective map of the unit square onto a quad (corners in the order (0,0), (1,0), (1,1), (0,1)). */
+struct SquareToQuad {
+	double a = 0, b = 0, c = 0, d = 0, e = 0, f = 0, g = 0, h = 0;
+
+	bool fit(const std::array<float, 8> &q)
+	{
+		const double x0 = q[0], y0 = q[1], x1 = q[2], y1 = q[3], x2 = q[4], y2 = q[5], x3 = q[6], y3 = q[7];
+		const double sx = x0 - x1 + x2 - x3, sy = y0 - y1 + y2 - y3;
+		if (std::abs(sx) < 1e-9 && std::abs(sy) < 1e-9) { /* a parallelogram: affine */
+			a = x1 - x0, b = x3 - x0, c = x0, d = y1 - y0, e = y3 - y0, f = y0, g = h = 0.0;
+			return true;
+		}
+		const double dx1 = x1 - x2, dx2 = x3 - x2, dy1 = y1 - y2, dy2 = y3 - y2;
+		const double den = dx1 * dy2 - dx2 * dy1;
+		if (std::abs(den) < 1e-12)
+			return false;
+		g = (sx * dy2 - dx2 * sy) / den;
+		h = (dx1 * sy - sx * dy1) / den;
+		a = x1 - x0 + g * x1, b = x3 - x0 + h * x3, c = x0;
+		d = y1 - y0 + g * y1, e = y3 - y0 + h * y3, f = y0;
+		return true;
+	}
+};
+
+} /* namespace */
+
+bool PlacementVerifier::describeQuad(const cv::Mat &gray, const std::array<float, 8> &quad, int columns)
+{
+	if (gray.empty() || gray.type() != CV_8UC1)
+		return false;
+	for (int k = 0; k < 4; ++k) {
+		const float u = quad[static_cast<std::size_t>(2 * k)], v = quad[static_cast<std::size_t>(2 * k + 1)];
+		if (!(u >= 0.0f && v >= 0.0f && u <= static_cast<float>(gray.cols - 1) && v <= static_cast<float>(gray.rows - 1)))
+			return false;
+	}
+	const auto side = [&quad](int i, int j) {
+		return std::hypot(quad[static_cast<std::size_t>(2 * j)] - quad[static_cast<std::size_t>(2 * i)],
+				  quad[static_cast<std::size_t>(2 * j + 1)] - quad[static_cast<std::size_t>(2 * i + 1)]);
+	};
+	const float across = std::max(side(0, 1), side(3, 2)), up = std::max(side(0, 3), side(1, 2));
+	SquareToQuad map;
+	if (std::min(side(0, 1), side(3, 2)) < 1.0f || std::min(side(0, 3), side(1, 2)) < 1.0f || !map.fit(quad))
+		return false;
+	const int n = std::clamp(columns, 2, kCols);
+	/* Samples a cell side: enough that a cell's samples lie about a pixel apart. */
+	const int perRow = std::clamp(static_cast<int>(std::ceil(up / kRows)), 1, 4);
+	const int perColumn = std::clamp(static_cast<int>(std::ceil(across / static_cast<float>(n))), 1, 4);
+	const float weight = 1.0f / static_cast<float>(perRow * perColumn);
+	const int lastX = gray.cols - 1, lastY = gray.rows - 1;
+	float *out = n == kCols ? placed_.data() : narrow_.data();
+	for (int y = 0; y < kRows; ++y)
+		for (int x = 0; x < n; ++x) {
+			float sum = 0.0f;
+			for (int j = 0; j < perRow; ++j) {
+				const double t = (y + (j + 0.5) / perRow) / kRows;
+				for (int i = 0; i < perColumn; ++i) {
+					const double s = (x + (i + 0.5) / perColumn) / n;
+					const double w = map.g * s + map.h * t + 1.0;
+					const float u = static_cast<float>((map.a * s + map.b * t + map.c) / w);
+					const float v = static_cast<float>((map.d * s + map.e * t + map.f) / w);
+					const int u0 = std::clamp(static_cast<int>(std::floor(u)), 0, lastX), v0 = std::clamp(static_cast<int>(std::floor(v)), 0, lastY);
+					const int u1 = std::min(u0 + 1, lastX), v1 = std::min(v0 + 1, lastY);
+					const float fu = std::clamp(u - static_cast<float>(u0), 0.0f, 1.0f), fv = std::clamp(v - static_cast<float>(v0), 0.0f, 1.0f);
+					const std::uint8_t *r0 = gray.ptr<std::uint8_t>(v0), *r1 = gray.ptr<std::uint8_t>(v1);
+					const float top = r0[u0] + fu * (static_cast<float>(r0[u1]) - r0[u0]);
+					const float bottom = r1[u0] + fu * (static_cast<float>(r1[u1]) - r1[u0]);
+					sum += top + fv * (bottom - top);
+				}
+			}
+			out[static_cast<std::size_t>(y * kCols + x)] = sum * weight;
+		}
+	if (n < kCols) /* stretched across, linearly between the sampled columns' centres */
+		for (int y = 0; y < kRows; ++y) {
+			const float *row = &narrow_[static_cast<std::size_t>(y * kCols)];
+			float *into = &placed_[static_cast<std::size_t>(y * kCols)];
+			for (int x = 0; x < kCols; ++x) {
+				const float at = std::clamp((static_cast<float>(x) + 0.5f) * static_cast<float>(n) / kCols - 0.5f, 0.0f, static_cast<float>(n - 1));
+				const int i0 = std::min(static_cast<int>(at), n - 2);
+				const float share = at - static_cast<float>(i0);
+				into[x] = row[i0] + share * (row[i0 + 1] - row[i0]);
+			}
+		}
 	gradients();
 	return true;
 }

@@ -52,6 +52,13 @@ struct WordObservation {
 	 * only then (ObservationFate::kVerified).
 	 */
 	bool near_miss = false;
+	/*
+	 * Read by the pipeline's sign tracker where its VIO and wall put a sign read in
+	 * another frame (score: the sign reader's logit as a probability): published as
+	 * a detection, not handed to the mapper (it measures nothing the sign's own
+	 * readings do not).
+	 */
+	bool tracked = false;
 };
 
 } /* namespace wayword::mapping */

@@ -95,6 +95,8 @@ struct PipelineStats {
 	std::uint64_t near_misses = 0;            /* refused readings handed to the map to verify */
 	std::uint64_t near_misses_no_point = 0;   /* of those, without a 3D point (not verifiable) */
 	std::uint64_t near_misses_verified = 0;   /* of those, verified by a landmark of their word: published as detections */
+	std::uint64_t tracked = 0;                /* signs read by the tracker where the spotter did not (SignTracker): published as detections */
+	std::uint64_t tracked_duplicates = 0;     /* tracker readings where a word of theirs was published already (a verified near miss): not published */
 	std::uint64_t mapper_errors = 0;
 	std::uint64_t published_updates = 0;
 	bool flow_blocking = false;               /* the source waited for the spotter (replay) */
@@ -143,6 +145,9 @@ public:
 	const StageTimer &spotTimer() const { return spotTimer_; }
 	const StageTimer &depthTimer() const { return depthTimer_; }
 	const StageTimer &mapTimer() const { return mapTimer_; }
+	const StageTimer &trackTimer() const { return trackTimer_; }
+	/* The tracker's counts (valid after run()). */
+	const TrackerStats &trackerStats() const;
 	/* Frame entering the pipeline -> its landmarks handed to the sinks (wall time). */
 	const StageTimer &latencyTimer() const { return latencyTimer_; }
 	const textspot::TextSpotter &spotter() const;
@@ -154,7 +159,7 @@ private:
 	PipelineConfig config_;
 	PipelineStats stats_;
 	std::atomic<bool> stop_{false};
-	StageTimer spotTimer_{"spot", 4096}, depthTimer_{"depth", 4096}, mapTimer_{"map", 4096}, latencyTimer_{"frame_to_published", 4096};
+	StageTimer spotTimer_{"spot", 4096}, depthTimer_{"depth", 4096}, mapTimer_{"map", 4096}, trackTimer_{"track", 4096}, latencyTimer_{"frame_to_published", 4096};
 };
 
 } /* namespace wayword::pipeline */

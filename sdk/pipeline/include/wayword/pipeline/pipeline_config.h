@@ -5,6 +5,7 @@
 #include "wayword/core/status.h"
 #include "wayword/geometry/word_point.h"
 #include "wayword/mapping/text_mapper.h"
+#include "wayword/pipeline/sign_tracker.h"
 #include "wayword/textspot/text_spotter.h"
 
 namespace wayword::pipeline {
@@ -80,6 +81,11 @@ struct PipelineConfig {
 		return c;
 	}();
 	geometry::WordPointConfig depth;
+	/*
+	 * Signs followed from the frames they are read in into the frames before and after
+	 * (SignTracker, with the sign readers of spotter.models; docs/PIPELINE.md).
+	 */
+	TrackerConfig tracker;
 	/*
 	 * The mapper's own defaults: three readings confirm a word. Two were taken while
 	 * the spotter read little (15 of 25 signs mapped against 7), but now it maps all 25

@@ -245,7 +245,8 @@ public:
 	 * Writes every model to a text file (a header, then 'WORD n v1 .. vn' per model;
 	 * with learnedOnly, not those rendered at construction, which any decoder renders;
 	 * counter-examples as '!WORD n v1 .. vn'; a word's verifier as '?WORD n bias w1 ..
-	 * w(n-1)', n = PlacementVerifier::kFeatures + 1),
+	 * w(n-1)', n = PlacementVerifier::kFeatures + 1, and its sign reader as '@WORD n
+	 * bias w1 .. w(n-1)'),
 	 * and reads such a file back, adding its models to those there are. Reading
 	 * checks each line: a word not in the lexicon, a length that does not fit the
 	 * word, a non-finite value is an error naming the file and line. A word whose
@@ -258,7 +259,7 @@ public:
 	 */
 	Status saveModels(const std::string &path, bool learnedOnly = false) const;
 	Status loadModels(const std::string &path);
-	/* Drops every model, the verifier's too (e.g. the rendered ones, before loading learned ones). */
+	/* Drops every model, the verifier's and sign readers' too (e.g. the rendered ones, before loading learned ones). */
 	void clearModels();
 	/*
 	 * Keeps at most `learned` learned models (besides the rendered ones) and `learned`
@@ -296,6 +297,13 @@ public:
 	/* The learned second opinion on near misses (config.verify_near_misses): a trainer fits it, loadModels() fills it. */
 	PlacementVerifier &verifier() { return verifier_; }
 	const PlacementVerifier &verifier() const { return verifier_; }
+	/*
+	 * The sign readers (SignReader): a word's logistic regression on the gradients of a
+	 * quad predicted for it, learned from labelled quads by a trainer and kept in the
+	 * models file beside the decoder's own models; the decoder does not use them.
+	 */
+	PlacementVerifier &signReaders() { return signReaders_; }
+	const PlacementVerifier &signReaders() const { return signReaders_; }
 	/* A lexicon word long enough to be verified (config.verifier_min_letters): a trainer learns verifiers of these alone. */
 	bool verifiable(int word) const;
 	/* Near misses accepted because their word's verifier passed them. */
@@ -417,6 +425,7 @@ private:
 	std::uint64_t refusedByLetterCount_ = 0;
 	std::uint64_t refusedByCounterExample_ = 0;
 	PlacementVerifier verifier_; /* per lexicon word, sized for the largest crop */
+	PlacementVerifier signReaders_; /* per lexicon word: models only (quads are described by a SignReader's own) */
 	std::uint64_t acceptedByVerifier_ = 0;
 	int width_ = 0;
 };

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -27,7 +28,7 @@ namespace wayword::textspot {
  * there, false where they hold none of it.
  *
  * Memory: buffers sized at construction for crops of at most max_rows x max_cols;
- * describe() and logit() allocate nothing; setModel() allocates (a loading path).
+ * describe(), describeQuad() and logit() allocate nothing; setModel() allocates (a loading path).
  * Thread contract: thread-bound. Ownership: owns its buffers and weights; describe()
  * reads the crop for the length of the call.
  */
@@ -48,6 +49,17 @@ public:
 	 * than the buffers.
 	 */
 	bool describe(const cv::Mat &gray, float from, float to);
+	/*
+	 * Describes the image inside `quad` (u0 v0 .. u3 v3: top-left, top-right,
+	 * bottom-right, bottom-left, as Detection::quad) of an 8-bit grey frame, sampled
+	 * onto the kRows x kCols placement through the quad's perspective map (each cell
+	 * the mean of up to 4 x 4 bilinear samples, so a large quad does not alias). With
+	 * `columns` under kCols only that many columns are sampled and then stretched to
+	 * kCols: the quad's detail across as a view showing it that many pixels wide would
+	 * hold (a trainer's grazing views from frontal ones). false (features() unchanged)
+	 * for a quad with a corner off the frame or sides under a pixel.
+	 */
+	bool describeQuad(const cv::Mat &gray, const std::array<float, 8> &quad, int columns = kCols);
 	std::span<const float> features() const { return features_; }
 
 	bool hasModel(int word) const;
@@ -69,6 +81,7 @@ private:
 	ResampleTaps rowTaps_, columnTaps_;
 	std::vector<float> rows_;   /* max_cols: one row of the crop resampled vertically */
 	std::vector<float> placed_; /* kRows x kCols */
+	std::vector<float> narrow_; /* kRows x kCols: describeQuad()'s columns before they are stretched */
 	std::vector<float> cells_;  /* kCellRows x kCellCols x kBins */
 	std::vector<float> features_;
 	std::vector<std::vector<float>> weights_; /* per word: kFeatures, or empty without a model */
