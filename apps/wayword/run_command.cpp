@@ -367,7 +367,7 @@ int runCommand(const std::vector<std::string> &args)
 		{"models_not_kept", run.spotter().decoder().modelsDroppedAtLoad()},
 		{"tracked", s.tracked}, {"tracked_duplicates", s.tracked_duplicates}, {"tracker_reads", ts.reads}, {"tracker_read_forward", ts.read_forward}, {"tracker_read_back", ts.read_back},
 		{"tracker_tracks_started", ts.tracks_started}, {"tracker_tracks_renewed", ts.tracks_renewed}, {"tracker_tracks_let_go", ts.tracks_let_go},
-		{"tracker_seeds_without_plane", ts.seeds_without_plane}, {"tracker_seeds_on_remembered", ts.seeds_on_remembered}, {"tracker_off_frame", ts.off_frame}, {"tracker_occluded", ts.occluded}, {"tracker_readings_dropped", ts.readings_dropped},
+		{"tracker_seeds_without_plane", ts.seeds_without_plane}, {"tracker_seeds_on_remembered", ts.seeds_on_remembered}, {"tracker_seeds_refused", ts.seeds_refused}, {"tracker_off_frame", ts.off_frame}, {"tracker_occluded", ts.occluded}, {"tracker_readings_dropped", ts.readings_dropped},
 		{"keyframes", ms.keyframes}, {"observations", ms.observations}, {"observations_without_point", ms.observations_without_point},
 		{"observations_unknown_frame", ms.observations_unknown_frame}, {"measurements", ms.measurements},
 		{"loop_closures", ms.loop_closures}, {"rejected_associations", ms.rejected_associations},

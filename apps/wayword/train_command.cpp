@@ -360,6 +360,7 @@ Status gatherVerifierExamples(const hal::ReplayDataset &dataset, const std::vect
 #endif
 
 /* Detail across of grazing views, as shares of a word's frontal width in pixels: a frontal view is also learned so. */
+constexpr int kProposalNegatives = 8;
 constexpr float kGrazingShares[] = {0.2f, 0.3f, 0.45f};
 
 /*
@@ -370,10 +371,11 @@ constexpr float kGrazingShares[] = {0.2f, 0.3f, 0.45f};
  * (kGrazingShares of its frontal width: few walks show enough grazing views of each
  * word, and those are what the readers are for). Its quad moved across by 0.7 of its
  * width (part of the word and the wall beside it) and moved to two places where no
- * labelled word lies are counter-examples of every word.
+ * labelled word lies are counter-examples of every word, and so are word windows the
+ * spotter proposes where none lies.
  */
 Status gatherSignReaderExamples(const hal::ReplayDataset &dataset, const std::vector<hal::WordTruth> &labels, const Walk &walk,
-				textspot::PlacementVerifier &describer, textspot::VerifierTrainer &examples, Learned &learned)
+				textspot::TextSpotter &spotter, textspot::PlacementVerifier &describer, textspot::VerifierTrainer &examples, Learned &learned)
 {
 	const std::vector<std::string> &lexicon = dataset.lexicon();
 	const auto &rgb = dataset.rgb();
@@ -391,7 +393,8 @@ Status gatherSignReaderExamples(const hal::ReplayDataset &dataset, const std::ve
 		std::size_t count = 0;
 		while (nextLabel + count < labels.size() && labels[nextLabel + count].timestamp == rgb[i].timestamp)
 			++count;
-		if (count == 0)
+		const bool proposing = i % walk.step == 0;
+		if (count == 0 && !proposing)
 			continue;
 		const cv::Mat gray = cv::imread(dataset.imagePath(rgb[i]), cv::IMREAD_GRAYSCALE);
 		if (gray.empty())
@@ -401,6 +404,21 @@ Status gatherSignReaderExamples(const hal::ReplayDataset &dataset, const std::ve
 			const std::array<double, 8> box{q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7]};
 			return std::none_of(words.begin(), words.end(), [&](const hal::WordTruth &t) { return textspot::boxOverlap(box, t.quad) > 0.0; });
 		};
+		/*
+		 * The hard counter-examples: word windows the spotter proposes where no labelled
+		 * word lies frame text-like things (plates outside the lexicon, STAIRS read as
+		 * YEARS), the readers' likeliest false readings. Every walk.step-th frame, a few.
+		 */
+		if (proposing && spotter.propose(gray)) {
+			int taken = 0;
+			for (const textspot::Proposal &p : spotter.proposer().proposals()) {
+				const std::array<float, 8> q{p.x, p.y, p.x + p.width, p.y, p.x + p.width, p.y + p.height, p.x, p.y + p.height};
+				if (taken < kProposalNegatives && clear(q) && describer.describeQuad(gray, q)) {
+					addAll(-1);
+					++taken;
+				}
+			}
+		}
 		for (const hal::WordTruth &truth : words) {
 			const auto it = std::find(lexicon.begin(), lexicon.end(), truth.text);
 			if (it == lexicon.end())
@@ -625,7 +643,7 @@ int trainCommand(const std::vector<std::string> &args)
 		textspot::VerifierTrainer examples(lexicon.size());
 		textspot::PlacementVerifier describer(lexicon.size(), 1, 1);
 		for (std::size_t k = 0; k < sessions.size(); ++k)
-			if (const Status status = gatherSignReaderExamples(sessions[k], labelsOf(k), walk, describer, examples, learned); !status) {
+			if (const Status status = gatherSignReaderExamples(sessions[k], labelsOf(k), walk, spotter, describer, examples, learned); !status) {
 				std::fprintf(stderr, "\nwayword train: %s\n", status.message().c_str());
 				return 1;
 			}

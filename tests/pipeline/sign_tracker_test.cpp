@@ -161,9 +161,16 @@ TEST(SignTracker, AWordWithoutDepthIsTrackedOnItsSignsRememberedWall)
 	EXPECT_EQ(tracker.stats().seeds_on_remembered, 1u);
 	ASSERT_EQ(tracker.readings().size(), 1u);
 	EXPECT_EQ(tracker.readings()[0].timestamp, 3);
-	/* A word of a sign never seen with depth starts nothing. */
+	/* A word its reader does not read where the spotter did (a misreading) starts nothing. */
 	tracker.accepted(1, test::movedQuad(quad, 0.0f, 60.0f), nullptr, nullptr);
-	EXPECT_EQ(tracker.stats().seeds_without_plane, 1u);
+	EXPECT_EQ(tracker.stats().seeds_refused, 1u);
+	/* Nor does a sign never seen with depth. */
+	SignTracker fresh = makeTracker(walk);
+	fresh.beginFrame(gray, 4, walk.pose(4), {});
+	fresh.accepted(0, quad, nullptr, nullptr);
+	fresh.finishFrame();
+	EXPECT_EQ(fresh.stats().seeds_without_plane, 1u);
+	EXPECT_EQ(fresh.tracks(), 0u);
 }
 
 TEST(SignTracker, APlaceReadAlreadyIsNotReadAgainAndFramesAllocateNothing)

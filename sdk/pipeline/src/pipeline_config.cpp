@@ -78,7 +78,7 @@ std::vector<Key> keysOf(PipelineConfig &c)
 		{"spotter", "deblur_min_streak_px", &t.deblur.min_streak_px, 0, 1000, "motion deblur: px, shorter streaks are left as they are"},
 		{"spotter", "deblur_proposals", &c.deblur_proposals, 0, 1, "motion deblur: 1 the word proposals see the deconvolved frame too; 0 only the decoder does (cheaper)"},
 		{"tracker", "enabled", &c.tracker.enabled, 0, 1, "1: a sign read in a frame is followed into the frames after and read back in the kept frames before, by its sign reader (in spotter.models)"},
-		{"tracker", "frames", &c.tracker.frames, 0, 64, "past frames kept (grey image and VIO pose) to read a sign back in"},
+		{"tracker", "frames", &c.tracker.frames, 0, 64, "past frames kept (grey image, depth frame and VIO pose) to read a sign back in"},
 		{"tracker", "max_tracks", &c.tracker.max_tracks, 1, 1024, "signs followed at once"},
 		{"tracker", "max_readings", &c.tracker.max_readings, 1, 32, "tracked readings handed on a frame at most"},
 		{"tracker", "max_misses", &c.tracker.max_misses, 0, 64, "frames a followed sign may go unread before its track ends"},

@@ -171,6 +171,17 @@ void SignTracker::accepted(int word, const std::array<float, 8> &quad, const Eig
 	mark(s, word, quad);
 	if (!s.valid || word < 0 || !reader_.hasModel(word))
 		return;
+	/*
+	 * The word's reader must agree with the spotter where it read the word: a sign the
+	 * spotter misread (a plate outside the lexicon read as YEARS) would else be read
+	 * back and on as that word, frame after frame.
+	 */
+	const int width = std::min(camera_.width > 0 ? camera_.width : s.gray.cols, s.gray.cols), height = std::min(camera_.height > 0 ? camera_.height : s.gray.rows, s.gray.rows);
+	++stats_.reads;
+	if (!reader_.read(s.gray(cv::Rect(0, 0, width, height)), quad, word).read) {
+		++stats_.seeds_refused;
+		return;
+	}
 	Track seed;
 	seed.word = word;
 	if (point && normal && normal->squaredNorm() > 0.5) {

@@ -44,10 +44,13 @@ SignReading SignReader::read(const cv::Mat &gray, const std::array<float, 8> &pr
 	SignReading best;
 	best.logit = -1e30f;
 	const float height = quadHeight(predicted);
-	if (!verifier_.hasModel(word) || gray.empty() || gray.type() != CV_8UC1 || !(height >= config_.min_height_px))
+	const float width = 0.5f * (std::hypot(predicted[2] - predicted[0], predicted[3] - predicted[1]) + std::hypot(predicted[4] - predicted[6], predicted[5] - predicted[7]));
+	if (!verifier_.hasModel(word) || gray.empty() || gray.type() != CV_8UC1 || !(height >= config_.min_height_px) || !(width >= config_.min_width_px))
 		return best;
 	const int steps = std::max(0, config_.steps_across);
-	const float stepAcross = steps > 0 ? config_.search_across * height / static_cast<float>(steps) : 0.0f;
+	/* Across by a share of the height, but at most half the width: a narrow grazing view would be searched off its word. */
+	const float across = std::min(config_.search_across * height, 0.5f * width);
+	const float stepAcross = steps > 0 ? across / static_cast<float>(steps) : 0.0f;
 	const float stepUp = config_.search_up * height;
 	float bestX = 0.0f, bestY = 0.0f;
 	const auto tryAt = [&](float dx, float dy) {

@@ -24,7 +24,7 @@ struct TrackerConfig {
 	int frames = 10;
 	int max_tracks = 16;          /* signs followed at once (more: the stalest is let go, counted) */
 	int max_walls = 256;          /* signs whose wall plane is remembered (more: the stalest forgotten) */
-	int max_readings = 8;         /* tracked readings handed on a frame at most (more: counted) */
+	int max_readings = 16;        /* tracked readings handed on a frame at most (more: counted) */
 	/* Consecutive frames a sign may go unread before its track ends. */
 	int max_misses = 0;
 	/* m: a word accepted this near a track of its word renews that track. */
@@ -39,10 +39,14 @@ struct TrackerConfig {
 	 */
 	double occluder_gap = 0.3;
 	int min_occluder_readings = 3;
-	/* The sign reader's logit 0 (even odds): its prior is the prediction, a word read a frame away on this wall. */
+	/*
+	 * The sign reader's logit 1 (odds of 2.7 to 1), not its own default 2: the prediction
+	 * is a prior, the word read a frame away on this wall. On an unseen walk 0 read a
+	 * plate outside the lexicon (STAIRS) as YEARS through ten frames (docs/RESULTS.md).
+	 */
 	textspot::SignReaderConfig reader = [] {
 		textspot::SignReaderConfig c;
-		c.min_logit = 0.0f;
+		c.min_logit = 1.0f;
 		return c;
 	}();
 };
@@ -64,6 +68,7 @@ struct TrackerStats {
 	std::uint64_t tracks_let_go = 0;      /* over max_tracks: the stalest ended */
 	std::uint64_t seeds_without_plane = 0; /* accepted words without a depth plane, nor a remembered one (no track) */
 	std::uint64_t seeds_on_remembered = 0; /* accepted words without a depth plane, tracked on their sign's remembered wall */
+	std::uint64_t seeds_refused = 0;      /* accepted words their sign reader does not read there: no track (a misreading, often) */
 	std::uint64_t reads = 0;              /* predicted quads read (a search each) */
 	std::uint64_t read_forward = 0;       /* of those read as their word: in the frame after a reading */
 	std::uint64_t read_back = 0;          /* and in a kept frame before the sign's reading */
@@ -106,8 +111,9 @@ public:
 	void beginFrame(const cv::Mat &gray, Timestamp timestamp, const Eigen::Isometry3d &T_world_camera, const geometry::DepthImageView &depth);
 	/*
 	 * A word the spotter accepted in this frame, with the plane depth fitted under it
-	 * (a point on it and its normal, camera frame; null: none): it starts or renews its
-	 * sign's track, and its place is not read again.
+	 * (a point on it and its normal, camera frame; null: none): where its sign reader
+	 * reads it there too, it starts or renews its sign's track; its place is not read
+	 * again either way.
 	 */
 	void accepted(int word, const std::array<float, 8> &quad, const Eigen::Vector3d *point, const Eigen::Vector3d *normal);
 	/* Reads the tracks in this frame and the new ones back in the kept frames; readings() then holds what it read. */

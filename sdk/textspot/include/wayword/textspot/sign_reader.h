@@ -13,15 +13,17 @@ namespace wayword::textspot {
 
 /* How far SignReader looks around a predicted quad, and what it takes as read. */
 struct SignReaderConfig {
-	/* Fractions of the quad's height: the predicted quad is tried moved up to this far across, and up and down. */
+	/* Fractions of the quad's height: the predicted quad is tried moved up to this far across (at most half its width), and up and down. */
 	float search_across = 0.3f;
 	float search_up = 0.15f;
 	/* Placements each side of the prediction across (up and down: one), before one finer step around the best. */
 	int steps_across = 2;
 	/* The word's reader must score its best placement at least this (a logit). */
 	float min_logit = 2.0f;
-	/* Quads shorter than this (px, the mean of the side edges) are not read. */
+	/* Quads shorter than this (px, the mean of the side edges), or narrower than min_width_px, are not read. */
 	float min_height_px = 16.0f;
+	/* px: a view this narrow is placed to a pixel or two at best, a fifth of its width. */
+	float min_width_px = 10.0f;
 	/*
 	 * A placement with a corner nearer the frame's edge than frame_margin px and
 	 * edge_margin_heights of its height is not tried: a prediction frames its word only
