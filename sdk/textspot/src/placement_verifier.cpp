@@ -80,33 +80,44 @@ bool PlacementVerifier::describeQuad(const cv::Mat &gray, const std::array<float
 	if (std::min(side(0, 1), side(3, 2)) < 1.0f || std::min(side(0, 3), side(1, 2)) < 1.0f || !map.fit(quad))
 		return false;
 	const int n = std::clamp(columns, 2, kCols);
-	/* Samples a cell side: enough that a cell's samples lie about a pixel apart. */
-	const int perRow = std::clamp(static_cast<int>(std::ceil(up / kRows)), 1, 4);
-	const int perColumn = std::clamp(static_cast<int>(std::ceil(across / static_cast<float>(n))), 1, 4);
+	/* Samples a cell side: about a pixel apart, at most two (a large quad aliases a little; its gradients barely change). */
+	const int perRow = std::clamp(static_cast<int>(std::ceil(up / kRows)), 1, 2);
+	const int perColumn = std::clamp(static_cast<int>(std::ceil(across / static_cast<float>(n))), 1, 2);
 	const float weight = 1.0f / static_cast<float>(perRow * perColumn);
 	const int lastX = gray.cols - 1, lastY = gray.rows - 1;
 	float *out = n == kCols ? placed_.data() : narrow_.data();
-	for (int y = 0; y < kRows; ++y)
-		for (int x = 0; x < n; ++x) {
-			float sum = 0.0f;
-			for (int j = 0; j < perRow; ++j) {
-				const double t = (y + (j + 0.5) / perRow) / kRows;
-				for (int i = 0; i < perColumn; ++i) {
-					const double s = (x + (i + 0.5) / perColumn) / n;
-					const double w = map.g * s + map.h * t + 1.0;
-					const float u = static_cast<float>((map.a * s + map.b * t + map.c) / w);
-					const float v = static_cast<float>((map.d * s + map.e * t + map.f) / w);
-					const int u0 = std::clamp(static_cast<int>(std::floor(u)), 0, lastX), v0 = std::clamp(static_cast<int>(std::floor(v)), 0, lastY);
-					const int u1 = std::min(u0 + 1, lastX), v1 = std::min(v0 + 1, lastY);
-					const float fu = std::clamp(u - static_cast<float>(u0), 0.0f, 1.0f), fv = std::clamp(v - static_cast<float>(v0), 0.0f, 1.0f);
-					const std::uint8_t *r0 = gray.ptr<std::uint8_t>(v0), *r1 = gray.ptr<std::uint8_t>(v1);
+	/*
+	 * Along a row of samples the map's numerators and denominator are linear in s: they
+	 * are stepped, and each sample costs one division. Every sample lies inside the quad,
+	 * whose corners lie in the frame, so only the far neighbour needs a bound.
+	 */
+	const int samples = n * perColumn;
+	const float ds = 1.0f / static_cast<float>(samples);
+	const float a = static_cast<float>(map.a) * ds, d = static_cast<float>(map.d) * ds, g = static_cast<float>(map.g) * ds;
+	for (int y = 0; y < kRows; ++y) {
+		float *row = out + static_cast<std::size_t>(y * kCols);
+		std::fill(row, row + n, 0.0f);
+		for (int j = 0; j < perRow; ++j) {
+			const double t = (y + (j + 0.5) / perRow) / kRows;
+			float un = static_cast<float>(map.b * t + map.c) + 0.5f * a, vn = static_cast<float>(map.e * t + map.f) + 0.5f * d;
+			float w = static_cast<float>(map.h * t + 1.0) + 0.5f * g;
+			for (int x = 0; x < n; ++x) {
+				float sum = 0.0f;
+				for (int i = 0; i < perColumn; ++i, un += a, vn += d, w += g) {
+					const float inverse = 1.0f / w;
+					const float u = std::max(0.0f, un * inverse), v = std::max(0.0f, vn * inverse);
+					const int u0 = std::min(static_cast<int>(u), lastX), v0 = std::min(static_cast<int>(v), lastY);
+					const int u1 = std::min(u0 + 1, lastX);
+					const float fu = u - static_cast<float>(u0), fv = v - static_cast<float>(v0);
+					const std::uint8_t *r0 = gray.ptr<std::uint8_t>(v0), *r1 = gray.ptr<std::uint8_t>(std::min(v0 + 1, lastY));
 					const float top = r0[u0] + fu * (static_cast<float>(r0[u1]) - r0[u0]);
 					const float bottom = r1[u0] + fu * (static_cast<float>(r1[u1]) - r1[u0]);
 					sum += top + fv * (bottom - top);
 				}
+				row[x] += sum * weight;
 			}
-			out[static_cast<std::size_t>(y * kCols + x)] = sum * weight;
 		}
+	}
 	if (n < kCols) /* stretched across, linearly between the sampled columns' centres */
 		for (int y = 0; y < kRows; ++y) {
 			const float *row = &narrow_[static_cast<std::size_t>(y * kCols)];

@@ -20,8 +20,12 @@ namespace wayword::pipeline {
 
 struct TrackerConfig {
 	int enabled = 1;
-	/* Past frames kept (their grey image, depth frame and VIO pose), in which a sign read now is read back: 2 s at 5 Hz. */
-	int frames = 10;
+	/*
+	 * Past frames kept (their grey image, depth frame and VIO pose), in which a sign read
+	 * now is read back: 3 s at 5 Hz. The main job read 0.842 of its words with 5, 0.847
+	 * with 10, 0.850 with 15 and 0.851 with 20 (docs/RESULTS.md).
+	 */
+	int frames = 15;
 	int max_tracks = 16;          /* signs followed at once (more: the stalest is let go, counted) */
 	int max_walls = 256;          /* signs whose wall plane is remembered (more: the stalest forgotten) */
 	int max_readings = 16;        /* tracked readings handed on a frame at most (more: counted) */

@@ -53,7 +53,7 @@ public:
 	 * Describes the image inside `quad` (u0 v0 .. u3 v3: top-left, top-right,
 	 * bottom-right, bottom-left, as Detection::quad) of an 8-bit grey frame, sampled
 	 * onto the kRows x kCols placement through the quad's perspective map (each cell
-	 * the mean of up to 4 x 4 bilinear samples, so a large quad does not alias). With
+	 * the mean of up to 2 x 2 bilinear samples, so a large quad aliases little). With
 	 * `columns` under kCols only that many columns are sampled and then stretched to
 	 * kCols: the quad's detail across as a view showing it that many pixels wide would
 	 * hold (a trainer's grazing views from frontal ones). false (features() unchanged)
