@@ -51,6 +51,7 @@ void SignTracker::beginFrame(const cv::Mat &gray, Timestamp timestamp, const Eig
 	filled_ = std::min(filled_ + 1, ring_.size());
 	Slot &s = ring_[head_];
 	s.valid = !gray.empty() && gray.type() == CV_8UC1 && gray.cols <= s.gray.cols && gray.rows <= s.gray.rows;
+	s.size = s.valid ? gray.size() : cv::Size();
 	s.timestamp = timestamp;
 	s.T_world_camera = T_world_camera;
 	s.markCount = 0;
@@ -65,8 +66,6 @@ void SignTracker::beginFrame(const cv::Mat &gray, Timestamp timestamp, const Eig
 	s.valid = s.valid && active();
 	for (std::size_t t = 0; t < trackCount_; ++t)
 		tracks_[t].fresh = false;
-	/* The frame's own size, for reading: a view of the kept buffer. */
-	(void)gray;
 }
 
 void SignTracker::mark(Slot &s, int word, const std::array<float, 8> &quad)
@@ -139,7 +138,7 @@ const SignTracker::Wall *SignTracker::wallUnder(int word, const std::array<float
 void SignTracker::startTrack(Track &seed)
 {
 	const Eigen::Vector3d centre = 0.25 * (seed.corners_world[0] + seed.corners_world[1] + seed.corners_world[2] + seed.corners_world[3]);
-	seed.seeded = seed.last_read = sequence_;
+	seed.last_read = sequence_;
 	seed.fresh = true;
 	/* The track of this sign, if one is followed; else a new one, in the stalest's place when all are taken. */
 	std::size_t at = trackCount_;
@@ -176,9 +175,8 @@ void SignTracker::accepted(int word, const std::array<float, 8> &quad, const Eig
 	 * spotter misread (a plate outside the lexicon read as YEARS) would else be read
 	 * back and on as that word, frame after frame.
 	 */
-	const int width = std::min(camera_.width > 0 ? camera_.width : s.gray.cols, s.gray.cols), height = std::min(camera_.height > 0 ? camera_.height : s.gray.rows, s.gray.rows);
 	++stats_.reads;
-	if (!reader_.read(s.gray(cv::Rect(0, 0, width, height)), quad, word).read) {
+	if (!reader_.read(s.frame(), quad, word).read) {
 		++stats_.seeds_refused;
 		return;
 	}
@@ -303,10 +301,8 @@ bool SignTracker::readIn(Slot &s, const Track &track, bool back)
 		++stats_.occluded;
 		return false;
 	}
-	const int width = camera_.width > 0 ? std::min(camera_.width, s.gray.cols) : s.gray.cols;
-	const int height = camera_.height > 0 ? std::min(camera_.height, s.gray.rows) : s.gray.rows;
 	++stats_.reads;
-	const textspot::SignReading r = reader_.read(s.gray(cv::Rect(0, 0, width, height)), predicted, track.word);
+	const textspot::SignReading r = reader_.read(s.frame(), predicted, track.word);
 	if (!r.read)
 		return false;
 	if (marked(s, track.word, r.quad))

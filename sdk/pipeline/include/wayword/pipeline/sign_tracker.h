@@ -133,7 +133,8 @@ private:
 		std::array<float, 8> quad{};
 	};
 	struct Slot {
-		cv::Mat gray;
+		cv::Mat gray;  /* the largest frame's size; the frame itself in its top-left `size` */
+		cv::Size size;
 		Timestamp timestamp = 0;
 		Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
 		std::vector<Mark> marks; /* capacity kMarksPerFrame */
@@ -142,6 +143,7 @@ private:
 		bool hasDepth = false;
 		std::size_t markCount = 0;
 		bool valid = false;
+		cv::Mat frame() const { return gray(cv::Rect(0, 0, size.width, size.height)); }
 	};
 	/* A sign's wall as depth last showed it, in the VIO's world: a plane is all a later view without depth needs (drift along the wall does not move it). */
 	struct Wall {
@@ -153,7 +155,6 @@ private:
 	struct Track {
 		int word = -1;
 		std::array<Eigen::Vector3d, 4> corners_world{};
-		std::uint64_t seeded = 0;   /* frame sequence of its last acceptance */
 		std::uint64_t last_read = 0; /* frame sequence of its last reading (accepted or tracked) */
 		int misses = 0;
 		bool fresh = false;         /* started or renewed this frame: read back */
