@@ -8,6 +8,7 @@
 #include "allocation_counter.h"
 #include "rendered_sign.h"
 #include "wayword/pipeline/sign_tracker.h"
+#include "wayword/textspot/placement_check.h"
 
 namespace wayword::pipeline {
 namespace {
@@ -88,7 +89,7 @@ TEST(SignTracker, ReadsASignBackInTheFramesBeforeItsReadingAndOnInTheNext)
 		const TrackedReading &r = tracker.readings()[i];
 		EXPECT_EQ(r.timestamp, static_cast<Timestamp>(3 - i)) << "newest first";
 		EXPECT_EQ(r.word, 0);
-		EXPECT_GT(quadBoxOverlap(r.quad, truth[static_cast<std::size_t>(r.timestamp)]), 0.7f) << "frame " << r.timestamp;
+		EXPECT_GT(textspot::boxOverlap(r.quad, truth[static_cast<std::size_t>(r.timestamp)]), 0.7f) << "frame " << r.timestamp;
 	}
 	EXPECT_EQ(tracker.stats().read_back, 4u);
 	/* Frame 5: not read by the spotter; the track is, where the VIO puts it. */
@@ -97,7 +98,7 @@ TEST(SignTracker, ReadsASignBackInTheFramesBeforeItsReadingAndOnInTheNext)
 	tracker.finishFrame();
 	ASSERT_EQ(tracker.readings().size(), 1u);
 	EXPECT_EQ(tracker.readings()[0].timestamp, 5);
-	EXPECT_GT(quadBoxOverlap(tracker.readings()[0].quad, truth[5]), 0.7f);
+	EXPECT_GT(textspot::boxOverlap(tracker.readings()[0].quad, truth[5]), 0.7f);
 	EXPECT_EQ(tracker.stats().read_forward, 1u);
 	EXPECT_EQ(tracker.tracks(), 1u);
 	/* Frame 6: a bare wall (the sign gone from it): missed, and the track ends. */

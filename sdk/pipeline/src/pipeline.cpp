@@ -15,6 +15,7 @@
 #include "wayword/core/spsc_queue.h"
 #include "wayword/core/thread.h"
 #include "wayword/geometry/word_point.h"
+#include "wayword/textspot/placement_check.h"
 
 namespace wayword::pipeline {
 
@@ -548,7 +549,7 @@ Status Pipeline::run(Progress progress, void *context)
 		std::size_t recentNext = 0;
 		auto publishedAlready = [&](const mapping::WordObservation &o) {
 			return std::any_of(recent.begin(), recent.end(), [&](const Published &p) {
-				return p.word == o.word && p.timestamp == o.timestamp && quadBoxOverlap(p.quad, o.quad) > 0.3f;
+				return p.word == o.word && p.timestamp == o.timestamp && textspot::boxOverlap(p.quad, o.quad) > 0.3f;
 			});
 		};
 		auto publishDetection = [&](const FrameWords &w, int i) {

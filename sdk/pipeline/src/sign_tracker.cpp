@@ -3,21 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-namespace wayword::pipeline {
+#include "wayword/textspot/placement_check.h"
 
-float quadBoxOverlap(const std::array<float, 8> &a, const std::array<float, 8> &b)
-{
-	const auto bounds = [](const std::array<float, 8> &q) {
-		return std::array<float, 4>{std::min({q[0], q[2], q[4], q[6]}), std::min({q[1], q[3], q[5], q[7]}), std::max({q[0], q[2], q[4], q[6]}),
-					    std::max({q[1], q[3], q[5], q[7]})};
-	};
-	const std::array<float, 4> p = bounds(a), q = bounds(b);
-	const float w = std::min(p[2], q[2]) - std::max(p[0], q[0]), h = std::min(p[3], q[3]) - std::max(p[1], q[1]);
-	if (w <= 0.0f || h <= 0.0f)
-		return 0.0f;
-	const float inter = w * h;
-	return inter / ((p[2] - p[0]) * (p[3] - p[1]) + (q[2] - q[0]) * (q[3] - q[1]) - inter);
-}
+namespace wayword::pipeline {
 
 namespace {
 
@@ -77,7 +65,7 @@ void SignTracker::mark(Slot &s, int word, const std::array<float, 8> &quad)
 bool SignTracker::marked(const Slot &s, int word, const std::array<float, 8> &quad) const
 {
 	for (std::size_t i = 0; i < s.markCount; ++i)
-		if (s.marks[i].word == word && quadBoxOverlap(s.marks[i].quad, quad) > kSamePlace)
+		if (s.marks[i].word == word && textspot::boxOverlap(s.marks[i].quad, quad) > kSamePlace)
 			return true;
 	return false;
 }
@@ -196,7 +184,7 @@ void SignTracker::accepted(int word, const std::array<float, 8> &quad, const Eig
 	for (std::size_t t = 0; t < trackCount_; ++t) {
 		Track &k = tracks_[t];
 		std::array<float, 8> predicted{};
-		if (k.word == word && predict(k, s, predicted) && quadBoxOverlap(predicted, quad) > kSamePlace) {
+		if (k.word == word && predict(k, s, predicted) && textspot::boxOverlap(predicted, quad) > kSamePlace) {
 			k.fresh = true;
 			k.last_read = sequence_;
 			k.misses = 0;

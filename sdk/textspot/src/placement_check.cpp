@@ -8,25 +8,38 @@ namespace wayword::textspot {
 namespace {
 
 /* The quad's extent along one axis (0: u, 1: v). */
-std::pair<double, double> extent(const std::array<double, 8> &quad, std::size_t axis)
+template <typename T>
+std::pair<T, T> extent(const std::array<T, 8> &quad, std::size_t axis)
 {
 	return {std::min({quad[axis], quad[2 + axis], quad[4 + axis], quad[6 + axis]}),
 		std::max({quad[axis], quad[2 + axis], quad[4 + axis], quad[6 + axis]})};
+}
+
+/* The boxes' intersection over union, in the quads' own precision. */
+template <typename T>
+T overlapOfBoxes(const std::array<T, 8> &a, const std::array<T, 8> &b)
+{
+	const auto [au0, au1] = extent(a, 0);
+	const auto [av0, av1] = extent(a, 1);
+	const auto [bu0, bu1] = extent(b, 0);
+	const auto [bv0, bv1] = extent(b, 1);
+	const T across = std::min(au1, bu1) - std::max(au0, bu0), up = std::min(av1, bv1) - std::max(av0, bv0);
+	if (across <= T(0) || up <= T(0))
+		return T(0);
+	const T inter = across * up;
+	return inter / ((au1 - au0) * (av1 - av0) + (bu1 - bu0) * (bv1 - bv0) - inter);
 }
 
 } /* namespace */
 
 double boxOverlap(const std::array<double, 8> &a, const std::array<double, 8> &b)
 {
-	const auto [au0, au1] = extent(a, 0);
-	const auto [av0, av1] = extent(a, 1);
-	const auto [bu0, bu1] = extent(b, 0);
-	const auto [bv0, bv1] = extent(b, 1);
-	const double across = std::min(au1, bu1) - std::max(au0, bu0), up = std::min(av1, bv1) - std::max(av0, bv0);
-	if (across <= 0.0 || up <= 0.0)
-		return 0.0;
-	const double inter = across * up;
-	return inter / ((au1 - au0) * (av1 - av0) + (bu1 - bu0) * (bv1 - bv0) - inter);
+	return overlapOfBoxes(a, b);
+}
+
+float boxOverlap(const std::array<float, 8> &a, const std::array<float, 8> &b)
+{
+	return overlapOfBoxes(a, b);
 }
 
 bool placementCoversWord(const std::array<double, 8> &placed, const std::array<double, 8> &truth)

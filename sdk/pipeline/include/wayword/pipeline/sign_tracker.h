@@ -63,9 +63,6 @@ struct TrackedReading {
 	std::array<float, 8> quad{};
 };
 
-/* Intersection over union of two quads' bounding boxes (u0 v0 .. u3 v3 each). */
-float quadBoxOverlap(const std::array<float, 8> &a, const std::array<float, 8> &b);
-
 struct TrackerStats {
 	std::uint64_t tracks_started = 0;
 	std::uint64_t tracks_renewed = 0;

@@ -19,5 +19,7 @@ bool placementCoversWord(const std::array<double, 8> &placed, const std::array<d
 
 /* The overlap (intersection over union, 0 to 1) of two quads' bounding boxes. */
 double boxOverlap(const std::array<double, 8> &a, const std::array<double, 8> &b);
+/* The same of quads in float (detections' and the tracker's). */
+float boxOverlap(const std::array<float, 8> &a, const std::array<float, 8> &b);
 
 } /* namespace wayword::textspot */
