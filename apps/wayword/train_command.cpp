@@ -430,25 +430,19 @@ Status gatherSignReaderExamples(const hal::ReplayDataset &dataset, const std::ve
 			if (height < textspot::SignReaderConfig{}.min_height_px || !describer.describeQuad(gray, quad))
 				continue;
 			addAll(word);
-			const float width = 0.5f * (std::hypot(quad[2] - quad[0], quad[3] - quad[1]) + std::hypot(quad[4] - quad[6], quad[5] - quad[7]));
+			const float width = textspot::quadWidth(quad);
 			const float frontal = height * textspot::wordAspect(truth.text);
 			for (const float share : kGrazingShares) {
 				const int columns = static_cast<int>(std::lround(frontal * share));
 				if (static_cast<float>(columns) < width - 2.0f && describer.describeQuad(gray, quad, columns))
 					addAll(word);
 			}
-			const auto moved = [&quad](float dx, float dy) {
-				std::array<float, 8> q = quad;
-				for (int k = 0; k < 4; ++k)
-					q[static_cast<std::size_t>(2 * k)] += dx, q[static_cast<std::size_t>(2 * k + 1)] += dy;
-				return q;
-			};
 			for (const float side : {-0.7f, 0.7f})
-				if (describer.describeQuad(gray, moved(side * width, 0.0f)))
+				if (describer.describeQuad(gray, textspot::movedQuad(quad, side * width, 0.0f)))
 					addAll(-1);
 			std::uniform_real_distribution<float> across(-3.0f, 3.0f), up(-2.0f, 2.0f);
 			for (int k = 0; k < 2; ++k) {
-				const std::array<float, 8> q = moved(across(random) * width, up(random) * height);
+				const std::array<float, 8> q = textspot::movedQuad(quad, across(random) * width, up(random) * height);
 				if (clear(q) && describer.describeQuad(gray, q))
 					addAll(-1);
 			}

@@ -163,7 +163,7 @@ TEST(SignTracker, AWordWithoutDepthIsTrackedOnItsSignsRememberedWall)
 	ASSERT_EQ(tracker.readings().size(), 1u);
 	EXPECT_EQ(tracker.readings()[0].timestamp, 3);
 	/* A word its reader does not read where the spotter did (a misreading) starts nothing. */
-	tracker.accepted(1, test::movedQuad(quad, 0.0f, 60.0f), nullptr, nullptr);
+	tracker.accepted(1, textspot::movedQuad(quad, 0.0f, 60.0f), nullptr, nullptr);
 	EXPECT_EQ(tracker.stats().seeds_refused, 1u);
 	/* Nor does a sign never seen with depth. */
 	SignTracker fresh = makeTracker(walk);

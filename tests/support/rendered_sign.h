@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "wayword/textspot/placement_verifier.h"
+#include "wayword/textspot/sign_reader.h"
 #include "wayword/textspot/verifier_training.h"
 
 namespace wayword::test {
@@ -31,14 +32,6 @@ inline cv::Mat wallWithSign(const std::string &text, int x, int y, cv::Size fram
 	const float x1 = static_cast<float>(x + size.width) + 2.0f, y1 = static_cast<float>(y + size.height) + 2.0f;
 	quad = {x0, y0, x1, y0, x1, y1, x0, y1};
 	return gray;
-}
-
-/* The quad moved by (dx, dy) px. */
-inline std::array<float, 8> movedQuad(std::array<float, 8> q, float dx, float dy)
-{
-	for (int k = 0; k < 4; ++k)
-		q[static_cast<std::size_t>(2 * k)] += dx, q[static_cast<std::size_t>(2 * k + 1)] += dy;
-	return q;
 }
 
 /*
@@ -66,7 +59,7 @@ inline textspot::PlacementVerifier trainedSignReaders(const std::vector<std::str
 				add(static_cast<int>(w));
 			const float width = quad[2] - quad[0];
 			for (const float side : {-0.7f, 0.7f, 2.5f})
-				if (describer.describeQuad(gray, movedQuad(quad, side * width, 0.0f)))
+				if (describer.describeQuad(gray, textspot::movedQuad(quad, side * width, 0.0f)))
 					add(-1);
 		}
 	textspot::PlacementVerifier readers(words.size(), 1, 1);

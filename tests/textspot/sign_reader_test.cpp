@@ -24,11 +24,6 @@ cv::Mat wallWith(const std::string &text, int x, int y, std::mt19937 &random, st
 	return test::wallWithSign(text, x, y, cv::Size(kWidth, kHeight), random, quad);
 }
 
-std::array<float, 8> moved(const std::array<float, 8> &q, float dx, float dy)
-{
-	return test::movedQuad(q, dx, dy);
-}
-
 PlacementVerifier trainedReaders()
 {
 	return test::trainedSignReaders({"EXIT", "LAB"}, cv::Size(kWidth, kHeight));
@@ -59,7 +54,7 @@ TEST(PlacementVerifier, AQuadOffTheFrameOrFlatIsNotDescribed)
 	std::array<float, 8> quad{};
 	const cv::Mat gray = wallWith("EXIT", 100, 80, random, quad);
 	PlacementVerifier verifier(1, 64, 256);
-	EXPECT_FALSE(verifier.describeQuad(gray, moved(quad, -200.0f, 0.0f)));
+	EXPECT_FALSE(verifier.describeQuad(gray, movedQuad(quad, -200.0f, 0.0f)));
 	EXPECT_FALSE(verifier.describeQuad(gray, {10, 10, 60, 10, 60, 10.5f, 10, 10.5f}));
 	EXPECT_FALSE(verifier.describeQuad(cv::Mat(), quad));
 	EXPECT_FALSE(verifier.describeQuad(cv::Mat(10, 10, CV_32FC1), quad));
@@ -91,7 +86,7 @@ TEST(SignReader, ReadsItsWordWhereThePredictionIsAFewPixelsOff)
 		const cv::Mat gray = wallWith("EXIT", 120 + 30 * n, 100 + 10 * n, random, quad);
 		const float height = quadHeight(quad);
 		/* Off by a fifth of its height across and a tenth up. */
-		const SignReading r = reader.read(gray, moved(quad, 0.2f * height, -0.1f * height), 0);
+		const SignReading r = reader.read(gray, movedQuad(quad, 0.2f * height, -0.1f * height), 0);
 		read += r.read;
 		placedWell += r.read && std::abs(r.quad[0] - quad[0]) < 0.12f * height && std::abs(r.quad[1] - quad[1]) < 0.12f * height;
 		EXPECT_GT(r.placements, 10);
@@ -109,10 +104,10 @@ TEST(SignReader, ReadsNothingOnABareWallOrAtTheFramesEdge)
 	std::mt19937 random(12);
 	std::array<float, 8> quad{};
 	const cv::Mat gray = wallWith("EXIT", 300, 150, random, quad);
-	EXPECT_FALSE(reader.read(gray, moved(quad, -220.0f, 0.0f), 0).read);
-	EXPECT_FALSE(reader.read(gray, moved(quad, 0.0f, 120.0f), 0).read);
+	EXPECT_FALSE(reader.read(gray, movedQuad(quad, -220.0f, 0.0f), 0).read);
+	EXPECT_FALSE(reader.read(gray, movedQuad(quad, 0.0f, 120.0f), 0).read);
 	/* Past the edge, or nearly at it: no placement is tried. */
-	const SignReading edge = reader.read(gray, moved(quad, static_cast<float>(kWidth) - quad[2] - 4.0f, 0.0f), 0);
+	const SignReading edge = reader.read(gray, movedQuad(quad, static_cast<float>(kWidth) - quad[2] - 4.0f, 0.0f), 0);
 	EXPECT_FALSE(edge.read);
 	EXPECT_EQ(edge.placements, 0);
 	/* A word without a reader, one out of the lexicon, and a quad too small are not read either. */
@@ -132,7 +127,7 @@ TEST(SignReader, RefusesModelsOfAnotherLexiconAndReadsWithoutAllocating)
 	const cv::Mat gray = wallWith("LAB", 200, 120, random, quad);
 	(void)reader.read(gray, quad, 1);
 	test::AllocationScope scope;
-	const SignReading r = reader.read(gray, moved(quad, 3.0f, 2.0f), 1);
+	const SignReading r = reader.read(gray, movedQuad(quad, 3.0f, 2.0f), 1);
 	EXPECT_EQ(scope.allocations(), 0u);
 	EXPECT_TRUE(r.read);
 }

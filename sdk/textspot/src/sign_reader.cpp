@@ -10,6 +10,19 @@ float quadHeight(const std::array<float, 8> &q)
 	return 0.5f * (std::hypot(q[6] - q[0], q[7] - q[1]) + std::hypot(q[4] - q[2], q[5] - q[3]));
 }
 
+float quadWidth(const std::array<float, 8> &q)
+{
+	return 0.5f * (std::hypot(q[2] - q[0], q[3] - q[1]) + std::hypot(q[4] - q[6], q[5] - q[7]));
+}
+
+std::array<float, 8> movedQuad(const std::array<float, 8> &quad, float dx, float dy)
+{
+	std::array<float, 8> q = quad;
+	for (std::size_t k = 0; k < 4; ++k)
+		q[2 * k] += dx, q[2 * k + 1] += dy;
+	return q;
+}
+
 SignReader::SignReader(std::size_t words, const SignReaderConfig &config) : config_(config), verifier_(words, 1, 1) {}
 
 Status SignReader::setModels(const PlacementVerifier &readers)
@@ -25,11 +38,10 @@ Status SignReader::setModels(const PlacementVerifier &readers)
 
 bool SignReader::score(const cv::Mat &gray, const std::array<float, 8> &predicted, int word, float dx, float dy, float &logit)
 {
-	std::array<float, 8> moved = predicted;
+	const std::array<float, 8> moved = movedQuad(predicted, dx, dy);
 	const float margin = static_cast<float>(config_.frame_margin) + config_.edge_margin_heights * quadHeight(predicted);
-	for (int k = 0; k < 4; ++k) {
-		float &u = moved[static_cast<std::size_t>(2 * k)], &v = moved[static_cast<std::size_t>(2 * k + 1)];
-		u += dx, v += dy;
+	for (std::size_t k = 0; k < 4; ++k) {
+		const float u = moved[2 * k], v = moved[2 * k + 1];
 		if (u < margin || v < margin || u > static_cast<float>(gray.cols - 1) - margin || v > static_cast<float>(gray.rows - 1) - margin)
 			return false;
 	}
@@ -44,7 +56,7 @@ SignReading SignReader::read(const cv::Mat &gray, const std::array<float, 8> &pr
 	SignReading best;
 	best.logit = -1e30f;
 	const float height = quadHeight(predicted);
-	const float width = 0.5f * (std::hypot(predicted[2] - predicted[0], predicted[3] - predicted[1]) + std::hypot(predicted[4] - predicted[6], predicted[5] - predicted[7]));
+	const float width = quadWidth(predicted);
 	if (!verifier_.hasModel(word) || gray.empty() || gray.type() != CV_8UC1 || !(height >= config_.min_height_px) || !(width >= config_.min_width_px))
 		return best;
 	const int steps = std::max(0, config_.steps_across);
@@ -72,9 +84,7 @@ SignReading SignReader::read(const cv::Mat &gray, const std::array<float, 8> &pr
 		for (int i = -1; i <= 1; ++i)
 			if (i != 0 || j != 0)
 				tryAt(coarseX + 0.5f * static_cast<float>(i) * stepAcross, coarseY + 0.5f * static_cast<float>(j) * stepUp);
-	best.quad = predicted;
-	for (int k = 0; k < 4; ++k)
-		best.quad[static_cast<std::size_t>(2 * k)] += bestX, best.quad[static_cast<std::size_t>(2 * k + 1)] += bestY;
+	best.quad = movedQuad(predicted, bestX, bestY);
 	best.read = best.logit >= config_.min_logit;
 	return best;
 }

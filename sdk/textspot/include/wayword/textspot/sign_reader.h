@@ -80,5 +80,9 @@ private:
 
 /* The mean length of a quad's side edges (its height, px). */
 float quadHeight(const std::array<float, 8> &quad);
+/* The mean length of its top and bottom edges (its width, px). */
+float quadWidth(const std::array<float, 8> &quad);
+/* The quad moved by (dx, dy) px. */
+std::array<float, 8> movedQuad(const std::array<float, 8> &quad, float dx, float dy);
 
 } /* namespace wayword::textspot */
