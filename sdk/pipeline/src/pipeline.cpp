@@ -406,6 +406,17 @@ Status Pipeline::run(Progress progress, void *context)
 		m.frames->close();
 	};
 
+	/* A lexicon word read at a quad, as the mapper and publishers take it (no point yet: depth is looked up by the caller). */
+	auto fillWord = [&m](mapping::WordObservation &word, Timestamp timestamp, int index, float score, const std::array<float, 8> &quad) {
+		word = mapping::WordObservation{};
+		word.timestamp = timestamp;
+		word.word = index;
+		word.text.assign(m.spotter.lexicon()[static_cast<std::size_t>(index)]);
+		word.score = score;
+		word.quad = quad;
+		rayOf(m.rgbCamera, quad, word.ray_camera, word.ray_radius);
+	};
+
 	auto spotterBody = [&] {
 		FrameJob job;
 		FrameWords out;
@@ -454,14 +465,8 @@ Status Pipeline::run(Progress progress, void *context)
 					if (out.count == kMaxWordsPerFrame)
 						return;
 					mapping::WordObservation &word = out.words[static_cast<std::size_t>(out.count++)];
-					word = mapping::WordObservation{};
-					word.timestamp = rgb.timestamp;
-					word.word = d.word;
-					word.text.assign(m.spotter.lexicon()[static_cast<std::size_t>(d.word)]);
-					word.score = d.score;
-					word.quad = d.quad;
+					fillWord(word, rgb.timestamp, d.word, d.score, d.quad);
 					word.near_miss = nearMiss;
-					rayOf(m.rgbCamera, d.quad, word.ray_camera, word.ray_radius);
 					geometry::WordPoint point;
 					switch (m.points.estimate(d.quad.data(), depth, point)) {
 					case geometry::WordPointOutcome::kOk:
@@ -498,14 +503,8 @@ Status Pipeline::run(Progress progress, void *context)
 					if (out.count + out.tracked == kMaxWordsPerFrame)
 						break;
 					mapping::WordObservation &word = out.words[static_cast<std::size_t>(out.count + out.tracked++)];
-					word = mapping::WordObservation{};
-					word.timestamp = reading.timestamp;
-					word.word = reading.word;
-					word.text.assign(m.spotter.lexicon()[static_cast<std::size_t>(reading.word)]);
-					word.score = 1.0f / (1.0f + std::exp(-reading.logit));
-					word.quad = reading.quad;
+					fillWord(word, reading.timestamp, reading.word, 1.0f / (1.0f + std::exp(-reading.logit)), reading.quad);
 					word.tracked = true;
-					rayOf(m.rgbCamera, reading.quad, word.ray_camera, word.ray_radius);
 				}
 			}
 			job = FrameJob{}; /* the frame buffers go back to the source's pools now */
